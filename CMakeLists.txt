@@ -1,0 +1,62 @@
+cmake_minimum_required(VERSION 3.16)
+project(ropecage VERSION 0.1.0 LANGUAGES CXX)
+
+# ropecage: rope caging and grasping (Kwok et al., ICRA 2016). See ../shared/DESIGN.md.
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(ROPECAGE_BUILD_TESTS "Build the gtest binaries" ON)
+option(ROPECAGE_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(CGAL REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
+
+if(ROPECAGE_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+if(ROPECAGE_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()
+
+set(ROPECAGE_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/datasets")
+
+# ropecage_module(NAME SOURCES ... DEPS ...): one library per concern with
+# include/ropecage/<name>/, src/, test/ (one gtest binary per module).
+function(ropecage_module name)
+  cmake_parse_arguments(M "" "" "SOURCES;DEPS;PRIVATE_DEPS;TESTS;TEST_DEPS" ${ARGN})
+  add_library(ropecage_${name} ${M_SOURCES})
+  add_library(ropecage::${name} ALIAS ropecage_${name})
+  target_include_directories(ropecage_${name} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+  target_link_libraries(ropecage_${name} PUBLIC ${M_DEPS} PRIVATE ${M_PRIVATE_DEPS})
+  target_compile_options(ropecage_${name} PRIVATE -Wall -Wextra)
+  if(ROPECAGE_BUILD_TESTS AND M_TESTS)
+    add_executable(test_${name} ${M_TESTS})
+    target_link_libraries(test_${name} PRIVATE ropecage_${name} ${M_TEST_DEPS} GTest::gtest GTest::gtest_main)
+    target_compile_definitions(test_${name} PRIVATE ROPECAGE_DATA_DIR="${ROPECAGE_DATA_DIR}")
+    gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  endif()
+endfunction()
+
+add_subdirectory(modules/core)
+add_subdirectory(modules/topology)
+add_subdirectory(modules/rings)
+add_subdirectory(pipeline)
+if(ROPECAGE_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()
+if(ROPECAGE_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,81 @@
+// ropecage/core/shapes.hpp — analytic closed meshes with known answers, for
+// tests and benchmarks. Every shape is a closed, outward-oriented 2-manifold.
+#pragma once
+
+#include <functional>
+#include <utility>
+#include <vector>
+
+#include "ropecage/core/mesh.hpp"
+
+namespace ropecage::core::shapes {
+
+/// Icosphere of `radius` centred at `centre`, `subdivisions` Loop-free
+/// midpoint refinements of an icosahedron (20·4^s faces).
+TriangleSoup icosphere(double radius, int subdivisions, const Vec3& centre = Vec3::Zero());
+
+/// Surface of revolution around +z: radius r(z) for z in [z0, z1], closed
+/// by a pole vertex at each end. `rings` latitude rings, `segments` around.
+/// The rings lie at z_i = z0 + i·(z1 - z0)/(rings + 1), i = 1..rings
+/// (uniform in z, strictly inside); ring vertex j is at angle 2πj/segments.
+/// Throws std::invalid_argument unless rings >= 1, segments >= 3, z0 < z1
+/// and r(z_i) > 0 (finite) on every ring.
+TriangleSoup revolution(const std::function<double(double)>& radius, double z0, double z1, int rings, int segments);
+
+/// Spool: two flanges of radius R joined by a neck of radius r at mid-height
+/// (smooth profile), height h, standing on z = 0. The neck circle is at
+/// z = h/2, radius r exactly (a latitude ring lies there).
+/// Profile r(z) = r + (R - r)(1 + cos(2πz/h))/2 on the side (R at both rims
+/// z = 0 and z = h, r at z = h/2), flat disk caps at z = 0 and z = h made of
+/// concentric rings down to the pole vertices (0,0,0) and (0,0,h). The side
+/// has 2m + 1 rings, m = max(1, rings/2), uniform in z (rims included); each
+/// cap has max(1, rings/4) inner rings. Throws std::invalid_argument unless
+/// 0 < r < R, h > 0, rings >= 1, segments >= 3.
+TriangleSoup spool(double flange_radius, double neck_radius, double height, int rings, int segments);
+
+/// Torus with tube radius r around a circle of radius R. `axis` is the
+/// direction of the torus' symmetry axis; "upright" (standing on its rim
+/// like a wheel) is axis = x with up = z. Lowest point at z = -(R + r).
+/// Major angle 0 points along -z projected off the axis (or +x when the
+/// axis is ±z), so for a horizontal axis a vertex lies exactly at the
+/// lowest point. Throws std::invalid_argument unless 0 < r < R, segments
+/// >= 3 and axis != 0 (it is normalised).
+TriangleSoup torus(double major_radius, double minor_radius, int major_segments, int minor_segments,
+                   const Vec3& axis = Vec3::UnitZ());
+
+/// Closed surface of an implicit function f(p) = 0 (inside f < 0) by
+/// marching tetrahedra on a regular grid of `cells` cells per axis over the
+/// box [lo, hi]; the iso-level is nudged off grid values so the output is a
+/// closed manifold. Outward oriented, vertices welded.
+/// Each cube is split into the 6 Kuhn tetrahedra around its main diagonal
+/// (consistent across cubes). Grid values exactly 0 count as outside, and
+/// grid nodes on the box boundary are forced outside so the output is always
+/// closed (a surface crossing the box is capped there). Crossings on a grid
+/// edge are placed at t clamped to [1e-3, 1 - 1e-3], so no vertex coincides
+/// with a grid node and no triangle is degenerate.
+TriangleSoup implicitSurface(const std::function<double(const Vec3&)>& f, const Vec3& lo, const Vec3& hi, int cells);
+
+/// A genus-2 surface (two-holed pretzel) about 2 × 1 × 0.4 in size, lying
+/// in the xy-plane, made with implicitSurface.
+/// f = smin(torus(x - 0.4), torus(x + 0.4), k = 0.05), each torus the
+/// distance function of major radius 0.4, tube radius 0.2 around z, over the
+/// box [-1.25, 1.25] x [-0.75, 0.75] x [-0.35, 0.35] (`cells` per axis).
+TriangleSoup genus2(int cells);
+
+/// Surface of revolution around +z of a profile polyline: `profile` holds
+/// (radius, z) pairs in order from the bottom pole to the top pole (all
+/// radii > 0, consecutive points distinct), closed by pole vertices at
+/// (0, 0, z_bottom) and (0, 0, z_top). Each profile point becomes a ring of
+/// `segments` vertices at angles 2πj/segments. Outward oriented when the
+/// profile runs counter-clockwise in the (r, z) half-plane (bottom to top).
+TriangleSoup revolveProfile(const std::vector<std::pair<double, double>>& profile, double z_bottom, double z_top,
+                            int segments);
+
+/// The soup with every point moved by `offset`.
+TriangleSoup translate(TriangleSoup soup, const Vec3& offset);
+
+/// Loop-style midpoint subdivision without smoothing: each triangle -> 4.
+/// Keeps the surface (for making larger benchmark meshes).
+TriangleSoup subdivideMidpoint(const TriangleSoup& soup);
+
+}  // namespace ropecage::core::shapes

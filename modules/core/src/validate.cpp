@@ -1,0 +1,365 @@
+// ropecage/core/validate.cpp — defect counting on raw triangle soups.
+//
+// Faces with a repeated or out-of-range vertex index, and repeated copies of
+// a face, are counted as such and left out of the edge/vertex analysis, so
+// that one defect is not reported again as border or non-manifold edges.
+#include "ropecage/core/validate.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <numeric>
+#include <unordered_map>
+
+namespace ropecage::core {
+namespace {
+
+class UnionFind {
+ public:
+  explicit UnionFind(int n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0); }
+  int find(int x) {
+    while (parent_[x] != x) {
+      parent_[x] = parent_[parent_[x]];
+      x = parent_[x];
+    }
+    return x;
+  }
+  void unite(int a, int b) {
+    a = find(a);
+    b = find(b);
+    if (a != b) parent_[std::max(a, b)] = std::min(a, b);
+  }
+
+ private:
+  std::vector<int> parent_;
+};
+
+std::uint64_t edgeKey(int a, int b) {
+  if (a > b) std::swap(a, b);
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
+}
+
+bool inRange(const Tri& t, int nv) {
+  for (int v : t)
+    if (v < 0 || v >= nv) return false;
+  return true;
+}
+
+bool repeated(const Tri& t) { return t[0] == t[1] || t[1] == t[2] || t[0] == t[2]; }
+
+/// Halfedges (3·f + k, from t[k] to t[k+1]) of the listed faces grouped by
+/// undirected edge: returns the groups as ranges into `order`.
+struct EdgeGroups {
+  std::vector<int> order;   // halfedge ids sorted by edge key
+  std::vector<int> start;   // group g = order[start[g] .. start[g+1])
+};
+
+EdgeGroups groupEdges(const std::vector<Tri>& tris, const std::vector<char>& use) {
+  std::vector<std::pair<std::uint64_t, int>> keys;
+  keys.reserve(3 * tris.size());
+  for (std::size_t f = 0; f < tris.size(); ++f) {
+    if (!use[f]) continue;
+    for (int k = 0; k < 3; ++k) {
+      const int a = tris[f][k], b = tris[f][(k + 1) % 3];
+      if (a == b) continue;
+      keys.emplace_back(edgeKey(a, b), static_cast<int>(3 * f + k));
+    }
+  }
+  std::sort(keys.begin(), keys.end());
+  EdgeGroups g;
+  g.order.reserve(keys.size());
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    if (i == 0 || keys[i].first != keys[i - 1].first) g.start.push_back(static_cast<int>(i));
+    g.order.push_back(keys[i].second);
+  }
+  g.start.push_back(static_cast<int>(keys.size()));
+  return g;
+}
+
+std::string plural(int n, const char* one, const char* many) {
+  return std::to_string(n) + " " + (n == 1 ? one : many);
+}
+
+}  // namespace
+
+bool ValidationReport::ok() const {
+  return faces > 0 && border_edges == 0 && holes == 0 && non_manifold_edges == 0 && non_manifold_vertices == 0 &&
+         degenerate_faces == 0 && duplicate_faces == 0 && orientation_conflicts == 0 && invalid_faces == 0;
+}
+
+std::string ValidationReport::summary() const {
+  if (ok()) return "closed orientable 2-manifold";
+  std::vector<std::string> parts;
+  if (faces == 0) parts.push_back("no faces");
+  if (invalid_faces > 0) parts.push_back(plural(invalid_faces, "face refers", "faces refer") + " to missing vertices");
+  if (border_edges > 0 || holes > 0)
+    parts.push_back(plural(border_edges, "border edge", "border edges") + " in " + plural(holes, "hole", "holes"));
+  if (non_manifold_edges > 0) parts.push_back(plural(non_manifold_edges, "non-manifold edge", "non-manifold edges"));
+  if (non_manifold_vertices > 0)
+    parts.push_back(plural(non_manifold_vertices, "non-manifold vertex", "non-manifold vertices"));
+  if (degenerate_faces > 0) parts.push_back(plural(degenerate_faces, "degenerate face", "degenerate faces"));
+  if (duplicate_faces > 0) parts.push_back(plural(duplicate_faces, "duplicate face", "duplicate faces"));
+  if (orientation_conflicts > 0)
+    parts.push_back(plural(orientation_conflicts, "edge with inconsistent orientation",
+                           "edges with inconsistent orientation"));
+  std::string s;
+  for (const auto& p : parts) s += (s.empty() ? "" : "; ") + p;
+  return s;
+}
+
+ValidationReport validate(const TriangleSoup& soup, const ValidationOptions& options) {
+  ValidationReport r;
+  const auto& P = soup.points;
+  const auto& T = soup.triangles;
+  const int nv = static_cast<int>(P.size());
+  const int nf = static_cast<int>(T.size());
+  r.vertices = nv;
+  r.faces = nf;
+
+  // Per-face classification.
+  std::vector<char> valid(nf, 0);  // indices in range
+  std::vector<char> good(nf, 0);   // used for the topology analysis
+  const double diag = boundingBox(P).diagonal();
+  const double min_area = options.area_tolerance * diag * diag;
+  std::unordered_map<std::uint64_t, int> seen;  // sorted triple hash -> first face (verified below)
+  std::vector<std::vector<int>> buckets;
+  seen.reserve(2 * static_cast<std::size_t>(nf));
+  std::vector<char> referenced(nv, 0);
+  for (int f = 0; f < nf; ++f) {
+    const Tri& t = T[f];
+    if (!inRange(t, nv)) {
+      ++r.invalid_faces;
+      continue;
+    }
+    valid[f] = 1;
+    for (int v : t) referenced[v] = 1;
+    if (repeated(t)) {
+      ++r.degenerate_faces;
+      continue;
+    }
+    Tri s = t;
+    std::sort(s.begin(), s.end());
+    const std::uint64_t h = (static_cast<std::uint64_t>(s[0]) * 0x9E3779B97F4A7C15ull) ^
+                            (static_cast<std::uint64_t>(s[1]) * 0xC2B2AE3D27D4EB4Full) ^
+                            (static_cast<std::uint64_t>(s[2]) * 0x165667B19E3779F9ull);
+    auto it = seen.find(h);
+    bool dup = false;
+    if (it == seen.end()) {
+      seen.emplace(h, static_cast<int>(buckets.size()));
+      buckets.push_back({f});
+    } else {
+      for (int g : buckets[it->second]) {
+        Tri u = T[g];
+        std::sort(u.begin(), u.end());
+        if (u == s) {
+          dup = true;
+          break;
+        }
+      }
+      if (!dup) buckets[it->second].push_back(f);
+    }
+    if (dup) {
+      ++r.duplicate_faces;
+      continue;
+    }
+    const double area = 0.5 * (P[t[1]] - P[t[0]]).cross(P[t[2]] - P[t[0]]).norm();
+    if (!(area > min_area) || area == 0) ++r.degenerate_faces;  // still a valid face topologically
+    good[f] = 1;
+  }
+  for (int v = 0; v < nv; ++v)
+    if (!referenced[v]) ++r.unreferenced_vertices;
+
+  // Components: all faces with valid indices, through shared edges.
+  {
+    const EdgeGroups all = groupEdges(T, valid);
+    UnionFind uf(nf);
+    for (std::size_t g = 0; g + 1 < all.start.size(); ++g)
+      for (int i = all.start[g] + 1; i < all.start[g + 1]; ++i)
+        uf.unite(all.order[all.start[g]] / 3, all.order[i] / 3);
+    std::vector<char> root(nf, 0);
+    for (int f = 0; f < nf; ++f)
+      if (valid[f] && !root[uf.find(f)]) {
+        root[uf.find(f)] = 1;
+        ++r.components;
+      }
+  }
+
+  // Edge analysis on the good faces.
+  const EdgeGroups eg = groupEdges(T, good);
+  const int ngroups = static_cast<int>(eg.start.size()) - 1;
+  const int nh = 3 * nf;
+  // partner[h]: the other halfedge of a 2-face edge; -1 for border, -2 for non-manifold.
+  std::vector<int> partner(nh, -3);
+  std::vector<int> border;  // halfedges of border edges
+  for (int g = 0; g < ngroups; ++g) {
+    const int n = eg.start[g + 1] - eg.start[g];
+    const int h0 = eg.order[eg.start[g]];
+    if (n == 1) {
+      ++r.border_edges;
+      partner[h0] = -1;
+      border.push_back(h0);
+    } else if (n == 2) {
+      const int h1 = eg.order[eg.start[g] + 1];
+      partner[h0] = h1;
+      partner[h1] = h0;
+      if (T[h0 / 3][h0 % 3] == T[h1 / 3][h1 % 3]) ++r.orientation_conflicts;
+    } else {
+      ++r.non_manifold_edges;
+      for (int i = eg.start[g]; i < eg.start[g + 1]; ++i) partner[eg.order[i]] = -2;
+    }
+  }
+  auto tail = [&](int h) { return T[h / 3][h % 3]; };
+  auto head = [&](int h) { return T[h / 3][(h % 3 + 1) % 3]; };
+
+  // Non-manifold vertices: corners (face f at vertex v) joined through
+  // 2-face edges; a vertex without non-manifold edges whose corners form
+  // more than one group has several fans.
+  {
+    UnionFind corners(nh);  // corner id 3·f + k = face f at vertex T[f][k]
+    std::vector<char> touches_nm(nv, 0);
+    for (int h = 0; h < nh; ++h) {
+      if (!good[h / 3]) continue;
+      if (partner[h] == -2) {
+        touches_nm[tail(h)] = touches_nm[head(h)] = 1;
+        continue;
+      }
+      const int p = partner[h];
+      if (p < 0 || p < h) continue;
+      for (int v : {tail(h), head(h)}) {
+        const int f = h / 3, g = p / 3;
+        int cf = -1, cg = -1;
+        for (int k = 0; k < 3; ++k) {
+          if (T[f][k] == v) cf = 3 * f + k;
+          if (T[g][k] == v) cg = 3 * g + k;
+        }
+        corners.unite(cf, cg);
+      }
+    }
+    std::vector<int> first_root(nv, -1);
+    std::vector<char> counted(nv, 0);
+    for (int c = 0; c < nh; ++c) {
+      if (!good[c / 3]) continue;
+      const int v = T[c / 3][c % 3];
+      if (touches_nm[v] || counted[v]) continue;
+      const int root = corners.find(c);
+      if (first_root[v] < 0) {
+        first_root[v] = root;
+      } else if (first_root[v] != root) {
+        counted[v] = 1;
+        ++r.non_manifold_vertices;
+      }
+    }
+  }
+
+  // Holes: each border halfedge (u→v in its face; the hole runs v→u) is
+  // linked to the next border edge around the hole, found by turning around
+  // u through the faces of the fan that contains the border face. Loops that
+  // touch at a vertex are thereby kept apart; where the fan walk is blocked
+  // (non-manifold edge), the border edges at u are merged instead.
+  if (!border.empty()) {
+    std::unordered_map<int, int> border_index;  // halfedge -> index in `border`
+    border_index.reserve(2 * border.size());
+    for (std::size_t i = 0; i < border.size(); ++i) border_index.emplace(border[i], static_cast<int>(i));
+    UnionFind loops(static_cast<int>(border.size()));
+    std::unordered_map<int, std::vector<int>> at_vertex;  // vertex -> border indices touching it
+    bool need_fallback = false;
+    std::vector<std::pair<int, int>> blocked;  // (border index, vertex)
+    for (std::size_t i = 0; i < border.size(); ++i) {
+      const int b = border[i];
+      for (const int u : {tail(b), head(b)}) {  // both ends: robust to inconsistent orientation
+        int face = b / 3;
+        int came = b;  // halfedge (in `face`) we entered through
+        bool done = false;
+        for (int steps = 0; steps <= nh && !done; ++steps) {
+          int other = -1;  // edge of `face` at u other than `came`
+          for (int k = 0; k < 3; ++k) {
+            const int h = 3 * face + k;
+            if (h != came && (tail(h) == u || head(h) == u)) other = h;
+          }
+          if (other < 0) break;
+          const int p = partner[other];
+          if (p == -1) {
+            loops.unite(static_cast<int>(i), border_index.at(other));
+            done = true;
+          } else if (p < 0) {
+            break;
+          } else {
+            face = p / 3;
+            came = p;
+          }
+        }
+        if (!done) {
+          need_fallback = true;
+          blocked.emplace_back(static_cast<int>(i), u);
+        }
+      }
+    }
+    if (need_fallback) {
+      for (std::size_t i = 0; i < border.size(); ++i) {
+        at_vertex[tail(border[i])].push_back(static_cast<int>(i));
+        at_vertex[head(border[i])].push_back(static_cast<int>(i));
+      }
+      for (const auto& [i, u] : blocked)
+        for (int j : at_vertex[u]) loops.unite(i, j);
+    }
+    for (std::size_t i = 0; i < border.size(); ++i)
+      if (loops.find(static_cast<int>(i)) == static_cast<int>(i)) ++r.holes;
+  }
+  return r;
+}
+
+std::vector<Component> splitComponents(const TriangleSoup& soup) {
+  const int nv = static_cast<int>(soup.points.size());
+  const int nf = static_cast<int>(soup.triangles.size());
+  std::vector<char> valid(nf, 0);
+  for (int f = 0; f < nf; ++f) valid[f] = inRange(soup.triangles[f], nv);
+  const EdgeGroups eg = groupEdges(soup.triangles, valid);
+  UnionFind uf(nf);
+  for (std::size_t g = 0; g + 1 < eg.start.size(); ++g)
+    for (int i = eg.start[g] + 1; i < eg.start[g + 1]; ++i) uf.unite(eg.order[eg.start[g]] / 3, eg.order[i] / 3);
+  std::vector<int> comp_of_root(nf, -1);
+  std::vector<Component> comps;
+  for (int f = 0; f < nf; ++f) {
+    if (!valid[f]) continue;
+    const int r = uf.find(f);
+    if (comp_of_root[r] < 0) {
+      comp_of_root[r] = static_cast<int>(comps.size());
+      comps.emplace_back();
+    }
+    comps[comp_of_root[r]].face_ids.push_back(f);
+  }
+  std::vector<int> local(nv, -1);
+  for (Component& c : comps) {
+    for (int f : c.face_ids) {
+      Tri t;
+      for (int k = 0; k < 3; ++k) {
+        const int v = soup.triangles[f][k];
+        if (local[v] < 0) {
+          local[v] = static_cast<int>(c.vertex_ids.size());
+          c.vertex_ids.push_back(v);
+          c.soup.points.push_back(soup.points[v]);
+        }
+        t[k] = local[v];
+      }
+      c.soup.triangles.push_back(t);
+    }
+    for (int v : c.vertex_ids) local[v] = -1;
+  }
+  std::stable_sort(comps.begin(), comps.end(),
+                   [](const Component& a, const Component& b) { return a.face_ids.size() > b.face_ids.size(); });
+  return comps;
+}
+
+bool orientOutward(TriangleSoup& soup) {
+  const int nv = static_cast<int>(soup.points.size());
+  double volume = 0;
+  for (const Tri& t : soup.triangles) {
+    if (!inRange(t, nv)) continue;
+    volume += soup.points[t[0]].dot(soup.points[t[1]].cross(soup.points[t[2]]));
+  }
+  if (!(volume < 0)) return false;
+  for (Tri& t : soup.triangles) std::swap(t[1], t[2]);
+  return true;
+}
+
+}  // namespace ropecage::core

@@ -1,0 +1,66 @@
+// ropecage/rings/caging.hpp — what a ring means for caging (beyond the paper).
+//
+// Separating vs not: the surface is cut along the ring's strip (every face
+// the ring crosses split into its left and right piece, a ring through a
+// vertex taken as pushed infinitesimally to its strip's side) and the pieces
+// are joined through uncut edges with union–find. If both sides of the ring
+// stay connected the ring is non-separating: it goes around a handle and a
+// closed rope there cannot slip off without passing through the object.
+//
+// Escape margin of a separating ring (isocurve-sweep estimate, documented
+// in docs/output-format.md): for each side, the side's *width* — the
+// longest closed curve a rope must pass over to slide off that side — is
+// estimated as the largest total length of the field's level set on that
+// side, over `sweep_levels` uniform levels outside the ring's own field
+// range (levels above the ring's highest value, or below its lowest). That
+// is the min–max of a sweep by isocurves, an upper bound of the true width
+// up to the gap between the ring and the first level. margin = width − |ring|.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "ropecage/rings/ring.hpp"
+
+namespace ropecage::rings {
+
+struct CagingOptions {
+  int sweep_levels = 128;  ///< uniform levels in (0, g_max) for the sweep
+};
+
+struct RingSide {
+  bool touches_ground = false;  ///< holds a ground (source) vertex
+  int faces = 0;                ///< uncut faces on this side
+  double width = 0;             ///< isocurve-sweep width (metres)
+  double margin = 0;            ///< width − ring length (metres)
+};
+
+struct CagingAnalysis {
+  bool simple = true;       ///< crosses every face at most once (else sides are not computed)
+  bool separating = true;   ///< cutting along the ring splits the surface in two
+  RingSide sides[2];        ///< left and right of the ring, valid when separating && simple
+  /// min(sides[·].margin): how much longer than the ring a rope must be to
+  /// slide off; +inf for a non-separating ring.
+  double escape_margin = 0;
+  std::string method = "isocurve_sweep";
+};
+
+/// Precomputes the level sets once per mesh and field, then analyses rings.
+class CagingAnalyzer {
+ public:
+  CagingAnalyzer(const core::SurfaceMesh& mesh, const std::vector<double>& field, const CagingOptions& options = {});
+  CagingAnalysis analyze(const Sleeve& sleeve, const std::vector<SurfacePoint>& ring) const;
+
+ private:
+  struct Entry {
+    int face;
+    int level;
+    float length;
+  };
+  const core::SurfaceMesh& mesh_;
+  const std::vector<double>& field_;
+  std::vector<double> levels_;
+  std::vector<Entry> entries_;
+};
+
+}  // namespace ropecage::rings

@@ -1,0 +1,67 @@
+// ropecage/rings/planner.hpp — the ring planner: closed manifold mesh in,
+// locally shortest caging rings out (paper §III, Kwok et al., "Rope Caging
+// and Grasping", ICRA 2016).
+//
+// field (AGD from the ground) → critical points by flooding → initial rings
+// on k uniform isovalues plus one per otherwise missed branch → stretching
+// to closed geodesics → removal of collapsed rings, merging of rings that
+// converge to the same place → separating / escape-margin analysis.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "ropecage/core/log.hpp"
+#include "ropecage/rings/caging.hpp"
+#include "ropecage/rings/certificate.hpp"
+#include "ropecage/rings/stretch.hpp"
+#include "ropecage/topology/critical.hpp"
+#include "ropecage/topology/field.hpp"
+
+namespace ropecage::rings {
+
+struct PlannerOptions {
+  topology::FieldOptions field;
+  /// k: uniform isovalues i/(k+1)·g_max (the paper uses 50).
+  int isovalues = 50;
+  /// Add a ring between consecutive critical values no uniform isovalue separates.
+  bool missed_branches = true;
+  StretchOptions stretch;
+  /// Rings closer than this fraction of the bounding-box diagonal (Hausdorff
+  /// distance between their polylines, and difference of length) are merged.
+  double merge_tolerance = 0.01;
+  CagingOptions caging;
+};
+
+/// Throws InputError naming the first invalid option.
+void validateOptions(const PlannerOptions& options);
+
+struct PlannedRing {
+  std::vector<SurfacePoint> points;
+  std::vector<Vec3> normals;          ///< inward unit normals, parallel to points
+  double length = 0;                  ///< final length (metres)
+  double initial_length = 0;          ///< length of the initial isocurve
+  double isovalue = 0;                ///< isovalue of the initial ring
+  std::vector<double> merged_isovalues;  ///< isovalues of rings merged into this one (including its own)
+  CagingAnalysis caging;
+  Certificate certificate;
+  bool converged = false;
+  int rounds = 0, pushes = 0;
+  Sleeve sleeve;
+};
+
+struct PlanResult {
+  topology::FieldResult field;
+  topology::FloodResult flood;
+  std::vector<double> isovalues;      ///< every isovalue used
+  std::vector<PlannedRing> rings;     ///< sorted by (initial − final length), largest first
+  int initial_rings = 0;              ///< loops extracted
+  int collapsed = 0;                  ///< removed: shrank to a point
+  int merged = 0;                     ///< removed: converged onto another ring
+  int unconverged = 0;                ///< kept, but hit the round cap
+  core::Timings timings;              ///< field, flooding, isocurves, stretching, merging, caging
+};
+
+PlanResult planRings(const core::SurfaceMesh& mesh, const Vec3& up, const PlannerOptions& options = {});
+
+}  // namespace ropecage::rings

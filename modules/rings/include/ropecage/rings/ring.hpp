@@ -1,0 +1,42 @@
+// ropecage/rings/ring.hpp — rings: closed curves on the mesh surface.
+#pragma once
+
+#include <limits>
+#include <vector>
+
+#include "ropecage/core/mesh.hpp"
+
+namespace ropecage::rings {
+
+using core::Vec3;
+
+/// A point on the surface: a mesh vertex, or a point on an edge.
+struct SurfacePoint {
+  int vertex = -1;    ///< ≥ 0: the point is this vertex
+  int a = -1, b = -1; ///< otherwise on edge (a, b) at (1 − t)·a + t·b
+  double t = 0;
+  Vec3 position = Vec3::Zero();
+  bool onVertex() const { return vertex >= 0; }
+};
+
+/// Position of an edge point / vertex point on `mesh`.
+SurfacePoint edgePoint(const core::SurfaceMesh& mesh, int a, int b, double t);
+SurfacePoint vertexPoint(const core::SurfaceMesh& mesh, int v);
+
+/// A cyclic "sleeve": the strip of faces a closed curve crosses. Portal i
+/// is the halfedge p_i of the crossed edge that lies in the face f_i the
+/// curve enters; the curve then leaves f_i through the edge of
+/// twin(p_{i+1}). Seen along the curve, tail(p_i) is on its left and
+/// head(p_i) on its right.
+struct Sleeve {
+  std::vector<int> portals;
+};
+
+/// Checks the sleeve invariant (twin(p_{i+1}) is an edge of face(p_i) other
+/// than p_i); returns false on the first violation.
+bool isValidSleeve(const core::SurfaceMesh& mesh, const Sleeve& sleeve);
+
+/// Length of a closed polyline.
+double closedLength(const std::vector<SurfacePoint>& points);
+
+}  // namespace ropecage::rings

@@ -1,0 +1,56 @@
+// ropecage/rings/stretch.hpp — stretching a ring into a locally shortest
+// closed curve on the surface (paper §III-C, "stretched ropes").
+//
+// An exact equivalent of the paper's edge and node operators (C. C. L. Wang,
+// "CyberTape", Computers & Graphics 28(5), 2004): the ring's strip of faces
+// (its sleeve) is unfolded into the plane and the shortest closed path in
+// it is found with the funnel algorithm (D. T. Lee, F. P. Preparata,
+// Networks 14, 1984), minimising over where the path crosses the first
+// edge (the length is convex there, so bisection on its derivative is
+// exact). That path is straight across every crossed edge — the edge
+// operator's fixed point. Where it bends around a mesh vertex whose angle
+// on the outer side is below π, the ring is pushed across the vertex (the
+// node operator, the "wrap" rule of S.-Q. Xin, Y. He, C.-W. Fu,
+// "Efficiently computing exact geodesic loops within finite steps", IEEE
+// TVCG 18(6), 2012): the sleeve's fan around the vertex is replaced by the
+// fan on the other side, which strictly shortens the ring. Repeat until no
+// vertex qualifies. A ring whose sleeve shrinks to the fan of one vertex
+// (or to nothing) has collapsed to a point and is reported as such.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "ropecage/rings/ring.hpp"
+
+namespace ropecage::rings {
+
+struct StretchOptions {
+  /// Push the ring across a vertex when its outer-side angle is below π − this (rad).
+  double angle_tolerance = 1e-7;
+  /// Cap on push rounds (every round pushes all qualifying vertices at once).
+  int max_rounds = 5000;
+  /// Bisection steps for the crossing point on the first edge.
+  int bisection_iterations = 50;
+  /// A ring shorter than this fraction of the bounding-box diagonal has collapsed.
+  double collapse_length = 1e-6;
+};
+
+struct StretchResult {
+  bool collapsed = false;      ///< shrank to a point (around one vertex or inside one face)
+  std::string collapse_reason; ///< why, when collapsed
+  bool converged = false;      ///< no vertex left to push across, within max_rounds
+  Sleeve sleeve;               ///< final strip of faces
+  std::vector<SurfacePoint> points;  ///< the stretched ring (vertex points merge runs of crossings)
+  double length = 0;
+  int rounds = 0;              ///< push rounds
+  int pushes = 0;              ///< vertices pushed across, in all
+};
+
+/// Stretches the closed curve whose sleeve is `initial`. `diagonal` is the
+/// mesh's bounding-box diagonal (for the collapse length). Throws
+/// std::invalid_argument if `initial` is not a valid sleeve.
+StretchResult stretchRing(const core::SurfaceMesh& mesh, const Sleeve& initial, double diagonal,
+                          const StretchOptions& options = {});
+
+}  // namespace ropecage::rings

@@ -1,0 +1,140 @@
+#include "ropecage/rings/planner.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "ropecage/rings/isocurve.hpp"
+
+namespace ropecage::rings {
+
+using core::InputError;
+using core::SurfaceMesh;
+
+void validateOptions(const PlannerOptions& o) {
+  if (o.isovalues < 1) throw InputError("rings.isovalues must be >= 1 (got " + std::to_string(o.isovalues) + ")");
+  if (!(o.merge_tolerance >= 0)) throw InputError("rings.merge_tolerance must be >= 0");
+  if (o.stretch.max_rounds < 0) throw InputError("stretch.max_rounds must be >= 0");
+  if (o.stretch.bisection_iterations < 1) throw InputError("stretch.bisection_iterations must be >= 1");
+  if (!(o.stretch.angle_tolerance >= 0)) throw InputError("stretch.angle_tolerance must be >= 0");
+  if (!(o.stretch.collapse_length >= 0)) throw InputError("stretch.collapse_length must be >= 0");
+  if (o.caging.sweep_levels < 1) throw InputError("caging.sweep_levels must be >= 1");
+  if (o.field.method == "steiner" && o.field.steiner_points < 1)
+    throw InputError("field.steiner_points must be >= 1 for method 'steiner'");
+  if (!(o.field.ground_tolerance >= 0)) throw InputError("field.ground_tolerance must be >= 0");
+}
+
+namespace {
+
+double pointSegment(const Vec3& p, const Vec3& a, const Vec3& b) {
+  const Vec3 d = b - a;
+  const double l2 = d.squaredNorm();
+  const double t = l2 > 0 ? std::clamp((p - a).dot(d) / l2, 0.0, 1.0) : 0.0;
+  return (a + t * d - p).norm();
+}
+
+/// One-sided Hausdorff distance from A's points to B's closed polyline,
+/// stopping early once it exceeds `limit`.
+double directedHausdorff(const std::vector<SurfacePoint>& A, const std::vector<SurfacePoint>& B, double limit) {
+  double worst = 0;
+  for (const SurfacePoint& p : A) {
+    double best = std::numeric_limits<double>::infinity();
+    for (size_t j = 0; j < B.size() && best > worst; ++j)
+      best = std::min(best, pointSegment(p.position, B[j].position, B[(j + 1) % B.size()].position));
+    worst = std::max(worst, best);
+    if (worst > limit) return worst;
+  }
+  return worst;
+}
+
+}  // namespace
+
+PlanResult planRings(const SurfaceMesh& mesh, const Vec3& up, const PlannerOptions& o) {
+  validateOptions(o);
+  PlanResult r;
+  const double diag = mesh.bbox().diagonal();
+  core::Stopwatch sw;
+  r.field = topology::computeField(mesh, up, o.field);
+  r.timings.add("field", sw.elapsedMs());
+
+  sw.reset();
+  r.flood = topology::floodCriticalPoints(mesh, r.field.values, r.field.sources);
+  r.timings.add("flooding", sw.elapsedMs());
+
+  sw.reset();
+  std::vector<double> crit;
+  for (const auto& c : r.flood.points) crit.push_back(c.value);
+  r.isovalues = ringIsovalues(o.isovalues, r.field.max_value, crit, o.missed_branches);
+  std::vector<IsoLoop> loops;
+  for (double c : r.isovalues) {
+    auto l = extractIsoLoops(mesh, r.field.values, c);
+    for (auto& x : l) loops.push_back(std::move(x));
+  }
+  r.initial_rings = static_cast<int>(loops.size());
+  r.timings.add("isocurves", sw.elapsedMs());
+
+  sw.reset();
+  std::vector<PlannedRing> rings;
+  for (const IsoLoop& loop : loops) {
+    StretchResult s = stretchRing(mesh, loop.sleeve, diag, o.stretch);
+    if (s.collapsed) {
+      ++r.collapsed;
+      continue;
+    }
+    PlannedRing pr;
+    pr.points = std::move(s.points);
+    pr.length = s.length;
+    pr.initial_length = loop.length;
+    pr.isovalue = loop.isovalue;
+    pr.merged_isovalues = {loop.isovalue};
+    pr.converged = s.converged;
+    pr.rounds = s.rounds;
+    pr.pushes = s.pushes;
+    pr.sleeve = std::move(s.sleeve);
+    rings.push_back(std::move(pr));
+  }
+  r.timings.add("stretching", sw.elapsedMs());
+
+  sw.reset();
+  // Merge rings that converged to the same place; keep the one that changed most.
+  std::sort(rings.begin(), rings.end(), [](const PlannedRing& a, const PlannedRing& b) {
+    return a.initial_length - a.length > b.initial_length - b.length;
+  });
+  const double tol = o.merge_tolerance * diag;
+  std::vector<PlannedRing> kept;
+  for (PlannedRing& ring : rings) {
+    bool merged = false;
+    for (PlannedRing& k : kept) {
+      if (std::abs(k.length - ring.length) > tol) continue;
+      if (directedHausdorff(ring.points, k.points, tol) > tol) continue;
+      if (directedHausdorff(k.points, ring.points, tol) > tol) continue;
+      k.merged_isovalues.push_back(ring.isovalue);
+      merged = true;
+      break;
+    }
+    if (merged)
+      ++r.merged;
+    else
+      kept.push_back(std::move(ring));
+  }
+  r.timings.add("merging", sw.elapsedMs());
+
+  sw.reset();
+  const CagingAnalyzer analyzer(mesh, r.field.values, o.caging);
+  const std::vector<Vec3> vn = mesh.vertexNormals();
+  for (PlannedRing& ring : kept) {
+    std::sort(ring.merged_isovalues.begin(), ring.merged_isovalues.end());
+    ring.caging = analyzer.analyze(ring.sleeve, ring.points);
+    ring.certificate = certify(mesh, ring.points);
+    ring.normals.clear();
+    for (const SurfacePoint& q : ring.points) {
+      const Vec3 n = q.onVertex() ? vn[q.vertex] : Vec3((1 - q.t) * vn[q.a] + q.t * vn[q.b]);
+      ring.normals.push_back(-n.normalized());
+    }
+    if (!ring.converged) ++r.unconverged;
+  }
+  r.rings = std::move(kept);
+  r.timings.add("caging", sw.elapsedMs());
+  return r;
+}
+
+}  // namespace ropecage::rings

@@ -1,0 +1,424 @@
+#include "ropecage/rings/stretch.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "ropecage/rings/certificate.hpp"
+
+namespace ropecage::rings {
+
+using core::SurfaceMesh;
+using Vec2 = Eigen::Vector2d;
+
+namespace {
+
+double cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+/// The sleeve laid out in the plane: portal i has 2D endpoints L[i], R[i]
+/// (i = 0..n, portal n being portal 0 again after one turn). Endpoints that
+/// are the same vertex in consecutive portals share a node id (and the
+/// exact same coordinates).
+struct Unfolding {
+  std::vector<Vec2> L, R;
+  std::vector<int> nodeL, nodeR;
+};
+
+Unfolding unfold(const SurfaceMesh& m, const std::vector<int>& p) {
+  const int n = static_cast<int>(p.size());
+  Unfolding u;
+  u.L.resize(n + 1);
+  u.R.resize(n + 1);
+  u.nodeL.resize(n + 1);
+  u.nodeR.resize(n + 1);
+  u.L[0] = Vec2(0, 0);
+  u.R[0] = Vec2((m.position(m.head(p[0])) - m.position(m.tail(p[0]))).norm(), 0);
+  int node = 0;
+  u.nodeL[0] = node++;
+  u.nodeR[0] = node++;
+  for (int i = 0; i < n; ++i) {
+    const int h = p[i];
+    const int a = m.tail(h);
+    const int c = m.head(SurfaceMesh::next(h));
+    const Vec2 dir = (u.R[i] - u.L[i]).normalized();
+    const Vec2 perp(-dir.y(), dir.x());
+    const double theta = m.cornerAngle(h);
+    const double lac = (m.position(c) - m.position(a)).norm();
+    const Vec2 C = u.L[i] + lac * (std::cos(theta) * dir + std::sin(theta) * perp);
+    const int exit = m.twin(p[(i + 1) % n]);
+    if (exit == SurfaceMesh::next(h)) {  // leaves through b→c: next portal c→b
+      u.L[i + 1] = C;
+      u.nodeL[i + 1] = node++;
+      u.R[i + 1] = u.R[i];
+      u.nodeR[i + 1] = u.nodeR[i];
+    } else {  // leaves through c→a: next portal a→c
+      u.L[i + 1] = u.L[i];
+      u.nodeL[i + 1] = u.nodeL[i];
+      u.R[i + 1] = C;
+      u.nodeR[i + 1] = node++;
+    }
+  }
+  return u;
+}
+
+struct Corner {
+  int portal;  ///< the path touches an endpoint of this portal
+  bool left;   ///< which endpoint
+};
+
+struct Path {
+  std::vector<Corner> corners;
+  double length = 0;
+  double derivative = 0;  ///< d length / d t
+};
+
+/// Shortest path from P0 = L0 + t(R0 − L0) to its copy on portal n through
+/// portals 1..n−1 (simple stupid funnel algorithm, with node identities).
+/// Point at parameter t on portal i, exactly an endpoint at t = 0 and 1.
+Vec2 onPortal(const Unfolding& u, int i, double t) {
+  if (t == 0.0) return u.L[i];
+  if (t == 1.0) return u.R[i];
+  return u.L[i] + t * (u.R[i] - u.L[i]);
+}
+
+Path funnel(const Unfolding& u, double t) {
+  const int n = static_cast<int>(u.L.size()) - 1;
+  const Vec2 p0 = onPortal(u, 0, t);
+  const Vec2 pn = onPortal(u, n, t);
+  Path path;
+  Vec2 apex = p0, pl = p0, pr = p0;
+  int apexNode = -1, plNode = -1, prNode = -1;
+  int li = 0, ri = 0;
+  for (int i = 1; i <= n; ++i) {
+    const Vec2 left = i < n ? u.L[i] : pn;
+    const Vec2 right = i < n ? u.R[i] : pn;
+    const int lnode = i < n ? u.nodeL[i] : -2;
+    const int rnode = i < n ? u.nodeR[i] : -2;
+    // Right side.
+    if (cross2(pr - apex, right - apex) >= 0) {
+      if (apexNode == prNode || pr == apex || cross2(pl - apex, right - apex) < 0) {
+        pr = right;
+        prNode = rnode;
+        ri = i;
+      } else {
+        path.corners.push_back({li, true});
+        apex = pl;
+        apexNode = plNode;
+        pr = pl = apex;
+        prNode = plNode = apexNode;
+        ri = li;
+        i = li;
+        continue;
+      }
+    }
+    // Left side.
+    if (cross2(pl - apex, left - apex) <= 0) {
+      if (apexNode == plNode || pl == apex || cross2(pr - apex, left - apex) > 0) {
+        pl = left;
+        plNode = lnode;
+        li = i;
+      } else {
+        path.corners.push_back({ri, false});
+        apex = pr;
+        apexNode = prNode;
+        pr = pl = apex;
+        prNode = plNode = apexNode;
+        li = ri;
+        i = ri;
+        continue;
+      }
+    }
+  }
+  // Length and its derivative in t (first variation at both ends).
+  std::vector<Vec2> q{p0};
+  for (const Corner& c : path.corners) q.push_back(c.left ? u.L[c.portal] : u.R[c.portal]);
+  q.push_back(pn);
+  for (size_t k = 0; k + 1 < q.size(); ++k) path.length += (q[k + 1] - q[k]).norm();
+  Vec2 first = Vec2::Zero(), last = Vec2::Zero();
+  for (size_t k = 1; k < q.size(); ++k)
+    if ((q[k] - p0).norm() > 0) {
+      first = (q[k] - p0).normalized();
+      break;
+    }
+  for (size_t k = q.size() - 1; k-- > 0;)
+    if ((pn - q[k]).norm() > 0) {
+      last = (pn - q[k]).normalized();
+      break;
+    }
+  path.derivative = -first.dot(u.R[0] - u.L[0]) + last.dot(u.R[n] - u.L[n]);
+  return path;
+}
+
+/// Crossing parameter s (0 = left endpoint, 1 = right) of the path on every
+/// portal 0..n−1. Exact 0 or 1 where the path passes through the vertex.
+std::vector<double> crossings(const Unfolding& u, const Path& path, double t) {
+  const int n = static_cast<int>(u.L.size()) - 1;
+  std::vector<double> s(n, 0.0);
+  s[0] = t;
+  // Polyline: P0 (portal 0), corners, Pn (portal n).
+  struct Q {
+    Vec2 p;
+    int portal;
+    int node;  // node id of the vertex the path touches there, -1 none
+    int side;  // 0 left, 1 right
+  };
+  std::vector<Q> q;
+  const int n0 = t == 0.0 ? u.nodeL[0] : (t == 1.0 ? u.nodeR[0] : -1);
+  const int nn = t == 0.0 ? u.nodeL[n] : (t == 1.0 ? u.nodeR[n] : -1);
+  q.push_back({onPortal(u, 0, t), 0, n0, t == 1.0});
+  for (const Corner& c : path.corners)
+    q.push_back({c.left ? u.L[c.portal] : u.R[c.portal], c.portal, c.left ? u.nodeL[c.portal] : u.nodeR[c.portal],
+                 c.left ? 0 : 1});
+  q.push_back({onPortal(u, n, t), n, nn, t == 1.0});
+  size_t k = 0;
+  for (int i = 1; i < n; ++i) {
+    while (k + 2 < q.size() && q[k + 1].portal < i) ++k;
+    // Passing through an endpoint of this portal: exact 0 or 1.
+    bool snapped = false;
+    for (size_t j : {k, k + 1}) {
+      if (q[j].node < 0) continue;
+      if (q[j].node == u.nodeL[i]) {
+        s[i] = 0.0;
+        snapped = true;
+      } else if (q[j].node == u.nodeR[i]) {
+        s[i] = 1.0;
+        snapped = true;
+      }
+    }
+    if (snapped) continue;
+    const Vec2 d = q[k + 1].p - q[k].p;
+    const Vec2 e = u.R[i] - u.L[i];
+    const double den = cross2(e, d);
+    double si;
+    if (std::abs(den) > 0) {
+      si = cross2(q[k].p - u.L[i], d) / den;
+    } else {
+      si = (q[k].p - u.L[i]).dot(e) / e.squaredNorm();
+    }
+    s[i] = std::clamp(si, 0.0, 1.0);
+    // Numerically at an endpoint without touching it as a corner: keep it
+    // an edge point, strictly inside.
+    if (s[i] == 0.0) s[i] = 1e-15;
+    if (s[i] == 1.0) s[i] = 1.0 - 1e-15;
+  }
+  return s;
+}
+
+/// Best crossing t on portal 0: the length is convex in t, so bisect on
+/// the sign of its derivative.
+double optimiseT(const Unfolding& u, int iterations) {
+  if (funnel(u, 0.0).derivative >= 0) return 0.0;
+  if (funnel(u, 1.0).derivative <= 0) return 1.0;
+  double lo = 0, hi = 1;
+  for (int it = 0; it < iterations; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    if (funnel(u, mid).derivative < 0)
+      lo = mid;
+    else
+      hi = mid;
+  }
+  const double t = 0.5 * (lo + hi);
+  // A minimum at a vertex is a kink: take the endpoint itself when it is no longer.
+  if (t < 1e-9 && funnel(u, 0.0).length <= funnel(u, t).length) return 0.0;
+  if (t > 1 - 1e-9 && funnel(u, 1.0).length <= funnel(u, t).length) return 1.0;
+  return t;
+}
+
+/// Removes U-turns (a portal followed by its own twin) until none is left.
+void cancelUturns(const SurfaceMesh& m, std::vector<int>& p) {
+  std::vector<int> st;
+  st.reserve(p.size());
+  for (int h : p) {
+    if (!st.empty() && h == m.twin(st.back()))
+      st.pop_back();
+    else
+      st.push_back(h);
+  }
+  size_t b = 0;
+  while (st.size() - b >= 2 && st[b] == m.twin(st.back())) {
+    st.pop_back();
+    ++b;
+  }
+  p.assign(st.begin() + b, st.end());
+}
+
+/// A run of consecutive portals (cyclic) sharing vertex v on one side.
+struct Run {
+  int vertex;
+  bool left;
+  int first, last;  ///< portal indices, first may be > last when it wraps
+  double outer;     ///< angle on the side away from the sleeve (rad)
+  int point;        ///< index in the ring's point list
+};
+
+int sharedVertexAll(const SurfaceMesh& m, const std::vector<int>& p) {
+  bool allL = true, allR = true;
+  const int a = m.tail(p[0]), b = m.head(p[0]);
+  for (int h : p) {
+    allL = allL && m.tail(h) == a;
+    allR = allR && m.head(h) == b;
+  }
+  return allL ? a : (allR ? b : -1);
+}
+
+/// The replacement portals that carry the ring around the other side of the
+/// run's vertex: from face(p[first−1]) to face(p[last]).
+bool otherSide(const SurfaceMesh& m, const std::vector<int>& p, int first, int last, bool left,
+               std::vector<int>& out) {
+  const int n = static_cast<int>(p.size());
+  const int start = m.twin(p[first]);  // in face(p[first-1])
+  const int end_face = SurfaceMesh::faceOf(p[last]);
+  const int v = left ? m.tail(p[first]) : m.head(p[first]);
+  out.clear();
+  int q = left ? m.twin(SurfaceMesh::next(start)) : m.twin(SurfaceMesh::prev(start));
+  const int cap = m.valence(v) + 2;
+  for (int k = 0; k < cap; ++k) {
+    out.push_back(q);
+    if (SurfaceMesh::faceOf(q) == end_face) return true;
+    q = left ? m.twin(SurfaceMesh::next(q)) : m.twin(SurfaceMesh::prev(q));
+  }
+  (void)n;
+  return false;
+}
+
+}  // namespace
+
+StretchResult stretchRing(const SurfaceMesh& m, const Sleeve& initial, double diagonal, const StretchOptions& o) {
+  if (!isValidSleeve(m, initial)) throw std::invalid_argument("stretchRing: the initial curve is not a closed strip");
+  StretchResult r;
+  std::vector<int> p = initial.portals;
+  const double collapse = o.collapse_length * diagonal;
+  for (r.rounds = 0;; ++r.rounds) {
+    cancelUturns(m, p);
+    if (p.size() < 3) {
+      r.collapsed = true;
+      r.collapse_reason = "collapsed into one face";
+      break;
+    }
+    const int around = sharedVertexAll(m, p);
+    if (around >= 0) {
+      r.collapsed = true;
+      r.collapse_reason = "shrank to a point around vertex " + std::to_string(around);
+      break;
+    }
+    const Unfolding u = unfold(m, p);
+    const double t = optimiseT(u, o.bisection_iterations);
+    const Path path = funnel(u, t);
+    const std::vector<double> s = crossings(u, path, t);
+    const int n = static_cast<int>(p.size());
+    // Ring points; runs of portals crossed at one vertex become one point.
+    r.points.clear();
+    std::vector<Run> runs;
+    auto vertexAt = [&](int i) -> int {
+      if (s[i] == 0.0) return m.tail(p[i]);
+      if (s[i] == 1.0) return m.head(p[i]);
+      return -1;
+    };
+    // Start at a portal that does not continue the previous one's vertex.
+    int start = 0;
+    for (int i = 0; i < n; ++i) {
+      const int v = vertexAt(i), w = vertexAt((i + n - 1) % n);
+      if (v < 0 || v != w) {
+        start = i;
+        break;
+      }
+    }
+    for (int j = 0; j < n; ++j) {
+      const int i = (start + j) % n;
+      const int v = vertexAt(i);
+      if (v >= 0) {
+        if (!runs.empty() && runs.back().vertex == v && runs.back().last == (i + n - 1) % n) {
+          runs.back().last = i;
+          continue;
+        }
+        runs.push_back({v, s[i] == 0.0, i, i, 0.0, static_cast<int>(r.points.size())});
+        r.points.push_back(vertexPoint(m, v));
+      } else {
+        r.points.push_back(edgePoint(m, m.tail(p[i]), m.head(p[i]), s[i]));
+      }
+    }
+    r.length = closedLength(r.points);
+    r.sleeve.portals = p;
+    if (r.length < collapse) {
+      r.collapsed = true;
+      r.collapse_reason = "shorter than the collapse length";
+      break;
+    }
+    // Node operator: vertices whose outer angle is below π.
+    const int np = static_cast<int>(r.points.size());
+    std::vector<Run> push;
+    for (Run& run : runs) {
+      double ccw = 0, cw = 0;
+      if (!vertexSideAngles(m, run.vertex, r.points[(run.point + np - 1) % np], r.points[(run.point + 1) % np], &ccw,
+                            &cw))
+        continue;
+      run.outer = std::min(ccw, cw);
+      if (run.outer < M_PI - o.angle_tolerance) push.push_back(run);
+    }
+    if (push.empty()) {
+      r.converged = true;
+      break;
+    }
+    if (r.rounds >= o.max_rounds) break;
+    // Push the worst first; skip runs that touch one already chosen.
+    std::sort(push.begin(), push.end(), [](const Run& a, const Run& b) { return a.outer < b.outer; });
+    std::vector<char> taken(n, 0);
+    std::vector<Run> chosen;
+    for (const Run& run : push) {
+      const int len = (run.last - run.first + n) % n + 1;
+      if (len + 2 > n) continue;
+      bool free = true;
+      for (int k = -1; k <= len && free; ++k) free = !taken[(run.first + k + n) % n];
+      if (!free) continue;
+      for (int k = -1; k <= len; ++k) taken[(run.first + k + n) % n] = 1;
+      chosen.push_back(run);
+    }
+    if (chosen.empty()) chosen.push_back(push.front());
+    // Rebuild the sleeve, starting at a portal outside every chosen run.
+    int origin = 0;
+    for (int i = 0; i < n; ++i) {
+      bool inside = false;
+      for (const Run& run : chosen) {
+        const int off = (i - run.first + n) % n;
+        if (off <= (run.last - run.first + n) % n) inside = true;
+      }
+      if (!inside) {
+        origin = i;
+        break;
+      }
+    }
+    std::vector<int> next_p;
+    next_p.reserve(n + 16);
+    std::vector<int> repl;
+    int i = 0;
+    bool failed = false;
+    while (i < n) {
+      const int idx = (origin + i) % n;
+      const Run* run = nullptr;
+      for (const Run& c : chosen)
+        if (c.first == idx) run = &c;
+      if (!run) {
+        next_p.push_back(p[idx]);
+        ++i;
+        continue;
+      }
+      const int len = (run->last - run->first + n) % n + 1;
+      if (!otherSide(m, p, run->first, run->last, run->left, repl)) {
+        failed = true;
+        break;
+      }
+      next_p.insert(next_p.end(), repl.begin(), repl.end());
+      ++r.pushes;
+      i += len;
+    }
+    if (failed) break;
+    p.swap(next_p);
+    cancelUturns(m, p);
+    if (p.size() >= 3 && !isValidSleeve(m, Sleeve{p}))
+      throw std::logic_error("stretchRing: push produced an invalid strip");
+  }
+  r.sleeve.portals = p;
+  return r;
+}
+
+}  // namespace ropecage::rings

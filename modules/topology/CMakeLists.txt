@@ -1,0 +1,4 @@
+ropecage_module(topology
+  SOURCES src/field.cpp src/critical.cpp
+  DEPS ropecage::core
+  TESTS test/test_field.cpp test/test_critical.cpp)

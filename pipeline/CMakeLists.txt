@@ -1,0 +1,1 @@
+# rc-plan (added below)
