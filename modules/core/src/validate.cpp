@@ -251,59 +251,57 @@ ValidationReport validate(const TriangleSoup& soup, const ValidationOptions& opt
     }
   }
 
-  // Holes: each border halfedge (u→v in its face; the hole runs v→u) is
-  // linked to the next border edge around the hole, found by turning around
-  // u through the faces of the fan that contains the border face. Loops that
-  // touch at a vertex are thereby kept apart; where the fan walk is blocked
-  // (non-manifold edge), the border edges at u are merged instead.
+  // Holes: the border edges are split into simple closed loops. A walk
+  // follows unused border edges and, whenever it comes back to a vertex
+  // already on its path, cuts off that loop; so loops that touch at a vertex
+  // (border degree 4, e.g. two holes meeting at a pinch) count separately.
+  // Chains that cannot close (ends at non-manifold edges) count as one hole
+  // per walk.
   if (!border.empty()) {
-    std::unordered_map<int, int> border_index;  // halfedge -> index in `border`
-    border_index.reserve(2 * border.size());
-    for (std::size_t i = 0; i < border.size(); ++i) border_index.emplace(border[i], static_cast<int>(i));
-    UnionFind loops(static_cast<int>(border.size()));
-    std::unordered_map<int, std::vector<int>> at_vertex;  // vertex -> border indices touching it
-    bool need_fallback = false;
-    std::vector<std::pair<int, int>> blocked;  // (border index, vertex)
-    for (std::size_t i = 0; i < border.size(); ++i) {
-      const int b = border[i];
-      for (const int u : {tail(b), head(b)}) {  // both ends: robust to inconsistent orientation
-        int face = b / 3;
-        int came = b;  // halfedge (in `face`) we entered through
-        bool done = false;
-        for (int steps = 0; steps <= nh && !done; ++steps) {
-          int other = -1;  // edge of `face` at u other than `came`
-          for (int k = 0; k < 3; ++k) {
-            const int h = 3 * face + k;
-            if (h != came && (tail(h) == u || head(h) == u)) other = h;
-          }
-          if (other < 0) break;
-          const int p = partner[other];
-          if (p == -1) {
-            loops.unite(static_cast<int>(i), border_index.at(other));
-            done = true;
-          } else if (p < 0) {
-            break;
-          } else {
-            face = p / 3;
-            came = p;
-          }
+    const int nb = static_cast<int>(border.size());
+    std::vector<int> first(nv + 1, 0), adj(2 * nb);
+    for (int b : border) {
+      ++first[tail(b) + 1];
+      ++first[head(b) + 1];
+    }
+    for (int v = 0; v < nv; ++v) first[v + 1] += first[v];
+    std::vector<int> fill(first.begin(), first.end() - 1);
+    for (int i = 0; i < nb; ++i) {
+      adj[fill[tail(border[i])]++] = i;
+      adj[fill[head(border[i])]++] = i;
+    }
+    std::vector<int> cursor(first.begin(), first.end() - 1);
+    std::vector<char> used(nb, 0);
+    std::vector<int> on_path(nv, -1);
+    std::vector<int> path;
+    for (int s = 0; s < nb; ++s) {
+      if (used[s]) continue;
+      path.assign(1, tail(border[s]));
+      on_path[path[0]] = 0;
+      while (true) {
+        const int cur = path.back();
+        int e = -1;
+        while (cursor[cur] < first[cur + 1] && e < 0) {
+          const int c = adj[cursor[cur]++];
+          if (!used[c]) e = c;
         }
-        if (!done) {
-          need_fallback = true;
-          blocked.emplace_back(static_cast<int>(i), u);
+        if (e < 0) break;
+        used[e] = 1;
+        const int w = tail(border[e]) == cur ? head(border[e]) : tail(border[e]);
+        if (on_path[w] >= 0) {
+          ++r.holes;
+          while (path.back() != w) {
+            on_path[path.back()] = -1;
+            path.pop_back();
+          }
+        } else {
+          on_path[w] = static_cast<int>(path.size());
+          path.push_back(w);
         }
       }
+      if (path.size() > 1) ++r.holes;  // an open chain
+      for (int v : path) on_path[v] = -1;
     }
-    if (need_fallback) {
-      for (std::size_t i = 0; i < border.size(); ++i) {
-        at_vertex[tail(border[i])].push_back(static_cast<int>(i));
-        at_vertex[head(border[i])].push_back(static_cast<int>(i));
-      }
-      for (const auto& [i, u] : blocked)
-        for (int j : at_vertex[u]) loops.unite(i, j);
-    }
-    for (std::size_t i = 0; i < border.size(); ++i)
-      if (loops.find(static_cast<int>(i)) == static_cast<int>(i)) ++r.holes;
   }
   return r;
 }

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "ropecage/core/io.hpp"
 #include "ropecage/core/repair.hpp"
 #include "ropecage/core/validate.hpp"
@@ -11,6 +13,23 @@ namespace {
 const std::string kMeshes = std::string(ROPECAGE_DATA_DIR) + "/meshes";
 
 TriangleSoup load(const std::string& name) { return loadMesh(kMeshes + "/" + name).soup; }
+
+/// Open tube around z (radius 1, height 0.5 per ring), outward, no caps.
+TriangleSoup openTube(int segments, int rings) {
+  TriangleSoup s;
+  for (int i = 0; i <= rings; ++i)
+    for (int j = 0; j < segments; ++j) {
+      const double a = 2 * M_PI * j / segments;
+      s.points.emplace_back(std::cos(a), std::sin(a), 0.5 * i);
+    }
+  for (int i = 0; i < rings; ++i)
+    for (int j = 0; j < segments; ++j) {
+      const int a = i * segments + j, b = i * segments + (j + 1) % segments;
+      s.triangles.push_back({a, b, b + segments});
+      s.triangles.push_back({a, b + segments, a + segments});
+    }
+  return s;
+}
 
 double volume(const TriangleSoup& s) {
   double v = 0;
@@ -35,18 +54,40 @@ TEST(Repair, MushroomHolesAreFilled) {
   EXPECT_GT(m.signedVolume(), 0);
 }
 
-TEST(Repair, CylinderBecomesAClosedGenusZeroSurface) {
+TEST(Repair, CylinderDatasetBecomesAClosedGenusZeroSurface) {
+  // cylinder.off is half a tube: one border loop (see test_validate).
   const TriangleSoup in = load("cylinder.off");
-  ASSERT_EQ(validate(in).holes, 2);
+  ASSERT_EQ(validate(in).holes, 1);
   RepairReport rep;
   const TriangleSoup out = repairMesh(in, RepairOptions{}, &rep);
   const ValidationReport r = validate(out);
   ASSERT_TRUE(r.ok()) << r.summary();
-  EXPECT_EQ(rep.holes_filled, 2) << rep.log;
+  EXPECT_EQ(rep.holes_filled, 1) << rep.log;
   const SurfaceMesh m(out.points, out.triangles);
   EXPECT_EQ(m.countComponents(), 1);
   EXPECT_EQ(m.genus(), 0);
   EXPECT_GT(m.signedVolume(), 0);
+}
+
+TEST(Repair, OpenTubeGetsBothEndsFilled) {
+  for (const bool fair : {true, false}) {
+    SCOPED_TRACE(fair);
+    const TriangleSoup in = openTube(16, 6);
+    ASSERT_EQ(validate(in).holes, 2);
+    RepairOptions opt;
+    opt.fair_holes = fair;
+    RepairReport rep;
+    const TriangleSoup out = repairMesh(in, opt, &rep);
+    ASSERT_TRUE(validate(out).ok()) << validate(out).summary();
+    EXPECT_EQ(rep.holes_filled, 2) << rep.log;
+    const SurfaceMesh m(out.points, out.triangles);
+    EXPECT_EQ(m.genus(), 0);
+    EXPECT_EQ(m.countComponents(), 1);
+    EXPECT_EQ(static_cast<int>(out.triangles.size()), static_cast<int>(in.triangles.size()) + rep.faces_added);
+    // The tube (radius 1, height 3) is now closed: its volume is near pi * 3.
+    EXPECT_GT(m.signedVolume(), 2.5);
+    EXPECT_LT(m.signedVolume(), 3.5 * M_PI);
+  }
 }
 
 TEST(Repair, ClosedMeshKeepsGenusAndSize) {
@@ -130,7 +171,7 @@ TEST(Repair, FailsWithSummaryWhenHolesMayNotBeFilled) {
   } catch (const InputError& e) {
     const std::string msg = e.what();
     EXPECT_EQ(msg.rfind("repair could not fix: ", 0), 0u) << msg;
-    EXPECT_NE(msg.find("border edges in 2 holes"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("136 border edges in 1 hole"), std::string::npos) << msg;
   }
   opt.fill_holes = true;
   opt.max_hole_edges = 3;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 
 #include "ropecage/core/io.hpp"
 #include "ropecage/core/validate.hpp"
@@ -30,6 +31,23 @@ TriangleSoup tetrahedron(const Vec3& o) {
   TriangleSoup s;
   s.points = {o, o + Vec3(1, 0, 0), o + Vec3(0, 1, 0), o + Vec3(0, 0, 1)};
   s.triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  return s;
+}
+
+/// Open tube around z: `segments` around, `rings` + 1 vertex rings, no caps.
+TriangleSoup openTube(int segments, int rings) {
+  TriangleSoup s;
+  for (int i = 0; i <= rings; ++i)
+    for (int j = 0; j < segments; ++j) {
+      const double a = 2 * M_PI * j / segments;
+      s.points.emplace_back(std::cos(a), std::sin(a), 0.5 * i);
+    }
+  for (int i = 0; i < rings; ++i)
+    for (int j = 0; j < segments; ++j) {
+      const int a = i * segments + j, b = i * segments + (j + 1) % segments;
+      s.triangles.push_back({a, b, b + segments});
+      s.triangles.push_back({a, b + segments, a + segments});
+    }
   return s;
 }
 
@@ -73,14 +91,25 @@ TEST(Validate, MushroomHasHoles) {
   EXPECT_TRUE(contains(r.summary(), "border edges in")) << r.summary();
 }
 
-TEST(Validate, CylinderHasExactlyTwoHoles) {
+TEST(Validate, CylinderDatasetIsADiskWithOneHole) {
+  // datasets/meshes/cylinder.off is half of a tube (a trough, x in [0, 3],
+  // z >= 0): one border loop of 136 edges, Euler characteristic 1.
   const ValidationReport r = validate(loadMesh(kMeshes + "/cylinder.off").soup);
-  EXPECT_EQ(r.holes, 2) << r.summary();
-  EXPECT_GT(r.border_edges, 0);
+  EXPECT_EQ(r.holes, 1) << r.summary();
+  EXPECT_EQ(r.border_edges, 136);
   EXPECT_EQ(r.non_manifold_edges, 0);
   EXPECT_EQ(r.non_manifold_vertices, 0);
   EXPECT_EQ(r.orientation_conflicts, 0);
-  EXPECT_EQ(r.summary(), std::to_string(r.border_edges) + " border edges in 2 holes");
+  EXPECT_EQ(r.summary(), "136 border edges in 1 hole");
+}
+
+TEST(Validate, OpenTubeHasExactlyTwoHoles) {
+  const TriangleSoup tube = openTube(12, 5);
+  const ValidationReport r = validate(tube);
+  EXPECT_EQ(r.holes, 2) << r.summary();
+  EXPECT_EQ(r.border_edges, 24);
+  EXPECT_EQ(r.summary(), "24 border edges in 2 holes");
+  EXPECT_EQ(r.components, 1);
 }
 
 TEST(Validate, HolesTouchingAtAVertexAreCountedSeparately) {

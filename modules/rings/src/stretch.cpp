@@ -270,6 +270,9 @@ bool otherSide(const SurfaceMesh& m, const std::vector<int>& p, int first, int l
   const int end_face = SurfaceMesh::faceOf(p[last]);
   const int v = left ? m.tail(p[first]) : m.head(p[first]);
   out.clear();
+  // The fan winds all the way round v: the ring enters and leaves it through
+  // the same face, so it simply cuts across that face.
+  if (SurfaceMesh::faceOf(p[(first + n - 1) % n]) == end_face) return true;
   int q = left ? m.twin(SurfaceMesh::next(start)) : m.twin(SurfaceMesh::prev(start));
   const int cap = m.valence(v) + 2;
   for (int k = 0; k < cap; ++k) {
@@ -281,6 +284,52 @@ bool otherSide(const SurfaceMesh& m, const std::vector<int>& p, int first, int l
   return false;
 }
 
+
+/// The sleeve with every chosen run replaced by the other side of its vertex.
+bool applyPushes(const SurfaceMesh& m, const std::vector<int>& p, const std::vector<Run>& chosen,
+                 std::vector<int>& next_p) {
+  const int n = static_cast<int>(p.size());
+  // Start at a portal outside every chosen run.
+  int origin = 0;
+  for (int i = 0; i < n; ++i) {
+    bool inside = false;
+    for (const Run& run : chosen) {
+      const int off = (i - run.first + n) % n;
+      if (off <= (run.last - run.first + n) % n) inside = true;
+    }
+    if (!inside) {
+      origin = i;
+      break;
+    }
+  }
+  next_p.clear();
+  next_p.reserve(n + 16);
+  std::vector<int> repl;
+  int i = 0;
+  while (i < n) {
+    const int idx = (origin + i) % n;
+    const Run* run = nullptr;
+    for (const Run& c : chosen)
+      if (c.first == idx) run = &c;
+    if (!run) {
+      next_p.push_back(p[idx]);
+      ++i;
+      continue;
+    }
+    if (!otherSide(m, p, run->first, run->last, run->left, repl)) return false;
+    next_p.insert(next_p.end(), repl.begin(), repl.end());
+    i += (run->last - run->first + n) % n + 1;
+  }
+  return true;
+}
+
+bool crossesAFaceTwice(const std::vector<int>& p) {
+  std::vector<int> f(p.size());
+  for (size_t i = 0; i < p.size(); ++i) f[i] = SurfaceMesh::faceOf(p[i]);
+  std::sort(f.begin(), f.end());
+  return std::adjacent_find(f.begin(), f.end()) != f.end();
+}
+
 }  // namespace
 
 StretchResult stretchRing(const SurfaceMesh& m, const Sleeve& initial, double diagonal, const StretchOptions& o) {
@@ -288,6 +337,7 @@ StretchResult stretchRing(const SurfaceMesh& m, const Sleeve& initial, double di
   StretchResult r;
   std::vector<int> p = initial.portals;
   const double collapse = o.collapse_length * diagonal;
+  std::vector<int> blocked;
   for (r.rounds = 0;; ++r.rounds) {
     cancelUturns(m, p);
     if (p.size() < 3) {
@@ -353,7 +403,22 @@ StretchResult stretchRing(const SurfaceMesh& m, const Sleeve& initial, double di
                             &cw))
         continue;
       run.outer = std::min(ccw, cw);
-      if (run.outer < M_PI - o.angle_tolerance) push.push_back(run);
+      if (run.outer < M_PI - o.angle_tolerance) {
+        // The fan to replace is every consecutive portal with v on this side,
+        // including those crossed elsewhere (a ring running along an edge
+        // into v crosses the edge's portal at its other end).
+        auto has = [&](int i) { return (run.left ? m.tail(p[i]) : m.head(p[i])) == run.vertex; };
+        int len = (run.last - run.first + n) % n + 1;
+        while (len < n && has((run.first + n - 1) % n)) {
+          run.first = (run.first + n - 1) % n;
+          ++len;
+        }
+        while (len < n && has((run.last + 1) % n)) {
+          run.last = (run.last + 1) % n;
+          ++len;
+        }
+        push.push_back(run);
+      }
     }
     if (push.empty()) {
       r.converged = true;
@@ -362,56 +427,42 @@ StretchResult stretchRing(const SurfaceMesh& m, const Sleeve& initial, double di
     if (r.rounds >= o.max_rounds) break;
     // Push the worst first; skip runs that touch one already chosen.
     std::sort(push.begin(), push.end(), [](const Run& a, const Run& b) { return a.outer < b.outer; });
+    // Pushes in one round must not interact: their vertices are pairwise
+    // non-adjacent (their outer fans share no face) and their runs are apart.
     std::vector<char> taken(n, 0);
     std::vector<Run> chosen;
+    blocked.clear();
     for (const Run& run : push) {
       const int len = (run.last - run.first + n) % n + 1;
       if (len + 2 > n) continue;
+      if (std::find(blocked.begin(), blocked.end(), run.vertex) != blocked.end()) continue;
       bool free = true;
       for (int k = -1; k <= len && free; ++k) free = !taken[(run.first + k + n) % n];
       if (!free) continue;
       for (int k = -1; k <= len; ++k) taken[(run.first + k + n) % n] = 1;
       chosen.push_back(run);
+      blocked.push_back(run.vertex);
+      const int h0 = m.vertexHalfedge(run.vertex);
+      int h = h0;
+      do {
+        blocked.push_back(m.head(h));
+        h = m.rotateCCW(h);
+      } while (h != h0);
     }
     if (chosen.empty()) chosen.push_back(push.front());
-    // Rebuild the sleeve, starting at a portal outside every chosen run.
-    int origin = 0;
-    for (int i = 0; i < n; ++i) {
-      bool inside = false;
-      for (const Run& run : chosen) {
-        const int off = (i - run.first + n) % n;
-        if (off <= (run.last - run.first + n) % n) inside = true;
-      }
-      if (!inside) {
-        origin = i;
-        break;
-      }
-    }
     std::vector<int> next_p;
-    next_p.reserve(n + 16);
-    std::vector<int> repl;
-    int i = 0;
     bool failed = false;
-    while (i < n) {
-      const int idx = (origin + i) % n;
-      const Run* run = nullptr;
-      for (const Run& c : chosen)
-        if (c.first == idx) run = &c;
-      if (!run) {
-        next_p.push_back(p[idx]);
-        ++i;
-        continue;
-      }
-      const int len = (run->last - run->first + n) % n + 1;
-      if (!otherSide(m, p, run->first, run->last, run->left, repl)) {
-        failed = true;
-        break;
-      }
-      next_p.insert(next_p.end(), repl.begin(), repl.end());
-      ++r.pushes;
-      i += len;
+    // Several pushes at once can make the strip cross itself where one at a
+    // time would not: then fall back to the worst vertex alone.
+    for (int attempt = 0; attempt < 2; ++attempt) {
+      if (attempt == 1) chosen.resize(1);
+      failed = !applyPushes(m, p, chosen, next_p);
+      if (!failed) cancelUturns(m, next_p);
+      if (failed || chosen.size() == 1 || !crossesAFaceTwice(next_p) || crossesAFaceTwice(p)) break;
     }
+    if (getenv("DBGP")) { fprintf(stderr, "round %d n %d len %g chosen:", r.rounds, n, r.length); for (auto& c : chosen) fprintf(stderr, " v%d(%s,%d..%d,outer %g)", c.vertex, c.left?"L":"R", c.first, c.last, c.outer); fprintf(stderr, " -> %zu\n", next_p.size()); }
     if (failed) break;
+    r.pushes += static_cast<int>(chosen.size());
     p.swap(next_p);
     cancelUturns(m, p);
     if (p.size() >= 3 && !isValidSleeve(m, Sleeve{p}))

@@ -18,7 +18,7 @@ struct ValidationReport {
   int vertices = 0;
   int faces = 0;
   int border_edges = 0;            ///< edges with exactly one face
-  int holes = 0;                   ///< closed loops formed by border edges
+  int holes = 0;                   ///< simple closed loops of border edges (loops touching at a vertex count separately)
   int non_manifold_edges = 0;      ///< edges with three or more faces
   int non_manifold_vertices = 0;   ///< vertices whose faces form more than one fan
   int degenerate_faces = 0;        ///< repeated vertex index or (near) zero area
