@@ -19,11 +19,22 @@ namespace {
 
 const std::string kMeshes = std::string(ROPECAGE_DATA_DIR) + "/meshes";
 
+fs::path tempDir() { return fs::temp_directory_path() / ("ropecage_test_io_" + std::to_string(::getpid())); }
+
 std::string tempPath(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("ropecage_test_io_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  return (dir / name).string();
+  fs::create_directories(tempDir());
+  return (tempDir() / name).string();
 }
+
+/// Removes this process' temporary files after the tests.
+class TempDirCleanup : public ::testing::Environment {
+ public:
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(tempDir(), ec);
+  }
+};
+[[maybe_unused]] ::testing::Environment* const kCleanup = ::testing::AddGlobalTestEnvironment(new TempDirCleanup);
 
 std::string writeFile(const std::string& name, const std::string& content) {
   const std::string path = tempPath(name);

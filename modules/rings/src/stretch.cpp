@@ -85,15 +85,19 @@ Path funnel(const Unfolding& u, double t) {
   const int n = static_cast<int>(u.L.size()) - 1;
   const Vec2 p0 = onPortal(u, 0, t);
   const Vec2 pn = onPortal(u, n, t);
+  // At t = 0 or 1 the ends are vertices: give them their node identity so
+  // portals sharing that vertex compare equal to the apex exactly.
+  const int startNode = t == 0.0 ? u.nodeL[0] : (t == 1.0 ? u.nodeR[0] : -1);
+  const int endNode = t == 0.0 ? u.nodeL[n] : (t == 1.0 ? u.nodeR[n] : -2);
   Path path;
   Vec2 apex = p0, pl = p0, pr = p0;
-  int apexNode = -1, plNode = -1, prNode = -1;
+  int apexNode = startNode, plNode = startNode, prNode = startNode;
   int li = 0, ri = 0;
   for (int i = 1; i <= n; ++i) {
     const Vec2 left = i < n ? u.L[i] : pn;
     const Vec2 right = i < n ? u.R[i] : pn;
-    const int lnode = i < n ? u.nodeL[i] : -2;
-    const int rnode = i < n ? u.nodeR[i] : -2;
+    const int lnode = i < n ? u.nodeL[i] : endNode;
+    const int rnode = i < n ? u.nodeR[i] : endNode;
     // Right side.
     if (cross2(pr - apex, right - apex) >= 0) {
       if (apexNode == prNode || pr == apex || cross2(pl - apex, right - apex) < 0) {
@@ -101,7 +105,7 @@ Path funnel(const Unfolding& u, double t) {
         prNode = rnode;
         ri = i;
       } else {
-        path.corners.push_back({li, true});
+        if (li > 0 && li < n) path.corners.push_back({li, true});  // 0 / n: the end points themselves
         apex = pl;
         apexNode = plNode;
         pr = pl = apex;
@@ -118,7 +122,7 @@ Path funnel(const Unfolding& u, double t) {
         plNode = lnode;
         li = i;
       } else {
-        path.corners.push_back({ri, false});
+        if (ri > 0 && ri < n) path.corners.push_back({ri, false});
         apex = pr;
         apexNode = prNode;
         pr = pl = apex;
@@ -153,6 +157,7 @@ Path funnel(const Unfolding& u, double t) {
 /// portal 0..n−1. Exact 0 or 1 where the path passes through the vertex.
 std::vector<double> crossings(const Unfolding& u, const Path& path, double t) {
   const int n = static_cast<int>(u.L.size()) - 1;
+  constexpr double kSnap = 1e-8;  // relative to the edge: far below any mesh feature
   std::vector<double> s(n, 0.0);
   s[0] = t;
   // Polyline: P0 (portal 0), corners, Pn (portal n).
@@ -195,18 +200,19 @@ std::vector<double> crossings(const Unfolding& u, const Path& path, double t) {
     } else {
       si = (q[k].p - u.L[i]).dot(e) / e.squaredNorm();
     }
-    s[i] = std::clamp(si, 0.0, 1.0);
-    // Numerically at an endpoint without touching it as a corner: keep it
-    // an edge point, strictly inside.
-    if (s[i] == 0.0) s[i] = 1e-15;
-    if (s[i] == 1.0) s[i] = 1.0 - 1e-15;
+    // A path running straight through a vertex (within rounding) passes
+    // through the vertex.
+    s[i] = si <= kSnap ? 0.0 : (si >= 1 - kSnap ? 1.0 : si);
   }
   return s;
 }
 
 /// Best crossing t on portal 0: the length is convex in t, so bisect on
-/// the sign of its derivative.
-double optimiseT(const Unfolding& u, int iterations) {
+/// the sign of its derivative. The path is never evaluated exactly at an
+/// endpoint (a vertex), where the funnel's start would be degenerate;
+/// `at_end` says when the minimum is there.
+double optimiseT(const Unfolding& u, int iterations, bool* at_end) {
+  *at_end = true;
   if (funnel(u, 0.0).derivative >= 0) return 0.0;
   if (funnel(u, 1.0).derivative <= 0) return 1.0;
   double lo = 0, hi = 1;
@@ -218,9 +224,12 @@ double optimiseT(const Unfolding& u, int iterations) {
       hi = mid;
   }
   const double t = 0.5 * (lo + hi);
+  if (t < 1e-12) return 0.0;
+  if (t > 1 - 1e-12) return 1.0;
   // A minimum at a vertex is a kink: take the endpoint itself when it is no longer.
   if (t < 1e-9 && funnel(u, 0.0).length <= funnel(u, t).length) return 0.0;
   if (t > 1 - 1e-9 && funnel(u, 1.0).length <= funnel(u, t).length) return 1.0;
+  *at_end = false;
   return t;
 }
 
@@ -351,10 +360,27 @@ StretchResult stretchRing(const SurfaceMesh& m, const Sleeve& initial, double di
       r.collapse_reason = "shrank to a point around vertex " + std::to_string(around);
       break;
     }
-    const Unfolding u = unfold(m, p);
-    const double t = optimiseT(u, o.bisection_iterations);
-    const Path path = funnel(u, t);
-    const std::vector<double> s = crossings(u, path, t);
+    Unfolding u = unfold(m, p);
+    bool at_end = false;
+    double t = optimiseT(u, o.bisection_iterations, &at_end);
+    Path path = funnel(u, t);
+    std::vector<double> s = crossings(u, path, t);
+    if (at_end) {
+      // The ring passes through an endpoint of portal 0: start the strip at
+      // a portal it crosses in the interior instead, so that vertex becomes
+      // an ordinary corner of the funnel.
+      const int nn = static_cast<int>(p.size());
+      for (int j = 1; j < nn; ++j) {
+        if (s[j] > 1e-9 && s[j] < 1 - 1e-9) {
+          std::rotate(p.begin(), p.begin() + j, p.end());
+          u = unfold(m, p);
+          t = optimiseT(u, o.bisection_iterations, &at_end);
+          path = funnel(u, t);
+          s = crossings(u, path, t);
+          break;
+        }
+      }
+    }
     const int n = static_cast<int>(p.size());
     // Ring points; runs of portals crossed at one vertex become one point.
     r.points.clear();
