@@ -133,7 +133,6 @@ Certificate certify(const SurfaceMesh& m, const std::vector<SurfacePoint>& ring)
       } else {
         res = std::abs(M_PI - (angleBetween(dp, ea) + angleBetween(ea, dq)));
       }
-      if (getenv("DBGC") && res > 1e-6) fprintf(stderr, "pt %d/%d res %g  prev %s x(%d,%d,%.15f) next %s fp %d fq %d\n", i, n, res, p.onVertex()?"V":"E", x.a, x.b, x.t, q.onVertex()?"V":"E", fp, fq);
       c.edge_residual = std::max(c.edge_residual, res);
     }
   }

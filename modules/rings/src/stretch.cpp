@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "ropecage/rings/certificate.hpp"
@@ -289,7 +290,6 @@ bool otherSide(const SurfaceMesh& m, const std::vector<int>& p, int first, int l
     if (SurfaceMesh::faceOf(q) == end_face) return true;
     q = left ? m.twin(SurfaceMesh::next(q)) : m.twin(SurfaceMesh::prev(q));
   }
-  (void)n;
   return false;
 }
 
@@ -347,6 +347,8 @@ StretchResult stretchRing(const SurfaceMesh& m, const Sleeve& initial, double di
   std::vector<int> p = initial.portals;
   const double collapse = o.collapse_length * diagonal;
   std::vector<int> blocked;
+  double previous_length = std::numeric_limits<double>::infinity();
+  int stalls = 0;
   for (r.rounds = 0;; ++r.rounds) {
     cancelUturns(m, p);
     if (p.size() < 3) {
@@ -450,6 +452,17 @@ StretchResult stretchRing(const SurfaceMesh& m, const Sleeve& initial, double di
       r.converged = true;
       break;
     }
+    // Pushes that no longer shorten the ring beyond rounding (a vertex whose
+    // angles are both within a hair of π): converged to machine precision.
+    if (previous_length - r.length <= 1e-13 * r.length) {
+      if (++stalls >= 3) {
+        r.converged = push.front().outer > M_PI - 1e-5;
+        break;
+      }
+    } else {
+      stalls = 0;
+    }
+    previous_length = r.length;
     if (r.rounds >= o.max_rounds) break;
     // Push the worst first; skip runs that touch one already chosen.
     std::sort(push.begin(), push.end(), [](const Run& a, const Run& b) { return a.outer < b.outer; });
@@ -486,7 +499,6 @@ StretchResult stretchRing(const SurfaceMesh& m, const Sleeve& initial, double di
       if (!failed) cancelUturns(m, next_p);
       if (failed || chosen.size() == 1 || !crossesAFaceTwice(next_p) || crossesAFaceTwice(p)) break;
     }
-    if (getenv("DBGP")) { fprintf(stderr, "round %d n %d len %g chosen:", r.rounds, n, r.length); for (auto& c : chosen) fprintf(stderr, " v%d(%s,%d..%d,outer %g)", c.vertex, c.left?"L":"R", c.first, c.last, c.outer); fprintf(stderr, " -> %zu\n", next_p.size()); }
     if (failed) break;
     r.pushes += static_cast<int>(chosen.size());
     p.swap(next_p);
