@@ -1,0 +1,64 @@
+// ropecage/pipeline/plan_io.hpp — configuration and result files of the
+// offline planner rc-plan: YAML options in, result.json and PLY out.
+// (Algorithms stay free of I/O; this is the one place that maps them to files.)
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "ropecage/core/io.hpp"
+#include "ropecage/core/repair.hpp"
+#include "ropecage/core/validate.hpp"
+#include "ropecage/rings/planner.hpp"
+
+namespace ropecage::pipeline {
+
+struct PlanConfig {
+  core::LoadOptions load;
+  core::RepairOptions repair;
+  rings::PlannerOptions planner;
+};
+
+/// Reads a YAML config (sections load, repair, field, rings, stretch,
+/// caging). Missing keys keep their defaults; unknown sections or keys,
+/// wrong types and invalid values throw InputError naming the key.
+PlanConfig loadPlanConfig(const std::string& path);
+
+/// Parses --up: x, y, z, -x, -y, -z, or "a,b,c". Throws InputError.
+core::Vec3 parseUp(const std::string& text);
+
+/// One planned connected component.
+struct ComponentPlan {
+  core::Component component;      ///< its soup and its indices in the planned mesh
+  bool flipped = false;           ///< faces were reoriented outward
+  core::SurfaceMesh mesh;
+  rings::PlanResult plan;
+  std::string error;              ///< non-empty when planning this component failed
+};
+
+struct PlanReport {
+  std::string input_path;
+  core::LoadedMesh loaded;
+  core::ValidationReport validation;
+  bool repaired = false;
+  core::RepairReport repair;
+  core::TriangleSoup planned;     ///< the mesh whose indices the output uses
+  core::Vec3 up = core::Vec3::UnitZ();
+  std::vector<ComponentPlan> components;
+  core::Timings timings;
+};
+
+/// The whole offline job for one mesh file: load, weld, validate (repair
+/// when `repair`), split components, plan each. Throws InputError for bad
+/// input (including a defective mesh without `repair`).
+PlanReport planMeshFile(const std::string& path, const core::Vec3& up, bool repair, const PlanConfig& config);
+
+/// result.json (format in docs/output-format.md).
+nlohmann::json toJson(const PlanReport& report, const PlanConfig& config);
+
+/// Rings as PLY polylines (vertices + edges), coloured by caging kind.
+void writeRingsPly(const std::string& path, const PlanReport& report);
+
+}  // namespace ropecage::pipeline

@@ -1,0 +1,73 @@
+// rc-plan — offline ring planner: a mesh file in, locally shortest caging
+// rings out (result.json, and rings as PLY polylines for MeshLab). No LCM.
+//
+// Exit codes: 0 success, 2 bad input (file, mesh, options), 1 internal error.
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include "ropecage/core/log.hpp"
+#include "ropecage/pipeline/plan_io.hpp"
+
+using namespace ropecage;
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "rc-plan: rope caging rings for a closed mesh (Kwok et al., ICRA 2016).\n"
+      "Reads OFF/OBJ/PLY/STL, welds duplicate vertices, checks the mesh is a closed orientable 2-manifold\n"
+      "(or repairs it with --repair), plans every connected component and writes result.json."};
+  std::string mesh_path, up_text = "z", config_path, out_path, rings_ply, mesh_out, log_level = "info";
+  bool repair = false;
+  app.add_option("MESH", mesh_path, "mesh file (.off .obj .ply .stl)")->required();
+  app.add_option("--up", up_text, "up direction: x, y, z, -x, -y, -z or a,b,c")->capture_default_str();
+  app.add_option("--config", config_path, "YAML options (see configs/rings.yaml)");
+  app.add_option("--out", out_path, "result JSON (docs/output-format.md)")->required();
+  app.add_option("--rings-ply", rings_ply, "rings as PLY polylines, for MeshLab");
+  app.add_option("--mesh-out", mesh_out, "write the mesh that was planned (after welding/repair), .off or .ply");
+  app.add_flag("--repair", repair, "repair a mesh that is not a closed orientable 2-manifold instead of rejecting it");
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off")->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+
+  spdlog::set_default_logger(spdlog::stderr_color_mt("rc-plan"));
+  try {
+    core::setLogLevel(log_level);
+    const core::Vec3 up = pipeline::parseUp(up_text);
+    const pipeline::PlanConfig config = config_path.empty() ? pipeline::PlanConfig{} : pipeline::loadPlanConfig(config_path);
+    const pipeline::PlanReport report = pipeline::planMeshFile(mesh_path, up, repair, config);
+    const auto j = pipeline::toJson(report, config);
+    {
+      std::ofstream out(out_path);
+      if (!out) throw core::InputError(out_path + ": cannot open the file for writing");
+      out << j.dump(1) << '\n';
+      if (!out) throw core::InputError(out_path + ": write failed");
+    }
+    std::cout << "result: " << out_path << '\n';
+    if (!rings_ply.empty()) {
+      pipeline::writeRingsPly(rings_ply, report);
+      std::cout << "rings:  " << rings_ply << '\n';
+    }
+    if (!mesh_out.empty()) {
+      core::saveMesh(mesh_out, report.planned);
+      std::cout << "mesh:   " << mesh_out << '\n';
+    }
+    size_t rings = 0, failed = 0;
+    for (const auto& c : report.components) {
+      rings += c.plan.rings.size();
+      failed += !c.error.empty();
+    }
+    std::cout << report.components.size() << " component(s), " << rings << " ring(s)";
+    if (failed) std::cout << ", " << failed << " component(s) failed (see result)";
+    std::cout << '\n';
+    return failed == report.components.size() && failed > 0 ? 2 : 0;
+  } catch (const core::InputError& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    spdlog::critical("internal error: {}", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,381 @@
+#include "ropecage/pipeline/plan_io.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <set>
+
+#include <spdlog/spdlog.h>
+#include <yaml-cpp/yaml.h>
+
+namespace ropecage::pipeline {
+
+using core::InputError;
+using core::Vec3;
+using nlohmann::json;
+
+namespace {
+
+/// Reads typed keys of one YAML section and rejects keys nobody asked for.
+class Section {
+ public:
+  Section(const YAML::Node& root, const std::string& name) : name_(name) {
+    if (root && root[name]) {
+      node_ = root[name];
+      if (!node_.IsMap()) throw InputError("config: '" + name + "' must be a mapping");
+    }
+  }
+  template <class T>
+  void get(const std::string& key, T& value) {
+    known_.insert(key);
+    if (!node_ || !node_[key]) return;
+    try {
+      value = node_[key].as<T>();
+    } catch (const YAML::Exception&) {
+      throw InputError("config: '" + name_ + "." + key + "' has the wrong type");
+    }
+  }
+  void finish() const {
+    if (!node_) return;
+    for (const auto& kv : node_) {
+      const std::string k = kv.first.as<std::string>();
+      if (!known_.count(k)) {
+        std::string list;
+        for (const auto& x : known_) list += (list.empty() ? "" : ", ") + x;
+        throw InputError("config: unknown key '" + name_ + "." + k + "' (known: " + list + ")");
+      }
+    }
+  }
+
+ private:
+  std::string name_;
+  YAML::Node node_;
+  std::set<std::string> known_;
+};
+
+json vec(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
+
+/// JSON number, or null for inf/NaN (JSON has neither).
+json num(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
+
+}  // namespace
+
+PlanConfig loadPlanConfig(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw InputError("config: cannot read '" + path + "'");
+  } catch (const YAML::Exception& e) {
+    throw InputError("config: '" + path + "' is not valid YAML: " + e.what());
+  }
+  PlanConfig c;
+  if (!root || root.IsNull()) return c;
+  if (!root.IsMap()) throw InputError("config: '" + path + "' must be a mapping of sections");
+  const std::set<std::string> sections{"load", "repair", "field", "rings", "stretch", "caging"};
+  for (const auto& kv : root) {
+    const std::string k = kv.first.as<std::string>();
+    if (!sections.count(k))
+      throw InputError("config: unknown section '" + k + "' (known: caging, field, load, repair, rings, stretch)");
+  }
+  Section load(root, "load");
+  load.get("weld", c.load.weld);
+  load.get("weld_tolerance", c.load.weld_tolerance);
+  load.finish();
+  Section repair(root, "repair");
+  repair.get("fill_holes", c.repair.fill_holes);
+  repair.get("fair_holes", c.repair.fair_holes);
+  repair.get("max_hole_edges", c.repair.max_hole_edges);
+  repair.get("keep_largest_component_only", c.repair.keep_largest_component_only);
+  repair.finish();
+  auto& p = c.planner;
+  Section field(root, "field");
+  field.get("method", p.field.method);
+  field.get("steiner_points", p.field.steiner_points);
+  field.get("ground_tolerance", p.field.ground_tolerance);
+  field.finish();
+  Section rings(root, "rings");
+  rings.get("isovalues", p.isovalues);
+  rings.get("missed_branches", p.missed_branches);
+  rings.get("merge_tolerance", p.merge_tolerance);
+  rings.finish();
+  Section stretch(root, "stretch");
+  stretch.get("angle_tolerance", p.stretch.angle_tolerance);
+  stretch.get("max_rounds", p.stretch.max_rounds);
+  stretch.get("bisection_iterations", p.stretch.bisection_iterations);
+  stretch.get("collapse_length", p.stretch.collapse_length);
+  stretch.finish();
+  Section caging(root, "caging");
+  caging.get("sweep_levels", p.caging.sweep_levels);
+  caging.finish();
+  if (!(c.load.weld_tolerance >= 0)) throw InputError("config: 'load.weld_tolerance' must be >= 0");
+  if (c.repair.max_hole_edges < 3) throw InputError("config: 'repair.max_hole_edges' must be >= 3");
+  rings::validateOptions(p);
+  topology::fieldSolvers().create(p.field.method);  // unknown method: InputError with the known names
+  return c;
+}
+
+Vec3 parseUp(const std::string& text) {
+  static const std::map<std::string, Vec3> axes{{"x", Vec3::UnitX()},  {"y", Vec3::UnitY()},  {"z", Vec3::UnitZ()},
+                                                {"-x", -Vec3::UnitX()}, {"-y", -Vec3::UnitY()}, {"-z", -Vec3::UnitZ()},
+                                                {"+x", Vec3::UnitX()},  {"+y", Vec3::UnitY()},  {"+z", Vec3::UnitZ()}};
+  const auto it = axes.find(text);
+  if (it != axes.end()) return it->second;
+  Vec3 v;
+  char c1 = 0, c2 = 0;
+  std::istringstream in(text);
+  if (in >> v.x() >> c1 >> v.y() >> c2 >> v.z() && c1 == ',' && c2 == ',' && (in >> std::ws).eof() && v.allFinite() &&
+      v.norm() > 0)
+    return v.normalized();
+  throw InputError("--up must be one of x, y, z, -x, -y, -z or a non-zero vector 'a,b,c' (got '" + text + "')");
+}
+
+PlanReport planMeshFile(const std::string& path, const Vec3& up, bool repair, const PlanConfig& config) {
+  PlanReport r;
+  r.input_path = path;
+  r.up = up.normalized();
+  core::Stopwatch sw;
+  r.loaded = core::loadMesh(path, config.load);
+  r.timings.add("load", sw.elapsedMs());
+  spdlog::info("loaded {}: {} vertices, {} triangles ({} welded)", path, r.loaded.soup.points.size(),
+               r.loaded.soup.triangles.size(), r.loaded.welded_vertices);
+  sw.reset();
+  r.validation = core::validate(r.loaded.soup);
+  r.timings.add("validate", sw.elapsedMs());
+  r.planned = r.loaded.soup;
+  if (!r.validation.ok()) {
+    if (!repair)
+      throw InputError(path + ": not a closed, orientable 2-manifold: " + r.validation.summary() +
+                       " (pass --repair to fix it with CGAL Polygon Mesh Processing)");
+    spdlog::info("repairing: {}", r.validation.summary());
+    sw.reset();
+    r.planned = core::repairMesh(r.loaded.soup, config.repair, &r.repair);
+    r.repaired = true;
+    r.timings.add("repair", sw.elapsedMs());
+    spdlog::info("repaired in {:.0f} ms: {} holes filled, {} faces added", r.timings.steps.back().second,
+                 r.repair.holes_filled, r.repair.faces_added);
+  }
+  auto comps = core::splitComponents(r.planned);
+  if (comps.size() > 1) spdlog::info("{} connected components: each is planned on its own", comps.size());
+  for (size_t i = 0; i < comps.size(); ++i) {
+    ComponentPlan cp;
+    cp.component = std::move(comps[i]);
+    try {
+      cp.flipped = core::orientOutward(cp.component.soup);
+      cp.mesh = core::SurfaceMesh(cp.component.soup.points, cp.component.soup.triangles);
+      sw.reset();
+      cp.plan = rings::planRings(cp.mesh, r.up, config.planner);
+      spdlog::info("component {}: {} faces, genus {}: {} rings from {} initial ({} collapsed, {} merged) in {:.1f} ms",
+                   i, cp.mesh.numFaces(), cp.mesh.genus(), cp.plan.rings.size(), cp.plan.initial_rings,
+                   cp.plan.collapsed, cp.plan.merged, sw.elapsedMs());
+      if (!cp.plan.flood.eulerHolds())
+        spdlog::warn("component {}: Euler's relation does not hold ({} vs {})", i, cp.plan.flood.flood_euler,
+                     cp.plan.flood.mesh_euler);
+    } catch (const InputError& e) {
+      cp.error = e.what();
+      spdlog::error("component {}: {}", i, cp.error);
+    }
+    r.components.push_back(std::move(cp));
+  }
+  return r;
+}
+
+namespace {
+
+json ringJson(const ComponentPlan& cp, const rings::PlannedRing& ring) {
+  const auto& gid = cp.component.vertex_ids;  // local -> planned-mesh index
+  json pts = json::array(), on = json::array(), normals = json::array();
+  for (size_t i = 0; i < ring.points.size(); ++i) {
+    const auto& p = ring.points[i];
+    pts.push_back(vec(p.position));
+    normals.push_back(vec(ring.normals[i]));
+    if (p.onVertex())
+      on.push_back({{"vertex", gid[p.vertex]}});
+    else
+      on.push_back({{"edge", {gid[p.a], gid[p.b]}}, {"t", p.t}});
+  }
+  const auto& c = ring.caging;
+  json j{{"points", pts},
+         {"on", on},
+         {"normals", normals},
+         {"length", ring.length},
+         {"initial_length", ring.initial_length},
+         {"isovalue", ring.isovalue},
+         {"merged_isovalues", ring.merged_isovalues},
+         {"separating", c.separating},
+         {"simple", c.simple},
+         {"converged", ring.converged},
+         {"residual",
+          {{"max", num(ring.certificate.residual())},
+           {"edge", ring.certificate.edge_residual},
+           {"vertex", ring.certificate.vertex_residual},
+           {"min_vertex_angle", num(ring.certificate.min_vertex_angle)},
+           {"vertex_points", ring.certificate.vertex_points}}},
+         {"rounds", ring.rounds},
+         {"pushes", ring.pushes}};
+  if (!c.simple) {
+    j["escape_margin"] = nullptr;
+    j["cage"] = "unknown";
+  } else if (!c.separating) {
+    j["escape_margin"] = nullptr;
+    j["cage"] = "topological";
+  } else {
+    j["cage"] = "length";
+    j["escape_margin"] = num(c.escape_margin);
+    j["margin_method"] = c.method;
+    json sides = json::array();
+    for (const auto& s : c.sides)
+      sides.push_back({{"toward_ground", s.touches_ground}, {"faces", s.faces}, {"width", s.width}, {"margin", s.margin}});
+    j["sides"] = sides;
+  }
+  return j;
+}
+
+}  // namespace
+
+json toJson(const PlanReport& r, const PlanConfig& config) {
+  json j;
+  j["ropecage"] = {{"version", "0.1.0"}, {"format", 1}};
+  j["input"] = {{"path", r.input_path},
+                {"format", r.loaded.format},
+                {"file_vertices", r.loaded.input_vertices},
+                {"file_polygons", r.loaded.input_polygons},
+                {"polygons_triangulated", r.loaded.polygons_triangulated},
+                {"welded_vertices", r.loaded.welded_vertices}};
+  const auto& v = r.validation;
+  j["validation"] = {{"ok", v.ok()},
+                     {"summary", v.summary()},
+                     {"border_edges", v.border_edges},
+                     {"holes", v.holes},
+                     {"non_manifold_edges", v.non_manifold_edges},
+                     {"non_manifold_vertices", v.non_manifold_vertices},
+                     {"degenerate_faces", v.degenerate_faces},
+                     {"duplicate_faces", v.duplicate_faces},
+                     {"orientation_conflicts", v.orientation_conflicts},
+                     {"components", v.components}};
+  if (r.repaired) {
+    j["indices"] = "repaired";
+    j["repair"] = {{"holes_filled", r.repair.holes_filled},
+                   {"faces_added", r.repair.faces_added},
+                   {"degenerate_faces_removed", r.repair.degenerate_faces_removed},
+                   {"duplicate_faces_removed", r.repair.duplicate_faces_removed},
+                   {"non_manifold_vertices_split", r.repair.non_manifold_vertices_split},
+                   {"borders_stitched", r.repair.borders_stitched},
+                   {"components_removed", r.repair.components_removed},
+                   {"self_intersecting", r.repair.self_intersecting}};
+  } else if (r.loaded.indices_changed) {
+    j["indices"] = "welded";
+    j["vertex_map"] = r.loaded.vertex_map;
+  } else {
+    j["indices"] = "input";
+  }
+  j["up"] = vec(r.up);
+  const auto& p = config.planner;
+  j["options"] = {{"field", {{"method", p.field.method},
+                             {"steiner_points", p.field.steiner_points},
+                             {"ground_tolerance", p.field.ground_tolerance}}},
+                  {"rings", {{"isovalues", p.isovalues},
+                             {"missed_branches", p.missed_branches},
+                             {"merge_tolerance", p.merge_tolerance}}},
+                  {"stretch", {{"angle_tolerance", p.stretch.angle_tolerance},
+                               {"max_rounds", p.stretch.max_rounds},
+                               {"bisection_iterations", p.stretch.bisection_iterations},
+                               {"collapse_length", p.stretch.collapse_length}}},
+                  {"caging", {{"sweep_levels", p.caging.sweep_levels}}}};
+  json comps = json::array();
+  for (size_t i = 0; i < r.components.size(); ++i) {
+    const auto& cp = r.components[i];
+    json c{{"index", i}, {"status", cp.error.empty() ? "ok" : "error"}};
+    if (!cp.error.empty()) {
+      c["error"] = cp.error;
+      comps.push_back(c);
+      continue;
+    }
+    const auto& m = cp.mesh;
+    const auto bb = m.bbox();
+    const auto& pl = cp.plan;
+    c["mesh"] = {{"vertices", m.numVertices()},
+                 {"faces", m.numFaces()},
+                 {"edges", m.numEdges()},
+                 {"euler_characteristic", m.eulerCharacteristic()},
+                 {"genus", m.genus()},
+                 {"components", 1},
+                 {"reoriented", cp.flipped},
+                 {"bbox", {{"min", vec(bb.min)}, {"max", vec(bb.max)}, {"diagonal", bb.diagonal()}}},
+                 {"up", vec(r.up)},
+                 {"ground_height", pl.field.ground_height}};
+    c["field"] = {{"method", pl.field.method},
+                  {"min", 0.0},
+                  {"max", pl.field.max_value},
+                  {"sources", pl.field.sources.size()},
+                  {"graph_nodes", pl.field.graph_nodes}};
+    json crit = json::array();
+    for (const auto& cpnt : pl.flood.points)
+      crit.push_back({{"vertex", cp.component.vertex_ids[cpnt.vertex]},
+                      {"value", cpnt.value},
+                      {"kind", topology::toString(cpnt.kind)},
+                      {"t_critical", cpnt.tCritical()}});
+    c["critical_points"] = crit;
+    const auto& f = pl.flood;
+    c["euler_check"] = {{"mesh", f.mesh_euler},     {"ground", f.ground_euler}, {"ground_faces", f.ground_faces},
+                        {"minima", f.minima},       {"splits", f.splits},       {"merges", f.merges},
+                        {"tails", f.tails},         {"flood", f.flood_euler},   {"final_loops", f.final_loops},
+                        {"holds", f.eulerHolds()}};
+    c["isovalues"] = pl.isovalues.size();
+    c["summary"] = {{"initial_rings", pl.initial_rings},
+                    {"rings", pl.rings.size()},
+                    {"collapsed", pl.collapsed},
+                    {"merged", pl.merged},
+                    {"unconverged", pl.unconverged}};
+    json rs = json::array();
+    for (const auto& ring : pl.rings) rs.push_back(ringJson(cp, ring));
+    c["rings"] = rs;
+    json t = json::object();
+    for (const auto& s : pl.timings.steps) t[s.first] = s.second;
+    t["total"] = pl.timings.total();
+    c["timings_ms"] = t;
+    comps.push_back(c);
+  }
+  j["components"] = comps;
+  json t = json::object();
+  for (const auto& s : r.timings.steps) t[s.first] = s.second;
+  j["timings_ms"] = t;
+  return j;
+}
+
+void writeRingsPly(const std::string& path, const PlanReport& r) {
+  size_t nv = 0, ne = 0;
+  for (const auto& cp : r.components)
+    for (const auto& ring : cp.plan.rings) {
+      nv += ring.points.size();
+      ne += ring.points.size();
+    }
+  std::ofstream out(path);
+  if (!out) throw InputError(path + ": cannot open the file for writing");
+  out << "ply\nformat ascii 1.0\ncomment ropecage rings: green = non-separating (topological cage), orange = "
+         "separating\nelement vertex "
+      << nv << "\nproperty double x\nproperty double y\nproperty double z\nproperty uchar red\nproperty uchar "
+               "green\nproperty uchar blue\nproperty int ring\nelement edge "
+      << ne << "\nproperty int vertex1\nproperty int vertex2\nend_header\n";
+  out.precision(17);
+  int ring_id = 0;
+  for (const auto& cp : r.components)
+    for (const auto& ring : cp.plan.rings) {
+      const bool topo = !ring.caging.separating && ring.caging.simple;
+      for (const auto& p : ring.points)
+        out << p.position.x() << ' ' << p.position.y() << ' ' << p.position.z() << ' ' << (topo ? "40 200 60" : "255 140 0")
+            << ' ' << ring_id << '\n';
+      ++ring_id;
+    }
+  size_t base = 0;
+  for (const auto& cp : r.components)
+    for (const auto& ring : cp.plan.rings) {
+      const size_t n = ring.points.size();
+      for (size_t i = 0; i < n; ++i) out << base + i << ' ' << base + (i + 1) % n << '\n';
+      base += n;
+    }
+  if (!out) throw InputError(path + ": write failed");
+}
+
+}  // namespace ropecage::pipeline
