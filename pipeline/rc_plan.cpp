@@ -30,7 +30,13 @@ int main(int argc, char** argv) {
   app.add_option("--mesh-out", mesh_out, "write the mesh that was planned (after welding/repair), .off or .ply");
   app.add_flag("--repair", repair, "repair a mesh that is not a closed orientable 2-manifold instead of rejecting it");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off")->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help / --version exit 0; every command-line error is bad input (2),
+    // not CLI11's own codes (106 for a missing option, 109 for an extra one...).
+    return app.exit(e) == 0 ? 0 : 2;
+  }
 
   spdlog::set_default_logger(spdlog::stderr_color_mt("rc-plan"));
   try {

@@ -5,6 +5,7 @@
 #include <limits>
 #include <map>
 #include <set>
+#include <sstream>
 
 #include <spdlog/spdlog.h>
 #include <yaml-cpp/yaml.h>
@@ -21,7 +22,7 @@ namespace {
 class Section {
  public:
   Section(const YAML::Node& root, const std::string& name) : name_(name) {
-    if (root && root[name]) {
+    if (root && root[name] && !root[name].IsNull()) {  // "name:" with every key commented out = defaults
       node_ = root[name];
       if (!node_.IsMap()) throw InputError("config: '" + name + "' must be a mapping");
     }
@@ -99,6 +100,7 @@ PlanConfig loadPlanConfig(const std::string& path) {
   rings.get("isovalues", p.isovalues);
   rings.get("missed_branches", p.missed_branches);
   rings.get("merge_tolerance", p.merge_tolerance);
+  rings.get("early_merge", p.early_merge);
   rings.finish();
   Section stretch(root, "stretch");
   stretch.get("angle_tolerance", p.stretch.angle_tolerance);
@@ -277,7 +279,8 @@ json toJson(const PlanReport& r, const PlanConfig& config) {
                              {"ground_tolerance", p.field.ground_tolerance}}},
                   {"rings", {{"isovalues", p.isovalues},
                              {"missed_branches", p.missed_branches},
-                             {"merge_tolerance", p.merge_tolerance}}},
+                             {"merge_tolerance", p.merge_tolerance},
+                             {"early_merge", p.early_merge}}},
                   {"stretch", {{"angle_tolerance", p.stretch.angle_tolerance},
                                {"max_rounds", p.stretch.max_rounds},
                                {"bisection_iterations", p.stretch.bisection_iterations},

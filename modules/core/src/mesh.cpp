@@ -92,6 +92,15 @@ SurfaceMesh::SurfaceMesh(std::vector<Vec3> positions, std::vector<Tri> faces)
       throw InputError("vertex " + std::to_string(v) + " is non-manifold (" + std::to_string(out_degree[v]) +
                        " edges but one fan holds " + std::to_string(count) + ")");
   }
+  corner_angle_.resize(nh);
+  angle_sum_.assign(nv, 0.0);
+  for (int h = 0; h < nh; ++h) {
+    const Vec3& o = position(tail(h));
+    const Vec3 a = position(head(h)) - o;
+    const Vec3 b = position(tail(prev(h))) - o;
+    corner_angle_[h] = std::atan2(a.cross(b).norm(), a.dot(b));
+    angle_sum_[tail(h)] += corner_angle_[h];
+  }
 }
 
 int SurfaceMesh::valence(int v) const {
@@ -144,24 +153,6 @@ Vec3 SurfaceMesh::faceNormal(int f) const {
 double SurfaceMesh::faceArea(int f) const {
   const Tri& t = faces_[f];
   return 0.5 * (position(t[1]) - position(t[0])).cross(position(t[2]) - position(t[0])).norm();
-}
-
-double SurfaceMesh::cornerAngle(int h) const {
-  const Vec3& o = position(tail(h));
-  const Vec3 a = position(head(h)) - o;
-  const Vec3 b = position(tail(prev(h))) - o;
-  return std::atan2(a.cross(b).norm(), a.dot(b));
-}
-
-double SurfaceMesh::angleSum(int v) const {
-  double s = 0;
-  const int h0 = vertex_halfedge_[v];
-  int h = h0;
-  do {
-    s += cornerAngle(h);
-    h = rotateCCW(h);
-  } while (h != h0);
-  return s;
 }
 
 std::vector<Vec3> SurfaceMesh::vertexNormals() const {

@@ -73,11 +73,51 @@ PlanResult planRings(const SurfaceMesh& mesh, const Vec3& up, const PlannerOptio
   r.timings.add("isocurves", sw.elapsedMs());
 
   sw.reset();
-  std::vector<PlannedRing> rings;
+  // Stretch every initial ring. Rings that converge to the same place are
+  // merged (Hausdorff distance and length difference within merge_tolerance
+  // of the diagonal), keeping the one that changed most; with early_merge a
+  // ring is stopped as soon as it is that close to a ring already converged.
+  const double tol = o.merge_tolerance * diag;
+  std::vector<PlannedRing> kept;
+  double merge_ms = 0;
+  auto sameAs = [&](const std::vector<SurfacePoint>& pts, double len) -> int {
+    core::Stopwatch msw;
+    int found = -1;
+    for (size_t k = 0; k < kept.size() && found < 0; ++k) {
+      if (std::abs(kept[k].length - len) > tol) continue;
+      if (directedHausdorff(pts, kept[k].points, tol) > tol) continue;
+      if (directedHausdorff(kept[k].points, pts, tol) > tol) continue;
+      found = static_cast<int>(k);
+    }
+    merge_ms += msw.elapsedMs();
+    return found;
+  };
   for (const IsoLoop& loop : loops) {
-    StretchResult s = stretchRing(mesh, loop.sleeve, diag, o.stretch);
+    int target = -1;
+    auto stop = [&](const StretchResult& s) {
+      target = o.early_merge ? sameAs(s.points, s.length) : -1;
+      return target >= 0;
+    };
+    StretchResult s = stretchRing(mesh, loop.sleeve, diag, o.stretch, stop);
     if (s.collapsed) {
       ++r.collapsed;
+      continue;
+    }
+    if (!s.stopped) target = sameAs(s.points, s.length);
+    if (target >= 0) {
+      ++r.merged;
+      PlannedRing& k = kept[target];
+      k.merged_isovalues.push_back(loop.isovalue);
+      if (s.stopped || loop.length - s.length <= k.initial_length - k.length) continue;
+      // The new one changed more: it represents the pair.
+      k.points = std::move(s.points);
+      k.length = s.length;
+      k.initial_length = loop.length;
+      k.isovalue = loop.isovalue;
+      k.converged = s.converged;
+      k.rounds = s.rounds;
+      k.pushes = s.pushes;
+      k.sleeve = std::move(s.sleeve);
       continue;
     }
     PlannedRing pr;
@@ -90,33 +130,14 @@ PlanResult planRings(const SurfaceMesh& mesh, const Vec3& up, const PlannerOptio
     pr.rounds = s.rounds;
     pr.pushes = s.pushes;
     pr.sleeve = std::move(s.sleeve);
-    rings.push_back(std::move(pr));
+    kept.push_back(std::move(pr));
   }
-  r.timings.add("stretching", sw.elapsedMs());
-
-  sw.reset();
-  // Merge rings that converged to the same place; keep the one that changed most.
-  std::sort(rings.begin(), rings.end(), [](const PlannedRing& a, const PlannedRing& b) {
+  r.timings.add("stretching", sw.elapsedMs() - merge_ms);
+  r.timings.add("merging", merge_ms);
+  // The paper's top candidates first: largest change from the initial state.
+  std::sort(kept.begin(), kept.end(), [](const PlannedRing& a, const PlannedRing& b) {
     return a.initial_length - a.length > b.initial_length - b.length;
   });
-  const double tol = o.merge_tolerance * diag;
-  std::vector<PlannedRing> kept;
-  for (PlannedRing& ring : rings) {
-    bool merged = false;
-    for (PlannedRing& k : kept) {
-      if (std::abs(k.length - ring.length) > tol) continue;
-      if (directedHausdorff(ring.points, k.points, tol) > tol) continue;
-      if (directedHausdorff(k.points, ring.points, tol) > tol) continue;
-      k.merged_isovalues.push_back(ring.isovalue);
-      merged = true;
-      break;
-    }
-    if (merged)
-      ++r.merged;
-    else
-      kept.push_back(std::move(ring));
-  }
-  r.timings.add("merging", sw.elapsedMs());
 
   sw.reset();
   const CagingAnalyzer analyzer(mesh, r.field.values, o.caging);

@@ -1,6 +1,7 @@
 #include "ropecage/rings/stretch.hpp"
 
 #include <algorithm>
+#include <functional>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -43,9 +44,10 @@ Unfolding unfold(const SurfaceMesh& m, const std::vector<int>& p) {
     const int c = m.head(SurfaceMesh::next(h));
     const Vec2 dir = (u.R[i] - u.L[i]).normalized();
     const Vec2 perp(-dir.y(), dir.x());
-    const double theta = m.cornerAngle(h);
-    const double lac = (m.position(c) - m.position(a)).norm();
-    const Vec2 C = u.L[i] + lac * (std::cos(theta) * dir + std::sin(theta) * perp);
+    const Vec3 ab = m.position(m.head(h)) - m.position(a);
+    const Vec3 ac = m.position(c) - m.position(a);
+    const double lab = ab.norm();
+    const Vec2 C = u.L[i] + (ac.dot(ab) / lab) * dir + (ac.cross(ab).norm() / lab) * perp;
     const int exit = m.twin(p[(i + 1) % n]);
     if (exit == SurfaceMesh::next(h)) {  // leaves through b→c: next portal c→b
       u.L[i + 1] = C;
@@ -82,7 +84,7 @@ Vec2 onPortal(const Unfolding& u, int i, double t) {
   return u.L[i] + t * (u.R[i] - u.L[i]);
 }
 
-Path funnel(const Unfolding& u, double t) {
+void funnel(const Unfolding& u, double t, Path& path) {
   const int n = static_cast<int>(u.L.size()) - 1;
   const Vec2 p0 = onPortal(u, 0, t);
   const Vec2 pn = onPortal(u, n, t);
@@ -90,7 +92,8 @@ Path funnel(const Unfolding& u, double t) {
   // portals sharing that vertex compare equal to the apex exactly.
   const int startNode = t == 0.0 ? u.nodeL[0] : (t == 1.0 ? u.nodeR[0] : -1);
   const int endNode = t == 0.0 ? u.nodeL[n] : (t == 1.0 ? u.nodeR[n] : -2);
-  Path path;
+  path.corners.clear();
+  path.length = 0;
   Vec2 apex = p0, pl = p0, pr = p0;
   int apexNode = startNode, plNode = startNode, prNode = startNode;
   int li = 0, ri = 0;
@@ -135,23 +138,33 @@ Path funnel(const Unfolding& u, double t) {
     }
   }
   // Length and its derivative in t (first variation at both ends).
-  std::vector<Vec2> q{p0};
-  for (const Corner& c : path.corners) q.push_back(c.left ? u.L[c.portal] : u.R[c.portal]);
-  q.push_back(pn);
-  for (size_t k = 0; k + 1 < q.size(); ++k) path.length += (q[k + 1] - q[k]).norm();
+  const size_t nc = path.corners.size();
+  auto corner = [&](size_t k) -> Vec2 {  // k = 0: P0, 1..nc: corners, nc+1: Pn
+    if (k == 0) return p0;
+    if (k == nc + 1) return pn;
+    const Corner& c = path.corners[k - 1];
+    return c.left ? u.L[c.portal] : u.R[c.portal];
+  };
+  Vec2 prev = p0;
   Vec2 first = Vec2::Zero(), last = Vec2::Zero();
-  for (size_t k = 1; k < q.size(); ++k)
-    if ((q[k] - p0).norm() > 0) {
-      first = (q[k] - p0).normalized();
-      break;
+  for (size_t k = 1; k <= nc + 1; ++k) {
+    const Vec2 q = corner(k);
+    const Vec2 d = q - prev;
+    const double len = d.norm();
+    path.length += len;
+    if (len > 0) {
+      if (first == Vec2::Zero() && (q - p0).norm() > 0) first = (q - p0).normalized();
+      last = d / len;
     }
-  for (size_t k = q.size() - 1; k-- > 0;)
-    if ((pn - q[k]).norm() > 0) {
-      last = (pn - q[k]).normalized();
-      break;
-    }
+    prev = q;
+  }
   path.derivative = -first.dot(u.R[0] - u.L[0]) + last.dot(u.R[n] - u.L[n]);
-  return path;
+}
+
+Path funnel(const Unfolding& u, double t) {
+  Path p;
+  funnel(u, t, p);
+  return p;
 }
 
 /// Crossing parameter s (0 = left endpoint, 1 = right) of the path on every
@@ -212,24 +225,61 @@ std::vector<double> crossings(const Unfolding& u, const Path& path, double t) {
 /// the sign of its derivative. The path is never evaluated exactly at an
 /// endpoint (a vertex), where the funnel's start would be degenerate;
 /// `at_end` says when the minimum is there.
-double optimiseT(const Unfolding& u, int iterations, bool* at_end) {
+double optimiseT(const Unfolding& u, int iterations, bool* at_end, double hint, double tolerance) {
+  thread_local Path work;
+  auto D = [&](double t) {
+    funnel(u, t, work);
+    return work.derivative;
+  };
+  auto L = [&](double t) {
+    funnel(u, t, work);
+    return work.length;
+  };
   *at_end = true;
-  if (funnel(u, 0.0).derivative >= 0) return 0.0;
-  if (funnel(u, 1.0).derivative <= 0) return 1.0;
-  double lo = 0, hi = 1;
-  for (int it = 0; it < iterations; ++it) {
-    const double mid = 0.5 * (lo + hi);
-    if (funnel(u, mid).derivative < 0)
-      lo = mid;
-    else
-      hi = mid;
+  double a = 0, fa = 0, b = 1, fb = 0;
+  bool bracketed = false;
+  if (hint > 0 && hint < 1) {  // warm start: the crossing moved little since the last round
+    a = std::max(0.0, hint - 0.02);
+    b = std::min(1.0, hint + 0.02);
+    fa = D(a);
+    fb = D(b);
+    bracketed = fa < 0 && fb > 0;
   }
-  const double t = 0.5 * (lo + hi);
+  if (!bracketed) {
+    a = 0;
+    fa = D(0.0);
+    if (fa >= 0) return 0.0;
+    b = 1;
+    fb = D(1.0);
+    if (fb <= 0) return 1.0;
+  }
+  // Illinois regula falsi on the (continuous, increasing) derivative, with
+  // a bisection step whenever the secant step leaves the bracket.
+  const double scale = (u.R[0] - u.L[0]).norm();
+  int side = 0;
+  double t = 0.5;
+  for (int it = 0; it < iterations && b - a > tolerance; ++it) {
+    t = (a * fb - b * fa) / (fb - fa);
+    if (!(t > a && t < b)) t = 0.5 * (a + b);
+    const double ft = D(t);
+    if (std::abs(ft) <= std::max(1e-14, 0.1 * tolerance) * scale) break;
+    if (ft < 0) {
+      a = t;
+      fa = ft;
+      if (side == -1) fb *= 0.5;
+      side = -1;
+    } else {
+      b = t;
+      fb = ft;
+      if (side == 1) fa *= 0.5;
+      side = 1;
+    }
+  }
   if (t < 1e-12) return 0.0;
   if (t > 1 - 1e-12) return 1.0;
   // A minimum at a vertex is a kink: take the endpoint itself when it is no longer.
-  if (t < 1e-9 && funnel(u, 0.0).length <= funnel(u, t).length) return 0.0;
-  if (t > 1 - 1e-9 && funnel(u, 1.0).length <= funnel(u, t).length) return 1.0;
+  if (t < 1e-9 && L(0.0) <= L(t)) return 0.0;
+  if (t > 1 - 1e-9 && L(1.0) <= L(t)) return 1.0;
   *at_end = false;
   return t;
 }
@@ -341,13 +391,16 @@ bool crossesAFaceTwice(const std::vector<int>& p) {
 
 }  // namespace
 
-StretchResult stretchRing(const SurfaceMesh& m, const Sleeve& initial, double diagonal, const StretchOptions& o) {
+StretchResult stretchRing(const SurfaceMesh& m, const Sleeve& initial, double diagonal, const StretchOptions& o,
+                          const std::function<bool(const StretchResult&)>& stop) {
   if (!isValidSleeve(m, initial)) throw std::invalid_argument("stretchRing: the initial curve is not a closed strip");
   StretchResult r;
   std::vector<int> p = initial.portals;
   const double collapse = o.collapse_length * diagonal;
   std::vector<int> blocked;
   double previous_length = std::numeric_limits<double>::infinity();
+  int last_portal0 = -1;
+  double last_t = -1;
   int stalls = 0;
   for (r.rounds = 0;; ++r.rounds) {
     cancelUturns(m, p);
@@ -364,7 +417,7 @@ StretchResult stretchRing(const SurfaceMesh& m, const Sleeve& initial, double di
     }
     Unfolding u = unfold(m, p);
     bool at_end = false;
-    double t = optimiseT(u, o.bisection_iterations, &at_end);
+    double t = optimiseT(u, o.bisection_iterations, &at_end, p[0] == last_portal0 ? last_t : -1, 1e-15);
     Path path = funnel(u, t);
     std::vector<double> s = crossings(u, path, t);
     if (at_end) {
@@ -376,13 +429,15 @@ StretchResult stretchRing(const SurfaceMesh& m, const Sleeve& initial, double di
         if (s[j] > 1e-9 && s[j] < 1 - 1e-9) {
           std::rotate(p.begin(), p.begin() + j, p.end());
           u = unfold(m, p);
-          t = optimiseT(u, o.bisection_iterations, &at_end);
+          t = optimiseT(u, o.bisection_iterations, &at_end, -1, 1e-15);
           path = funnel(u, t);
           s = crossings(u, path, t);
           break;
         }
       }
     }
+    last_portal0 = p[0];
+    last_t = t;
     const int n = static_cast<int>(p.size());
     // Ring points; runs of portals crossed at one vertex become one point.
     r.points.clear();
@@ -450,6 +505,10 @@ StretchResult stretchRing(const SurfaceMesh& m, const Sleeve& initial, double di
     }
     if (push.empty()) {
       r.converged = true;
+      break;
+    }
+    if (stop && stop(r)) {
+      r.stopped = true;
       break;
     }
     // Pushes that no longer shorten the ring beyond rounding (a vertex whose

@@ -89,10 +89,11 @@ class SurfaceMesh {
   double edgeLength(int e) const;
   Vec3 faceNormal(int f) const;       ///< unit, right-hand rule on face(f)
   double faceArea(int f) const;
-  /// Interior angle at tail(h) inside face(h) (between h and prev(h) reversed).
-  double cornerAngle(int h) const;
-  /// Sum of corner angles at v (2π on a flat interior vertex).
-  double angleSum(int v) const;
+  /// Interior angle at tail(h) inside face(h) (between h and prev(h) reversed);
+  /// precomputed.
+  double cornerAngle(int h) const { return corner_angle_[h]; }
+  /// Sum of corner angles at v (2π on a flat interior vertex); precomputed.
+  double angleSum(int v) const { return angle_sum_[v]; }
   /// Area-weighted vertex normals (unit), one per vertex.
   std::vector<Vec3> vertexNormals() const;
   /// Signed enclosed volume: > 0 when faces are oriented outward.
@@ -106,6 +107,8 @@ class SurfaceMesh {
   std::vector<int> edge_of_;
   std::vector<int> edge_halfedge_;
   std::vector<int> vertex_halfedge_;
+  std::vector<double> corner_angle_;
+  std::vector<double> angle_sum_;
 };
 
 }  // namespace ropecage::core

@@ -30,6 +30,10 @@ struct PlannerOptions {
   /// Rings closer than this fraction of the bounding-box diagonal (Hausdorff
   /// distance between their polylines, and difference of length) are merged.
   double merge_tolerance = 0.01;
+  /// Stop stretching a ring as soon as it is within merge_tolerance of a ring
+  /// that has already converged (it would merge with it anyway); saves most
+  /// of the work on rings that start on the same branch.
+  bool early_merge = true;
   CagingOptions caging;
 };
 
@@ -59,7 +63,7 @@ struct PlanResult {
   int collapsed = 0;                  ///< removed: shrank to a point
   int merged = 0;                     ///< removed: converged onto another ring
   int unconverged = 0;                ///< kept, but hit the round cap
-  core::Timings timings;              ///< field, flooding, isocurves, stretching, merging, caging
+  core::Timings timings;              ///< field, flooding, isocurves, stretching, merging, caging (ms)
 };
 
 PlanResult planRings(const core::SurfaceMesh& mesh, const Vec3& up, const PlannerOptions& options = {});

@@ -18,6 +18,7 @@
 // (or to nothing) has collapsed to a point and is reported as such.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -30,7 +31,8 @@ struct StretchOptions {
   double angle_tolerance = 1e-7;
   /// Cap on push rounds (every round pushes all qualifying vertices at once).
   int max_rounds = 5000;
-  /// Bisection steps for the crossing point on the first edge.
+  /// Cap on the steps of the bracketed secant (Illinois) search for where
+  /// the ring crosses its first edge; 50 is far more than it needs.
   int bisection_iterations = 50;
   /// A ring shorter than this fraction of the bounding-box diagonal has collapsed.
   double collapse_length = 1e-6;
@@ -45,12 +47,17 @@ struct StretchResult {
   double length = 0;
   int rounds = 0;              ///< push rounds
   int pushes = 0;              ///< vertices pushed across, in all
+  bool stopped = false;        ///< ended early because `stop` said so
 };
 
 /// Stretches the closed curve whose sleeve is `initial`. `diagonal` is the
 /// mesh's bounding-box diagonal (for the collapse length). Throws
-/// std::invalid_argument if `initial` is not a valid sleeve.
+/// std::invalid_argument if `initial` is not a valid sleeve. `stop`, when
+/// given, is asked after every push round (with the ring as it stands) and
+/// ends the stretching when it returns true — the planner uses it to stop a
+/// ring that has reached one it already converged.
 StretchResult stretchRing(const core::SurfaceMesh& mesh, const Sleeve& initial, double diagonal,
-                          const StretchOptions& options = {});
+                          const StretchOptions& options = {},
+                          const std::function<bool(const StretchResult&)>& stop = {});
 
 }  // namespace ropecage::rings
