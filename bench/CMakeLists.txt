@@ -1,1 +1,8 @@
-# benchmarks (added below)
+# Benchmarks (not tests: no timing is asserted anywhere). Numbers go to BENCHMARKS.md.
+add_executable(bench_rings bench_rings.cpp)
+target_link_libraries(bench_rings PRIVATE ropecage::rings ropecage::core benchmark::benchmark)
+target_compile_definitions(bench_rings PRIVATE ROPECAGE_DATA_DIR="${ROPECAGE_DATA_DIR}")
+
+# One-shot planner run on a (subdivided) mesh: per-step times and peak memory.
+add_executable(rc-bench-plan rc_bench_plan.cpp)
+target_link_libraries(rc-bench-plan PRIVATE ropecage::rings ropecage::core CLI11::CLI11)

@@ -1,1 +1,44 @@
-# integration tests (added below)
+# Integration tests of the rc-plan command line: each CTest test runs one case
+# of rc_plan_cli.sh (bash) with the rc-plan executable, the datasets directory
+# and its own work directory under the build tree. Run them with
+#   ctest --test-dir build -R rc_plan --output-on-failure
+find_program(ROPECAGE_BASH bash)
+if(NOT ROPECAGE_BASH)
+  message(WARNING "bash not found: the rc-plan integration tests are not registered")
+  return()
+endif()
+
+set(RC_PLAN_CLI ${CMAKE_CURRENT_SOURCE_DIR}/rc_plan_cli.sh)
+set(RC_PLAN_WORK ${CMAKE_CURRENT_BINARY_DIR}/rc_plan)
+
+# rc_plan_test(NAME CASE [extra script arguments...])
+function(rc_plan_test name case)
+  add_test(NAME rc_plan.${name}
+           COMMAND ${ROPECAGE_BASH} ${RC_PLAN_CLI} ${case} $<TARGET_FILE:rc-plan> ${ROPECAGE_DATA_DIR}
+                   ${RC_PLAN_WORK}/${name} ${ARGN})
+  set_tests_properties(rc_plan.${name} PROPERTIES TIMEOUT 300 LABELS "integration;rc_plan")
+endfunction()
+
+rc_plan_test(spool spool)                                   # (a) closed mesh, result.json + rings PLY
+rc_plan_test(open_mesh_rejected open_rejected)              # (b) mushroom.off without --repair
+rc_plan_test(open_mesh_repaired open_repaired)              # (c) mushroom.off --repair
+rc_plan_test(empty_file empty_file)                         # (d)
+rc_plan_test(garbage_off garbage)                           # (e)
+rc_plan_test(nan_coordinate nan)                            # (f)
+rc_plan_test(inf_coordinate inf)                            # (g)
+rc_plan_test(index_out_of_range index_out_of_range)         # (h)
+rc_plan_test(missing_file missing_file)                     # (i)
+rc_plan_test(unknown_extension unknown_extension)           # (j)
+rc_plan_test(non_manifold_edge non_manifold_edge)           # (k)
+rc_plan_test(soup_stl_welded soup_stl)                      # (l) STL triangle soup
+rc_plan_test(soup_obj_welded soup_obj)                      # (l) OBJ triangle soup
+rc_plan_test(two_components two_components)                 # (m)
+rc_plan_test(bad_up bad_up)                                 # (n)
+rc_plan_test(usage_error usage_error)                       # missing/unknown options exit 2
+rc_plan_test(config_unknown_key config_unknown_key)         # (o)
+rc_plan_test(config_wrong_type config_wrong_type)           # (o)
+rc_plan_test(config_unknown_method config_unknown_method)   # (o)
+rc_plan_test(config_empty_section config_empty_section)
+rc_plan_test(config_defaults config_defaults ${PROJECT_SOURCE_DIR}/configs/rings.yaml)  # configs/rings.yaml
+rc_plan_test(help help)                                     # (p)
+rc_plan_test(mesh_out mesh_out)                             # (q)

@@ -79,12 +79,27 @@ PlanResult planRings(const SurfaceMesh& mesh, const Vec3& up, const PlannerOptio
   // ring is stopped as soon as it is that close to a ring already converged.
   const double tol = o.merge_tolerance * diag;
   std::vector<PlannedRing> kept;
+  std::vector<core::BoundingBox> kept_box;
+  auto boxOf = [](const std::vector<SurfacePoint>& pts) {
+    core::BoundingBox b{pts.front().position, pts.front().position};
+    for (const SurfacePoint& q : pts) {
+      b.min = b.min.cwiseMin(q.position);
+      b.max = b.max.cwiseMax(q.position);
+    }
+    return b;
+  };
+  // Hausdorff distance ≤ tol needs each box inside the other grown by tol.
+  auto boxesClose = [&](const core::BoundingBox& a, const core::BoundingBox& b) {
+    return (a.min - b.min).cwiseAbs().maxCoeff() <= tol && (a.max - b.max).cwiseAbs().maxCoeff() <= tol;
+  };
   double merge_ms = 0;
   auto sameAs = [&](const std::vector<SurfacePoint>& pts, double len) -> int {
     core::Stopwatch msw;
     int found = -1;
+    const core::BoundingBox box = boxOf(pts);
     for (size_t k = 0; k < kept.size() && found < 0; ++k) {
       if (std::abs(kept[k].length - len) > tol) continue;
+      if (!boxesClose(box, kept_box[k])) continue;
       if (directedHausdorff(pts, kept[k].points, tol) > tol) continue;
       if (directedHausdorff(kept[k].points, pts, tol) > tol) continue;
       found = static_cast<int>(k);
@@ -118,6 +133,7 @@ PlanResult planRings(const SurfaceMesh& mesh, const Vec3& up, const PlannerOptio
       k.rounds = s.rounds;
       k.pushes = s.pushes;
       k.sleeve = std::move(s.sleeve);
+      kept_box[target] = boxOf(k.points);
       continue;
     }
     PlannedRing pr;
@@ -130,6 +146,7 @@ PlanResult planRings(const SurfaceMesh& mesh, const Vec3& up, const PlannerOptio
     pr.rounds = s.rounds;
     pr.pushes = s.pushes;
     pr.sleeve = std::move(s.sleeve);
+    kept_box.push_back(boxOf(pr.points));
     kept.push_back(std::move(pr));
   }
   r.timings.add("stretching", sw.elapsedMs() - merge_ms);
