@@ -34,9 +34,11 @@ double pointSegment(const Vec3& p, const Vec3& a, const Vec3& b) {
 
 /// One-sided Hausdorff distance from A's points to B's closed polyline,
 /// stopping early once it exceeds `limit`.
-double directedHausdorff(const std::vector<SurfacePoint>& A, const std::vector<SurfacePoint>& B, double limit) {
+double directedHausdorff(const std::vector<SurfacePoint>& A, const std::vector<SurfacePoint>& B, double limit,
+                         size_t stride = 1) {
   double worst = 0;
-  for (const SurfacePoint& p : A) {
+  for (size_t i = 0; i < A.size(); i += stride) {
+    const SurfacePoint& p = A[i];
     double best = std::numeric_limits<double>::infinity();
     for (size_t j = 0; j < B.size() && best > worst; ++j)
       best = std::min(best, pointSegment(p.position, B[j].position, B[(j + 1) % B.size()].position));
@@ -100,6 +102,8 @@ PlanResult planRings(const SurfaceMesh& mesh, const Vec3& up, const PlannerOptio
     for (size_t k = 0; k < kept.size() && found < 0; ++k) {
       if (std::abs(kept[k].length - len) > tol) continue;
       if (!boxesClose(box, kept_box[k])) continue;
+      // A few points first: most candidates are rejected there.
+      if (directedHausdorff(pts, kept[k].points, tol, std::max<size_t>(1, pts.size() / 8)) > tol) continue;
       if (directedHausdorff(pts, kept[k].points, tol) > tol) continue;
       if (directedHausdorff(kept[k].points, pts, tol) > tol) continue;
       found = static_cast<int>(k);
@@ -110,7 +114,8 @@ PlanResult planRings(const SurfaceMesh& mesh, const Vec3& up, const PlannerOptio
   for (const IsoLoop& loop : loops) {
     int target = -1;
     auto stop = [&](const StretchResult& s) {
-      target = o.early_merge ? sameAs(s.points, s.length) : -1;
+      // Every fourth round is often enough: a ring moves little per round.
+      target = o.early_merge && s.rounds % 4 == 0 ? sameAs(s.points, s.length) : -1;
       return target >= 0;
     };
     StretchResult s = stretchRing(mesh, loop.sleeve, diag, o.stretch, stop);

@@ -1,0 +1,9 @@
+#!/usr/bin/env bash
+# Configures and builds ropecage in Release (build dir: $BUILD_DIR, default build/).
+# Extra arguments go to cmake's configure step, e.g. -DROPECAGE_BUILD_BENCHMARKS=ON.
+set -euo pipefail
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+BUILD_DIR="${BUILD_DIR:-$ROOT/build}"
+JOBS="${JOBS:-2}"
+cmake -S "$ROOT" -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release "$@"
+cmake --build "$BUILD_DIR" -j"$JOBS"

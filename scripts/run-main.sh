@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# The README's main command: installs dependencies, builds, and plans the
+# caging rings of a bundled mesh with rc-plan (the LCM pipeline replaces this
+# once it exists). Prints where the results are.
+set -euo pipefail
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+BUILD_DIR="${BUILD_DIR:-$ROOT/build}"
+OUT="${OUT:-$ROOT/out}"
+MESH="${1:-$ROOT/datasets/meshes/eight.off}"
+UP="${2:-z}"
+"$ROOT/scripts/install-deps.sh"
+"$ROOT/scripts/build.sh" -DROPECAGE_BUILD_TESTS=OFF -DROPECAGE_BUILD_BENCHMARKS=OFF
+mkdir -p "$OUT"
+name="$(basename "${MESH%.*}")"
+"$BUILD_DIR/pipeline/rc-plan" "$MESH" --up "$UP" --config "$ROOT/configs/rings.yaml" \
+  --out "$OUT/$name.result.json" --rings-ply "$OUT/$name.rings.ply" --mesh-out "$OUT/$name.mesh.ply"
+echo "results in $OUT: $name.result.json (docs/output-format.md), $name.rings.ply + $name.mesh.ply (open both in MeshLab)"
