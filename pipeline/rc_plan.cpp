@@ -43,6 +43,13 @@ int main(int argc, char** argv) {
     core::setLogLevel(log_level);
     const core::Vec3 up = pipeline::parseUp(up_text);
     const pipeline::PlanConfig config = config_path.empty() ? pipeline::PlanConfig{} : pipeline::loadPlanConfig(config_path);
+    // Refuse an output format we cannot write before doing any work.
+    if (!mesh_out.empty()) {
+      const auto dot = mesh_out.rfind('.');
+      const std::string ext = dot == std::string::npos ? "" : mesh_out.substr(dot);
+      if (ext != ".off" && ext != ".ply")
+        throw core::InputError("--mesh-out: cannot save with extension '" + ext + "' (supported for writing: .off, .ply)");
+    }
     const pipeline::PlanReport report = pipeline::planMeshFile(mesh_path, up, repair, config);
     const auto j = pipeline::toJson(report, config);
     {

@@ -205,7 +205,7 @@ json ringJson(const ComponentPlan& cp, const rings::PlannedRing& ring) {
          {"initial_length", ring.initial_length},
          {"isovalue", ring.isovalue},
          {"merged_isovalues", ring.merged_isovalues},
-         {"separating", c.separating},
+         {"separating", c.simple ? json(c.separating) : json(nullptr)},
          {"simple", c.simple},
          {"converged", ring.converged},
          {"residual",
@@ -274,7 +274,11 @@ json toJson(const PlanReport& r, const PlanConfig& config) {
   }
   j["up"] = vec(r.up);
   const auto& p = config.planner;
-  j["options"] = {{"field", {{"method", p.field.method},
+  j["options"] = {{"load", {{"weld", config.load.weld}, {"weld_tolerance", config.load.weld_tolerance}}},
+                  {"repair", {{"fill_holes", config.repair.fill_holes},
+                              {"fair_holes", config.repair.fair_holes},
+                              {"max_hole_edges", config.repair.max_hole_edges},
+                              {"keep_largest_component_only", config.repair.keep_largest_component_only}}},{"field", {{"method", p.field.method},
                              {"steiner_points", p.field.steiner_points},
                              {"ground_tolerance", p.field.ground_tolerance}}},
                   {"rings", {{"isovalues", p.isovalues},
@@ -357,7 +361,7 @@ void writeRingsPly(const std::string& path, const PlanReport& r) {
   std::ofstream out(path);
   if (!out) throw InputError(path + ": cannot open the file for writing");
   out << "ply\nformat ascii 1.0\ncomment ropecage rings: green = non-separating (topological cage), orange = "
-         "separating\nelement vertex "
+         "separating, grey = not simple\nelement vertex "
       << nv << "\nproperty double x\nproperty double y\nproperty double z\nproperty uchar red\nproperty uchar "
                "green\nproperty uchar blue\nproperty int ring\nelement edge "
       << ne << "\nproperty int vertex1\nproperty int vertex2\nend_header\n";
@@ -365,9 +369,10 @@ void writeRingsPly(const std::string& path, const PlanReport& r) {
   int ring_id = 0;
   for (const auto& cp : r.components)
     for (const auto& ring : cp.plan.rings) {
-      const bool topo = !ring.caging.separating && ring.caging.simple;
+      const bool simple = ring.caging.simple;
+      const bool topo = simple && !ring.caging.separating;
       for (const auto& p : ring.points)
-        out << p.position.x() << ' ' << p.position.y() << ' ' << p.position.z() << ' ' << (topo ? "40 200 60" : "255 140 0")
+        out << p.position.x() << ' ' << p.position.y() << ' ' << p.position.z() << ' ' << (!simple ? "128 128 128" : topo ? "40 200 60" : "255 140 0")
             << ' ' << ring_id << '\n';
       ++ring_id;
     }

@@ -12,15 +12,17 @@ using core::SurfaceMesh;
 
 void validateOptions(const PlannerOptions& o) {
   if (o.isovalues < 1) throw InputError("rings.isovalues must be >= 1 (got " + std::to_string(o.isovalues) + ")");
-  if (!(o.merge_tolerance >= 0)) throw InputError("rings.merge_tolerance must be >= 0");
+  auto finiteNonNegative = [](double x) { return std::isfinite(x) && x >= 0; };
+  if (!finiteNonNegative(o.merge_tolerance)) throw InputError("rings.merge_tolerance must be finite and >= 0");
   if (o.stretch.max_rounds < 0) throw InputError("stretch.max_rounds must be >= 0");
   if (o.stretch.bisection_iterations < 1) throw InputError("stretch.bisection_iterations must be >= 1");
-  if (!(o.stretch.angle_tolerance >= 0)) throw InputError("stretch.angle_tolerance must be >= 0");
-  if (!(o.stretch.collapse_length >= 0)) throw InputError("stretch.collapse_length must be >= 0");
+  if (!finiteNonNegative(o.stretch.angle_tolerance) || o.stretch.angle_tolerance >= M_PI)
+    throw InputError("stretch.angle_tolerance must be finite, >= 0 and < pi");
+  if (!finiteNonNegative(o.stretch.collapse_length)) throw InputError("stretch.collapse_length must be finite and >= 0");
   if (o.caging.sweep_levels < 1) throw InputError("caging.sweep_levels must be >= 1");
   if (o.field.method == "steiner" && o.field.steiner_points < 1)
     throw InputError("field.steiner_points must be >= 1 for method 'steiner'");
-  if (!(o.field.ground_tolerance >= 0)) throw InputError("field.ground_tolerance must be >= 0");
+  if (!finiteNonNegative(o.field.ground_tolerance)) throw InputError("field.ground_tolerance must be finite and >= 0");
 }
 
 namespace {
