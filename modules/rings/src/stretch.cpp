@@ -225,6 +225,63 @@ std::vector<double> crossings(const Unfolding& u, const Path& path, double t) {
 /// the sign of its derivative. The path is never evaluated exactly at an
 /// endpoint (a vertex), where the funnel's start would be degenerate;
 /// `at_end` says when the minimum is there.
+/// Crossing on portal 0 that is optimal for a fixed first corner q1 and last
+/// corner qm: the straight line from q1 to qm carried back through the
+/// sleeve's rigid motion (portal n → portal 0) cuts portal 0 there.
+double straightT(const Unfolding& u, const Vec2& q1, const Vec2& qm) {
+  const int n = static_cast<int>(u.L.size()) - 1;
+  const Vec2 e0 = u.R[0] - u.L[0], en = u.R[n] - u.L[n];
+  // Rotation taking en to e0 (both have the same length).
+  const double c = e0.dot(en), s = cross2(en, e0);
+  const double norm = std::hypot(c, s);
+  Eigen::Matrix2d rot;
+  rot << c / norm, -s / norm, s / norm, c / norm;
+  const Vec2 back = u.L[0] + rot * (qm - u.L[n]);  // qm in portal 0's frame
+  const Vec2 d = back - q1;
+  const double den = cross2(e0, d);
+  if (std::abs(den) < 1e-300) return -1;
+  return std::clamp(cross2(q1 - u.L[0], d) / den, 0.0, 1.0);
+}
+
+/// Fixed point on the funnel's combinatorics: solve for t with the current
+/// first and last corners, recompute the funnel, repeat until the corners
+/// stop changing (usually two or three funnels). Returns −1 if it does not
+/// settle, leaving the search to optimiseT.
+double combinatorialT(const Unfolding& u, double t0, Path& work) {
+  const int n = static_cast<int>(u.L.size()) - 1;
+  double t = t0;
+  auto ends = [&](const Path& p, Vec2& q1, Vec2& qm) {
+    if (p.corners.empty()) {
+      // No corner: the ring is straight all round; minimise |T(P) − P|.
+      const Vec2 A = u.L[n] - u.L[0];
+      const Vec2 B = (u.R[n] - u.L[n]) - (u.R[0] - u.L[0]);
+      const double bb = B.squaredNorm();
+      return bb > 0 ? std::clamp(-A.dot(B) / bb, 0.0, 1.0) : t;
+    }
+    const Corner& f = p.corners.front();
+    const Corner& l = p.corners.back();
+    q1 = f.left ? u.L[f.portal] : u.R[f.portal];
+    qm = l.left ? u.L[l.portal] : u.R[l.portal];
+    return -2.0;
+  };
+  std::pair<int, int> prev{-1, -1};
+  for (int it = 0; it < 8; ++it) {
+    funnel(u, t, work);
+    const std::pair<int, int> key =
+        work.corners.empty() ? std::pair<int, int>{-3, -3}
+                             : std::pair<int, int>{2 * work.corners.front().portal + work.corners.front().left,
+                                                   2 * work.corners.back().portal + work.corners.back().left};
+    if (key == prev) return t;
+    prev = key;
+    Vec2 q1 = Vec2::Zero(), qm = Vec2::Zero();
+    const double direct = ends(work, q1, qm);
+    const double next = direct > -2.0 ? direct : straightT(u, q1, qm);
+    if (next < 0) return -1;
+    t = next;
+  }
+  return -1;
+}
+
 double optimiseT(const Unfolding& u, int iterations, bool* at_end, double hint, double tolerance) {
   thread_local Path work;
   auto D = [&](double t) {
@@ -236,6 +293,15 @@ double optimiseT(const Unfolding& u, int iterations, bool* at_end, double hint, 
     return work.length;
   };
   *at_end = true;
+  {
+    const double tc = combinatorialT(u, hint > 0 && hint < 1 ? hint : 0.5, work);
+    // Near an endpoint the minimum may be a kink at the vertex: leave that
+    // to the bracketed search below.
+    if (tc > 1e-9 && tc < 1 - 1e-9) {
+      *at_end = false;
+      return tc;
+    }
+  }
   double a = 0, fa = 0, b = 1, fb = 0;
   bool bracketed = false;
   if (hint > 0 && hint < 1) {  // warm start: the crossing moved little since the last round
