@@ -37,8 +37,21 @@ void planAll(benchmark::State& state, const std::string& name, int subdivisions)
   for (const auto& [k, v] : step) state.counters[k + "_ms"] = v / state.iterations();
 }
 
+void field(benchmark::State& state, const std::string& method, int steiner) {
+  const auto& m = meshFor("elephant", 2);
+  topology::FieldOptions o;
+  o.method = method;
+  o.steiner_points = std::max(1, steiner);
+  for (auto _ : state) benchmark::DoNotOptimize(topology::computeField(m, core::Vec3::UnitZ(), o));
+  state.counters["faces"] = m.numFaces();
+}
+
 }  // namespace
 
+BENCHMARK_CAPTURE(field, edge_graph_89k, std::string("edge_graph"), 0)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(field, steiner1_89k, std::string("steiner"), 1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(field, steiner2_89k, std::string("steiner"), 2)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(field, steiner3_89k, std::string("steiner"), 3)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(planAll, elephant_5k, std::string("elephant"), 0)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(planAll, knot1_6k, std::string("knot1"), 0)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(planAll, femur_8k, std::string("femur"), 0)->Unit(benchmark::kMillisecond);

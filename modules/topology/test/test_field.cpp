@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "ropecage/core/shapes.hpp"
@@ -24,27 +25,45 @@ TEST(Field, SourcesAreTheLowestVertices) {
   EXPECT_NEAR(m.position(s[0]).z(), -1.0, 1e-9);
 }
 
-TEST(Field, SteinerIsCloserToTheGeodesicThanTheEdgeGraph) {
-  // On the unit sphere the geodesic distance from the south pole to the
-  // north pole is π; edge paths zig-zag and overestimate.
+namespace {
+/// Mean relative error against the exact geodesic distance on the unit
+/// sphere from the south pole, acos(−z), over vertices away from the pole.
+double meanRelativeError(const core::SurfaceMesh& m, const std::vector<double>& g) {
+  double sum = 0;
+  int n = 0;
+  for (int v = 0; v < m.numVertices(); ++v) {
+    const double exact = std::acos(std::clamp(-m.position(v).z(), -1.0, 1.0));
+    if (exact < 0.1) continue;
+    sum += (g[v] - exact) / exact;
+    ++n;
+  }
+  return sum / n;
+}
+}  // namespace
+
+TEST(Field, SteinerPointsApproachTheGeodesicDistance) {
+  // Edge paths zig-zag; Steiner points cut across faces (Kanai & Suzuki).
   const auto m = sphere(4);
   topology::FieldOptions o;
   o.ground_tolerance = 1e-6;
   o.method = "edge_graph";
   const auto edge = topology::computeField(m, Vec3::UnitZ(), o);
   o.method = "steiner";
-  o.steiner_points = 3;
-  const auto st = topology::computeField(m, Vec3::UnitZ(), o);
-  // Exact geodesic on the polyhedron is a little under π (inscribed).
-  EXPECT_GT(edge.max_value, st.max_value);
-  EXPECT_NEAR(st.max_value, M_PI, 0.02 * M_PI);
-  EXPECT_GT(st.graph_nodes, edge.graph_nodes);
-  // Every vertex: Steiner distance ≤ edge distance, and ≥ straight-line distance.
-  const Vec3 south(0, 0, -1);
-  for (int v = 0; v < m.numVertices(); ++v) {
-    EXPECT_LE(st.values[v], edge.values[v] + 1e-12);
-    EXPECT_GE(st.values[v], (m.position(v) - south).norm() - 1e-9);
+  double previous = meanRelativeError(m, edge.values);
+  EXPECT_GT(previous, 0.04);  // measured: +6.3 %
+  for (int k : {1, 2, 3, 5}) {
+    o.steiner_points = k;
+    const auto st = topology::computeField(m, Vec3::UnitZ(), o);
+    const double err = meanRelativeError(m, st.values);
+    EXPECT_LT(err, previous) << k << " Steiner points";
+    previous = err;
+    EXPECT_GT(st.graph_nodes, edge.graph_nodes);
+    for (int v = 0; v < m.numVertices(); ++v) {
+      EXPECT_LE(st.values[v], edge.values[v] + 1e-12);
+      EXPECT_GE(st.values[v], (m.position(v) - Vec3(0, 0, -1)).norm() - 1e-9);  // never below the chord
+    }
   }
+  EXPECT_LT(previous, 0.005);  // 5 points: measured +0.15 %
 }
 
 TEST(Field, RejectsBadOptions) {
