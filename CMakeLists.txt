@@ -12,6 +12,7 @@ endif()
 
 option(ROPECAGE_BUILD_TESTS "Build the gtest binaries" ON)
 option(ROPECAGE_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
+option(ROPECAGE_BUILD_LCM "Build the LCM message types, transport and pipeline stages" ON)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CGAL REQUIRED)
@@ -50,6 +51,9 @@ function(ropecage_module name)
   endif()
 endfunction()
 
+if(ROPECAGE_BUILD_LCM)
+  add_subdirectory(lcm_types)
+endif()
 add_subdirectory(modules/core)
 add_subdirectory(modules/topology)
 add_subdirectory(modules/rings)
