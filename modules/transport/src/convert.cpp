@@ -1,0 +1,111 @@
+#include "ropecage/transport/convert.hpp"
+
+#include <cmath>
+
+#include "ropecage/transport/transport.hpp"
+
+namespace ropecage::transport {
+
+using core::InputError;
+
+ropecage::header_t makeHeader(std::int64_t seq, const std::string& frame_name, std::int64_t utime) {
+  ropecage::header_t h;
+  h.utime = utime ? utime : nowUtime();
+  h.seq = seq;
+  h.frame_name = frame_name;
+  return h;
+}
+
+ropecage::mesh_t toMeshMessage(const ropecage::header_t& header, const core::TriangleSoup& soup, const core::Vec3& up,
+                               double ground_height, bool valid, const std::string& summary, int genus) {
+  ropecage::mesh_t m;
+  m.header = header;
+  m.num_vertices = static_cast<int32_t>(soup.points.size());
+  m.vertices.reserve(soup.points.size());
+  for (const auto& p : soup.points) m.vertices.push_back({p.x(), p.y(), p.z()});
+  m.num_triangles = static_cast<int32_t>(soup.triangles.size());
+  m.triangles.reserve(soup.triangles.size());
+  for (const auto& t : soup.triangles) m.triangles.push_back({t[0], t[1], t[2]});
+  m.up[0] = up.x();
+  m.up[1] = up.y();
+  m.up[2] = up.z();
+  m.ground_height = ground_height;
+  m.valid = valid;
+  m.validation_summary = summary;
+  m.genus = genus;
+  return m;
+}
+
+MeshInput fromMeshMessage(const ropecage::mesh_t& m) {
+  MeshInput in;
+  if (m.num_vertices < 0 || m.num_triangles < 0 || static_cast<size_t>(m.num_vertices) != m.vertices.size() ||
+      static_cast<size_t>(m.num_triangles) != m.triangles.size())
+    throw InputError("mesh_t: array sizes do not match num_vertices/num_triangles");
+  if (m.num_triangles == 0) throw InputError("mesh_t: the mesh has no triangles");
+  in.soup.points.reserve(m.vertices.size());
+  for (int32_t i = 0; i < m.num_vertices; ++i) {
+    const auto& v = m.vertices[i];
+    if (v.size() != 3) throw InputError("mesh_t: vertex " + std::to_string(i) + " does not have 3 coordinates");
+    const core::Vec3 p(v[0], v[1], v[2]);
+    if (!p.allFinite()) throw InputError("mesh_t: vertex " + std::to_string(i) + " has a non-finite coordinate");
+    in.soup.points.push_back(p);
+  }
+  in.soup.triangles.reserve(m.triangles.size());
+  for (int32_t f = 0; f < m.num_triangles; ++f) {
+    const auto& t = m.triangles[f];
+    if (t.size() != 3) throw InputError("mesh_t: triangle " + std::to_string(f) + " does not have 3 corners");
+    for (int k = 0; k < 3; ++k)
+      if (t[k] < 0 || t[k] >= m.num_vertices)
+        throw InputError("mesh_t: triangle " + std::to_string(f) + " refers to vertex " + std::to_string(t[k]) +
+                         " but the mesh has " + std::to_string(m.num_vertices) + " vertices");
+    in.soup.triangles.push_back({t[0], t[1], t[2]});
+  }
+  in.up = core::Vec3(m.up[0], m.up[1], m.up[2]);
+  if (!in.up.allFinite() || in.up.norm() < 1e-12) throw InputError("mesh_t: up must be a finite non-zero vector");
+  in.up.normalize();
+  if (!std::isfinite(m.ground_height)) throw InputError("mesh_t: ground_height is not finite");
+  in.ground_height = m.ground_height;
+  return in;
+}
+
+ropecage::ring_set_t toRingSetMessage(const ropecage::header_t& header, const ropecage::mesh_t& mesh,
+                                      const rings::PlanResult& plan) {
+  ropecage::ring_set_t s;
+  s.header = header;
+  s.mesh = mesh;
+  s.num_rings = static_cast<int32_t>(plan.rings.size());
+  for (const auto& r : plan.rings) {
+    ropecage::ring_t m;
+    m.num_points = static_cast<int32_t>(r.points.size());
+    for (size_t i = 0; i < r.points.size(); ++i) {
+      const auto& p = r.points[i].position;
+      const auto& n = r.normals[i];
+      m.points.push_back({p.x(), p.y(), p.z()});
+      m.normals.push_back({n.x(), n.y(), n.z()});
+    }
+    m.length = r.length;
+    m.initial_length = r.initial_length;
+    m.isovalue = r.isovalue;
+    m.simple = r.caging.simple;
+    m.separating = r.caging.simple && r.caging.separating;
+    m.escape_margin = (m.separating && std::isfinite(r.caging.escape_margin)) ? r.caging.escape_margin : -1.0;
+    const double res = r.certificate.residual();
+    m.residual = std::isfinite(res) ? res : -1.0;
+    s.rings.push_back(std::move(m));
+  }
+  return s;
+}
+
+ropecage::stage_status_t makeStatus(const std::string& stage, const ropecage::header_t& input, bool ok,
+                                    const std::string& reason, double latency_ms) {
+  ropecage::stage_status_t s;
+  s.header = makeHeader(input.seq, input.frame_name);
+  s.stage = stage;
+  s.input_seq = input.seq;
+  s.ok = ok;
+  s.reason = reason;
+  s.latency_ms = latency_ms;
+  return s;
+}
+
+}  // namespace ropecage::transport

@@ -1,0 +1,141 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "ropecage/core/shapes.hpp"
+#include "ropecage/depth_frame_t.hpp"
+#include "ropecage/grasp_set_t.hpp"
+#include "ropecage/point_cloud_t.hpp"
+#include "ropecage/transport/convert.hpp"
+#include "ropecage/transport/transport.hpp"
+
+using namespace ropecage;
+using transport::RawMessage;
+
+namespace {
+
+template <class T>
+RawMessage encode(const T& msg, const std::string& channel = "CH") {
+  RawMessage m;
+  m.channel = channel;
+  m.data.resize(msg.getEncodedSize());
+  msg.encode(m.data.data(), 0, static_cast<int>(m.data.size()));
+  return m;
+}
+
+/// encode → decode gives the same bytes again; a flipped byte in the
+/// fingerprint and a truncation both fail with a message naming the type.
+template <class T>
+void roundTrip(const T& msg) {
+  const RawMessage raw = encode(msg);
+  T back;
+  std::string err;
+  ASSERT_TRUE(transport::decode(raw, &back, &err)) << err;
+  EXPECT_EQ(encode(back).data, raw.data) << T::getTypeName();
+  RawMessage corrupt = raw;
+  corrupt.data[0] ^= 0x5a;  // fingerprint
+  EXPECT_FALSE(transport::decode(corrupt, &back, &err));
+  EXPECT_NE(err.find(std::string("not a valid ") + T::getTypeName()), std::string::npos) << err;
+  RawMessage truncated = raw;
+  truncated.data.resize(raw.data.size() / 2);
+  EXPECT_FALSE(transport::decode(truncated, &back, &err)) << T::getTypeName();
+}
+
+ropecage::mesh_t spoolMessage() {
+  const auto s = core::shapes::spool(0.05, 0.02, 0.1, 24, 32);
+  return transport::toMeshMessage(transport::makeHeader(7, "world"), s, core::Vec3::UnitZ(), 0.0, true,
+                                  "closed orientable 2-manifold", 0);
+}
+
+}  // namespace
+
+TEST(Messages, EveryTypeRoundTripsAndRejectsCorruptBytes) {
+  roundTrip(transport::makeHeader(3, "world", 123456));
+  ropecage::point_cloud_t pc;
+  pc.header = transport::makeHeader(1, "world");
+  pc.width = 3;
+  pc.height = 1;
+  pc.num_points = 3;
+  pc.x = {0.f, 1.f, NAN};
+  pc.y = {0.f, 2.f, 0.f};
+  pc.z = {1.f, 3.f, 0.f};
+  pc.num_colors = 0;
+  pc.sensor_pose.orientation[0] = 1;
+  roundTrip(pc);
+  ropecage::depth_frame_t df;
+  df.header = transport::makeHeader(2, "world");
+  df.width = 2;
+  df.height = 2;
+  df.num_pixels = 4;
+  df.depth = {0, 1000, 1200, 32000};
+  df.fx = df.fy = 525;
+  df.cx = 0.5;
+  df.cy = 0.5;
+  df.depth_scale = 0.001;
+  roundTrip(df);
+  const auto mesh = spoolMessage();
+  roundTrip(mesh);
+  rings::PlanResult plan;
+  plan.rings.resize(1);
+  plan.rings[0].points = {rings::SurfacePoint{}, rings::SurfacePoint{}};
+  plan.rings[0].normals = {core::Vec3::UnitX(), core::Vec3::UnitY()};
+  plan.rings[0].caging.separating = false;
+  roundTrip(transport::toRingSetMessage(transport::makeHeader(7, "world"), mesh, plan));
+  ropecage::grasp_set_t gs;
+  gs.header = transport::makeHeader(9, "world");
+  gs.num_grasps = 1;
+  gs.grasps.resize(1);
+  gs.grasps[0].reason = "table collision";
+  gs.status = "0 accepted of 1";
+  roundTrip(gs);
+  roundTrip(transport::makeStatus("rc-rings", mesh.header, false, "mesh_t: the mesh has no triangles", 1.5));
+}
+
+TEST(Messages, MeshMessageChecksEveryValue) {
+  auto m = spoolMessage();
+  const auto in = transport::fromMeshMessage(m);
+  EXPECT_EQ(in.soup.points.size(), static_cast<size_t>(m.num_vertices));
+  EXPECT_EQ(in.soup.triangles.size(), static_cast<size_t>(m.num_triangles));
+  auto expectError = [](const ropecage::mesh_t& bad, const std::string& what) {
+    try {
+      transport::fromMeshMessage(bad);
+      FAIL() << "no error for " << what;
+    } catch (const core::InputError& e) {
+      EXPECT_EQ(std::string(e.what()), what);
+    }
+  };
+  auto nan = m;
+  nan.vertices[12][1] = NAN;
+  expectError(nan, "mesh_t: vertex 12 has a non-finite coordinate");
+  auto range = m;
+  range.triangles[5][2] = m.num_vertices;
+  expectError(range, "mesh_t: triangle 5 refers to vertex " + std::to_string(m.num_vertices) + " but the mesh has " +
+                         std::to_string(m.num_vertices) + " vertices");
+  auto count = m;
+  count.num_vertices += 1;
+  expectError(count, "mesh_t: array sizes do not match num_vertices/num_triangles");
+  auto up = m;
+  up.up[0] = up.up[1] = up.up[2] = 0;
+  expectError(up, "mesh_t: up must be a finite non-zero vector");
+  auto empty = m;
+  empty.num_triangles = 0;
+  empty.triangles.clear();
+  expectError(empty, "mesh_t: the mesh has no triangles");
+}
+
+TEST(InMemoryTransport, DeliversTypedMessagesAndReportsUndecodableOnes) {
+  transport::InMemoryTransport t;
+  int got = 0;
+  std::string error;
+  transport::subscribe<ropecage::stage_status_t>(
+      t, "STATUS", [&](const ropecage::stage_status_t& s, const RawMessage&) { got += s.ok ? 1 : 0; },
+      [&](const std::string& e, const RawMessage&) { error = e; });
+  transport::publish(t, "STATUS", transport::makeStatus("x", transport::makeHeader(1, "w"), true, "", 0));
+  transport::publish(t, "OTHER", transport::makeStatus("x", transport::makeHeader(2, "w"), true, "", 0));
+  t.inject("STATUS", {1, 2, 3});
+  EXPECT_EQ(t.handle(0), 3);
+  EXPECT_EQ(got, 1);
+  EXPECT_EQ(error, "undecodable message on STATUS: not a valid stage_status_t (3 bytes)");
+  EXPECT_EQ(t.publishedOn("OTHER").size(), 1u);
+  EXPECT_EQ(t.handle(0), 0);
+}
