@@ -7,3 +7,24 @@ target_compile_options(ropecage_planio PRIVATE -Wall -Wextra)
 
 add_executable(rc-plan rc_plan.cpp)
 target_link_libraries(rc-plan PRIVATE ropecage_planio CLI11::CLI11 spdlog::spdlog)
+
+if(ROPECAGE_BUILD_LCM)
+  # Stage logic (socket-free, unit-tested with the in-memory transport) and the stage executables.
+  add_library(ropecage_stages src/stages.cpp)
+  target_include_directories(ropecage_stages PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(ropecage_stages PUBLIC ropecage_planio ropecage::transport PRIVATE yaml-cpp)
+  target_compile_options(ropecage_stages PRIVATE -Wall -Wextra)
+
+  add_executable(rc-rings rc_rings.cpp)
+  target_link_libraries(rc-rings PRIVATE ropecage_stages CLI11::CLI11 spdlog::spdlog)
+
+  add_executable(rc-launch rc_launch.cpp)
+  target_link_libraries(rc-launch PRIVATE CLI11::CLI11 yaml-cpp)
+
+  if(ROPECAGE_BUILD_TESTS)
+    add_executable(test_pipeline test/test_stages.cpp)
+    target_link_libraries(test_pipeline PRIVATE ropecage_stages GTest::gtest GTest::gtest_main)
+    target_compile_definitions(test_pipeline PRIVATE ROPECAGE_DATA_DIR="${ROPECAGE_DATA_DIR}")
+    gtest_discover_tests(test_pipeline DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  endif()
+endif()

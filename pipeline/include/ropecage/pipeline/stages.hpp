@@ -1,0 +1,52 @@
+// ropecage/pipeline/stages.hpp — the logic of the LCM stage processes, free of
+// sockets: each stage subscribes on a Transport, and for every input seq
+// publishes exactly one result or one error status (ropecage::stage_status_t)
+// and goes on. Unit-tested with transport::InMemoryTransport.
+#pragma once
+
+#include <string>
+
+#include "ropecage/pipeline/plan_io.hpp"
+#include "ropecage/mesh_t.hpp"
+#include "ropecage/transport/transport.hpp"
+
+namespace ropecage::pipeline {
+
+/// Channel names (configurable in configs/pipeline.yaml).
+struct Channels {
+  std::string cloud = "ROPECAGE_CLOUD";
+  std::string depth = "ROPECAGE_DEPTH";
+  std::string mesh = "ROPECAGE_MESH";
+  std::string rings = "ROPECAGE_RINGS";
+  std::string grasps = "ROPECAGE_GRASPS";
+  std::string status = "ROPECAGE_STATUS";
+};
+
+/// The pipeline file: LCM URL, channels, and per-stage settings.
+struct PipelineConfig {
+  std::string lcm_url;            ///< "" = LCM_DEFAULT_URL (or LCM's default)
+  Channels channels;
+  std::string rings_config;       ///< rc-rings: planner YAML (configs/rings.yaml); "" = defaults
+  std::string base_dir;           ///< directory the file was read from (relative paths resolve here)
+};
+
+/// Reads configs/pipeline.yaml-style files; throws InputError naming the key.
+PipelineConfig loadPipelineConfig(const std::string& path);
+
+/// rc-rings: mesh_t in → ring_set_t out (one per mesh; the largest component
+/// when a mesh has several), status for every input.
+class RingsStage {
+ public:
+  RingsStage(transport::Transport& t, Channels channels, PlanConfig config);
+  int handled() const { return handled_; }
+
+ private:
+  void onMesh(const ropecage::mesh_t& msg);
+  void onError(const std::string& reason);
+  transport::Transport& t_;
+  Channels ch_;
+  PlanConfig config_;
+  int handled_ = 0;
+};
+
+}  // namespace ropecage::pipeline

@@ -1,0 +1,100 @@
+#include <gtest/gtest.h>
+
+#include "ropecage/core/shapes.hpp"
+#include "ropecage/pipeline/stages.hpp"
+#include "ropecage/ring_set_t.hpp"
+#include "ropecage/stage_status_t.hpp"
+#include "ropecage/transport/convert.hpp"
+
+using namespace ropecage;
+
+namespace {
+
+ropecage::mesh_t meshMessage(const core::TriangleSoup& s, std::int64_t seq) {
+  return transport::toMeshMessage(transport::makeHeader(seq, "world"), s, core::Vec3::UnitZ(), 0.0, true, "", 0);
+}
+
+std::vector<ropecage::stage_status_t> statuses(const transport::InMemoryTransport& t, const std::string& ch) {
+  std::vector<ropecage::stage_status_t> out;
+  for (const auto& m : t.publishedOn(ch)) {
+    ropecage::stage_status_t s;
+    EXPECT_TRUE(transport::decode(m, &s, nullptr));
+    out.push_back(s);
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(RingsStage, SpoolMeshInRingSetOutWithTheNeckRing) {
+  transport::InMemoryTransport t;
+  pipeline::Channels ch;
+  pipeline::RingsStage stage(t, ch, {});
+  const double r = 0.02;
+  transport::publish(t, ch.mesh, meshMessage(core::shapes::spool(0.05, r, 0.1, 32, 64), 41));
+  t.handle(0);
+  const auto out = t.publishedOn(ch.rings);
+  ASSERT_EQ(out.size(), 1u);
+  ropecage::ring_set_t rs;
+  ASSERT_TRUE(transport::decode(out[0], &rs, nullptr));
+  EXPECT_EQ(rs.header.seq, 41);
+  EXPECT_GT(rs.mesh.num_triangles, 0);
+  bool neck = false;
+  for (const auto& ring : rs.rings) neck = neck || std::abs(ring.length - 2 * M_PI * r) < 0.01 * 2 * M_PI * r;
+  EXPECT_TRUE(neck);
+  const auto st = statuses(t, ch.status);
+  ASSERT_EQ(st.size(), 1u);
+  EXPECT_TRUE(st[0].ok);
+  EXPECT_EQ(st[0].input_seq, 41);
+  EXPECT_EQ(st[0].stage, "rc-rings");
+}
+
+TEST(RingsStage, BadMessagesGiveOneErrorStatusEachAndTheStageGoesOn) {
+  transport::InMemoryTransport t;
+  pipeline::Channels ch;
+  pipeline::RingsStage stage(t, ch, {});
+  t.inject(ch.mesh, {0xde, 0xad, 0xbe, 0xef});  // undecodable
+  auto nan = meshMessage(core::shapes::icosphere(1.0, 1), 2);
+  nan.vertices[3][0] = NAN;
+  transport::publish(t, ch.mesh, nan);
+  auto open = meshMessage(core::shapes::icosphere(1.0, 1), 3);
+  open.triangles.pop_back();
+  open.num_triangles -= 1;
+  transport::publish(t, ch.mesh, open);
+  transport::publish(t, ch.mesh, meshMessage(core::shapes::icosphere(1.0, 2), 4));  // fine: no rings
+  t.handle(0);
+  const auto st = statuses(t, ch.status);
+  ASSERT_EQ(st.size(), 4u);
+  EXPECT_FALSE(st[0].ok);
+  EXPECT_EQ(st[0].reason, "undecodable message on ROPECAGE_MESH: not a valid mesh_t (4 bytes)");
+  EXPECT_FALSE(st[1].ok);
+  EXPECT_EQ(st[1].input_seq, 2);
+  EXPECT_EQ(st[1].reason, "mesh_t: vertex 3 has a non-finite coordinate");
+  EXPECT_FALSE(st[2].ok);
+  EXPECT_EQ(st[2].input_seq, 3);
+  EXPECT_EQ(st[2].reason, "mesh is not a closed, orientable 2-manifold: 3 border edges in 1 hole");
+  EXPECT_TRUE(st[3].ok);
+  EXPECT_EQ(t.publishedOn(ch.rings).size(), 1u);
+  EXPECT_EQ(stage.handled(), 4);
+}
+
+TEST(PipelineConfig, RejectsUnknownKeysAndChannels) {
+  const std::string dir = ::testing::TempDir();
+  auto write = [&](const std::string& name, const std::string& text) {
+    const std::string p = dir + "/" + name;
+    FILE* f = std::fopen(p.c_str(), "w");
+    std::fputs(text.c_str(), f);
+    std::fclose(f);
+    return p;
+  };
+  const auto ok = pipeline::loadPipelineConfig(write("ok.yaml", "lcm_url: udpm://239.255.76.67:7667?ttl=0\nchannels:\n  mesh: M\n"));
+  EXPECT_EQ(ok.channels.mesh, "M");
+  EXPECT_EQ(ok.channels.rings, "ROPECAGE_RINGS");
+  try {
+    pipeline::loadPipelineConfig(write("bad.yaml", "channels:\n  meshes: M\n"));
+    FAIL();
+  } catch (const core::InputError& e) {
+    EXPECT_STREQ(e.what(), "pipeline config: unknown channel 'channels.meshes' (known: cloud, depth, grasps, mesh, rings, status)");
+  }
+  EXPECT_THROW(pipeline::loadPipelineConfig(write("bad2.yaml", "lcm: x\n")), core::InputError);
+}
