@@ -18,6 +18,12 @@ if(ROPECAGE_BUILD_LCM)
   add_executable(rc-rings rc_rings.cpp)
   target_link_libraries(rc-rings PRIVATE ropecage_stages CLI11::CLI11 spdlog::spdlog)
 
+  add_executable(rc-source rc_source.cpp)
+  target_link_libraries(rc-source PRIVATE ropecage_stages CLI11::CLI11 spdlog::spdlog)
+
+  add_executable(rc-collect rc_collect.cpp)
+  target_link_libraries(rc-collect PRIVATE ropecage_stages CLI11::CLI11)
+
   add_executable(rc-launch rc_launch.cpp)
   target_link_libraries(rc-launch PRIVATE CLI11::CLI11 yaml-cpp)
 

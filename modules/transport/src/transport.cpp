@@ -1,7 +1,9 @@
 #include "ropecage/transport/transport.hpp"
 
 #include <chrono>
+#include <cerrno>
 #include <cstdlib>
+#include <cstring>
 
 #include <lcm/lcm-cpp.hpp>
 
@@ -70,7 +72,10 @@ class LcmTransport final : public Transport {
   }
   int handle(int timeout_ms) override {
     const int r = lcm_.handleTimeout(timeout_ms);
-    if (r < 0) throw std::runtime_error("LCM handle failed");
+    if (r < 0) {
+      if (errno == EINTR) return 0;  // a signal (e.g. SIGTERM at shutdown) interrupted the wait
+      throw std::runtime_error(std::string("LCM handle failed: ") + std::strerror(errno));
+    }
     return r;
   }
 

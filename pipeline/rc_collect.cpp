@@ -1,0 +1,173 @@
+// rc-collect — collects a running pipeline's results while a dataset is
+// replayed (e.g. with lcm-logplayer), and writes them to a JSON file with a
+// summary line per frame:
+//   frame 3: 7 rings, 12 grasps (5 accepted), latency 31.2 ms
+// It stops when --expect frames have a final result or an error status, on
+// --timeout, or on SIGINT. The LCM log of the same traffic is lcm-logger's job.
+#include <csignal>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <set>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "ropecage/depth_frame_t.hpp"
+#include "ropecage/grasp_set_t.hpp"
+#include "ropecage/mesh_t.hpp"
+#include "ropecage/point_cloud_t.hpp"
+#include "ropecage/pipeline/stages.hpp"
+#include "ropecage/ring_set_t.hpp"
+#include "ropecage/stage_status_t.hpp"
+#include "ropecage/transport/transport.hpp"
+
+using namespace ropecage;
+using nlohmann::json;
+
+namespace {
+volatile std::sig_atomic_t g_stop = 0;
+void onSignal(int) { g_stop = 1; }
+
+struct Frame {
+  json rings = nullptr;
+  json grasps = nullptr;
+  std::vector<json> errors;
+  double latency_ms = -1;
+  bool done = false;
+};
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"rc-collect: write every ring/grasp set and error status of a running pipeline to JSON"};
+  std::string config, out = "results.json", final_stage = "grasps", input = "cloud", lcm_url;
+  int expect = 0;
+  double timeout_s = 60;
+  bool url_given = false;
+  app.add_option("--config", config, "pipeline YAML (channels, LCM URL)");
+  app.add_option("--out", out, "JSON file to write")->capture_default_str();
+  app.add_option("--final", final_stage, "last stage of the pipeline: rings or grasps")
+      ->check(CLI::IsMember({"rings", "grasps"}))
+      ->capture_default_str();
+  app.add_option("--input", input, "first channel of the pipeline (latency is measured from its messages): cloud, depth or mesh")
+      ->check(CLI::IsMember({"cloud", "depth", "mesh"}))
+      ->capture_default_str();
+  app.add_option("--expect", expect, "stop once this many frames are done (0 = until timeout/SIGINT)");
+  app.add_option("--timeout", timeout_s, "seconds to wait at most")->capture_default_str();
+  app.add_option("--lcm-url", lcm_url, "LCM URL (overrides the config)")->each([&](const std::string&) { url_given = true; });
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  try {
+    pipeline::PipelineConfig pc;
+    if (!config.empty()) pc = pipeline::loadPipelineConfig(config);
+    if (url_given) pc.lcm_url = lcm_url;
+    auto t = transport::makeLcmTransport(pc.lcm_url);
+    std::map<std::int64_t, Frame> frames;
+    std::map<std::int64_t, std::int64_t> input_seen;  // seq -> receive time of the pipeline's input
+    auto onInput = [&](std::int64_t seq, const transport::RawMessage& raw) { input_seen.emplace(seq, raw.recv_utime); };
+    auto latency = [&](std::int64_t seq, const transport::RawMessage& raw) {
+      const auto it = input_seen.find(seq);
+      return it == input_seen.end() ? -1.0 : (raw.recv_utime - it->second) / 1000.0;
+    };
+    if (input == "mesh")
+      transport::subscribe<ropecage::mesh_t>(
+          *t, pc.channels.mesh, [&](const ropecage::mesh_t& m, const transport::RawMessage& raw) { onInput(m.header.seq, raw); },
+          nullptr);
+    else if (input == "cloud")
+      transport::subscribe<ropecage::point_cloud_t>(
+          *t, pc.channels.cloud,
+          [&](const ropecage::point_cloud_t& m, const transport::RawMessage& raw) { onInput(m.header.seq, raw); }, nullptr);
+    else
+      transport::subscribe<ropecage::depth_frame_t>(
+          *t, pc.channels.depth,
+          [&](const ropecage::depth_frame_t& m, const transport::RawMessage& raw) { onInput(m.header.seq, raw); }, nullptr);
+    int done = 0;
+    auto finish = [&](std::int64_t seq, Frame& f) {
+      if (f.done) return;
+      f.done = true;
+      ++done;
+      std::cout << "frame " << seq << ": ";
+      if (!f.errors.empty() && f.rings.is_null() && f.grasps.is_null()) {
+        std::cout << "error from " << f.errors.back()["stage"].get<std::string>() << ": "
+                  << f.errors.back()["reason"].get<std::string>() << std::endl;
+        return;
+      }
+      std::cout << (f.rings.is_null() ? 0 : f.rings["rings"].size()) << " rings";
+      if (!f.grasps.is_null()) {
+        int accepted = 0;
+        for (const auto& g : f.grasps["grasps"]) accepted += g["accepted"].get<bool>();
+        std::cout << ", " << f.grasps["grasps"].size() << " grasps (" << accepted << " accepted)";
+      }
+      std::cout << ", latency " << f.latency_ms << " ms" << std::endl;
+    };
+    transport::subscribe<ropecage::ring_set_t>(
+        *t, pc.channels.rings,
+        [&](const ropecage::ring_set_t& m, const transport::RawMessage& raw) {
+          json rings = json::array();
+          for (const auto& r : m.rings)
+            rings.push_back({{"length", r.length},
+                             {"initial_length", r.initial_length},
+                             {"separating", r.separating},
+                             {"simple", r.simple},
+                             {"escape_margin", r.escape_margin},
+                             {"residual", r.residual},
+                             {"points", r.points}});
+          auto& f = frames[m.header.seq];
+          f.rings = {{"seq", m.header.seq}, {"rings", rings}, {"mesh_triangles", m.mesh.num_triangles}};
+          f.latency_ms = latency(m.header.seq, raw);
+          if (final_stage == "rings") finish(m.header.seq, f);
+        },
+        nullptr);
+    transport::subscribe<ropecage::grasp_set_t>(
+        *t, pc.channels.grasps,
+        [&](const ropecage::grasp_set_t& m, const transport::RawMessage& raw) {
+          json grasps = json::array();
+          for (const auto& g : m.grasps)
+            grasps.push_back({{"ring", g.ring},
+                              {"sample", g.sample},
+                              {"position", g.position},
+                              {"quaternion", g.quaternion},
+                              {"fingertips", g.fingertips},
+                              {"approach", g.approach},
+                              {"score", g.score},
+                              {"accepted", g.accepted},
+                              {"reason", g.reason}});
+          auto& f = frames[m.header.seq];
+          f.grasps = {{"seq", m.header.seq}, {"grasps", grasps}, {"status", m.status}};
+          f.latency_ms = latency(m.header.seq, raw);
+          if (final_stage == "grasps") finish(m.header.seq, f);
+        },
+        nullptr);
+    transport::subscribe<ropecage::stage_status_t>(
+        *t, pc.channels.status,
+        [&](const ropecage::stage_status_t& s, const transport::RawMessage&) {
+          if (s.ok) return;
+          auto& f = frames[s.input_seq];
+          f.errors.push_back({{"stage", s.stage}, {"reason", s.reason}, {"input_seq", s.input_seq}});
+          finish(s.input_seq, f);  // an error ends that frame: no later stage will answer it
+        },
+        nullptr);
+    std::signal(SIGINT, onSignal);
+    std::signal(SIGTERM, onSignal);
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+    while (!g_stop && (expect == 0 || done < expect) && std::chrono::steady_clock::now() < deadline) t->handle(100);
+    json j = json::array();
+    for (auto& [seq, f] : frames)
+      j.push_back({{"seq", seq},
+                   {"done", f.done},
+                   {"rings", f.rings},
+                   {"grasps", f.grasps},
+                   {"errors", f.errors},
+                   {"latency_ms", f.latency_ms}});
+    std::ofstream o(out);
+    o << json{{"frames", j}}.dump(1) << '\n';
+    std::cout << "collected " << done << " frame(s) into " << out << std::endl;
+    return expect > 0 && done < expect ? 3 : 0;
+  } catch (const core::InputError& e) {
+    std::cerr << "rc-collect: " << e.what() << '\n';
+    return 2;
+  }
+}
