@@ -42,3 +42,13 @@ rc_plan_test(config_empty_section config_empty_section)
 rc_plan_test(config_defaults config_defaults ${PROJECT_SOURCE_DIR}/configs/rings.yaml)  # configs/rings.yaml
 rc_plan_test(help help)                                     # (p)
 rc_plan_test(mesh_out mesh_out)                             # (q)
+
+# The LCM pipeline end to end, in a private network namespace (skipped when
+# one cannot be made, e.g. without root).
+if(ROPECAGE_BUILD_LCM)
+  add_test(NAME pipeline.integration
+           COMMAND ${ROPECAGE_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/pipeline_integration.sh
+                   $<TARGET_FILE_DIR:rc-launch> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/pipeline)
+  set_tests_properties(pipeline.integration PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77 LABELS "integration;lcm"
+                       RUN_SERIAL TRUE)
+endif()

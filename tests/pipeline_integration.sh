@@ -1,0 +1,88 @@
+#!/usr/bin/env bash
+# Integration test of the LCM pipeline, run inside a private network namespace
+# so no packet leaves the machine:
+#   unshare -n: lo up, multicast on, 224.0.0.0/4 routed to lo, ttl=0 URL.
+# 1. records a dataset (meshes published by rc-source) with lcm-logger,
+# 2. starts the pipeline with rc-launch, replays the log with lcm-logplayer,
+#    collects with rc-collect: every frame gets a result or an error status,
+#    and the rings equal those of rc-plan run offline on the same meshes,
+# 3. kills rc-rings mid-run: rc-launch restarts it and later frames still get results.
+# Usage: pipeline_integration.sh BIN_DIR SOURCE_DIR WORK_DIR
+set -euo pipefail
+BIN="$1"; SRC="$2"; WORK="$3"
+if [ "${RC_IN_NETNS:-}" != 1 ]; then
+  if ! command -v unshare >/dev/null || ! unshare -n true 2>/dev/null; then
+    echo "SKIP: cannot create a network namespace (needs root / unshare)"; exit 77
+  fi
+  exec unshare -n env RC_IN_NETNS=1 bash "$0" "$@"
+fi
+ip link set lo up
+ip link set lo multicast on
+ip route add 224.0.0.0/4 dev lo
+export LCM_DEFAULT_URL="udpm://239.255.76.67:7667?ttl=0"
+rm -rf "$WORK"; mkdir -p "$WORK"; cd "$WORK"
+CFG="$SRC/configs/pipeline.yaml"
+M="$SRC/datasets/meshes"
+MESHES=("$M/spool.off" "$M/eight.off" "$M/pipe.off" "$M/mushroom.off")  # the last one is open: an error status
+pids=()
+cleanup() { for p in "${pids[@]:-}"; do kill -INT "$p" 2>/dev/null || true; done; wait 2>/dev/null || true; }
+trap cleanup EXIT
+fail() { echo "FAIL: $*"; echo "--- rc-launch log"; cat launch.log 2>/dev/null || true; exit 1; }
+
+# 1. Record the dataset.
+lcm-logger -c ROPECAGE_MESH dataset.lcmlog >/dev/null 2>&1 & logger=$!
+sleep 0.3
+"$BIN/rc-source" --config "$CFG" --mesh "${MESHES[@]}" --up z --rate 20 >/dev/null
+sleep 0.3; kill -INT $logger; wait $logger || true
+[ -s dataset.lcmlog ] || fail "lcm-logger wrote nothing"
+
+# 2. Replay through the pipeline.
+"$BIN/rc-launch" "$CFG" > launch.log 2>&1 & launch=$!; pids+=($launch)
+sleep 1
+"$BIN/rc-collect" --config "$CFG" --input mesh --final rings --expect ${#MESHES[@]} --timeout 60 --out replay.json > collect.log &
+collect=$!
+sleep 0.3
+lcm-logplayer "dataset.lcmlog" >/dev/null
+wait $collect || fail "rc-collect did not see every frame: $(cat collect.log)"
+cat collect.log
+python3 - "$WORK/replay.json" "${#MESHES[@]}" <<'PY' || fail "replay results"
+import json, sys
+frames = json.load(open(sys.argv[1]))["frames"]
+n = int(sys.argv[2])
+assert len(frames) == n, f"{len(frames)} frames, expected {n}"
+for f in frames:
+    assert f["done"], f"frame {f['seq']} not answered"
+assert frames[-1]["errors"] and "border edges" in frames[-1]["errors"][0]["reason"], frames[-1]
+PY
+# The same rings as rc-plan offline.
+for i in 0 1 2; do
+  "$BIN/rc-plan" "${MESHES[$i]}" --up z --config "$SRC/configs/rings.yaml" --out offline_$i.json --log-level warn >/dev/null
+done
+python3 - "$WORK" <<'PY' || fail "pipeline rings differ from rc-plan"
+import json, sys, os
+w = sys.argv[1]
+frames = json.load(open(os.path.join(w, "replay.json")))["frames"]
+for i in range(3):
+    off = json.load(open(os.path.join(w, f"offline_{i}.json")))["components"][0]["rings"]
+    on = frames[i]["rings"]["rings"]
+    a = sorted(round(r["length"], 9) for r in off)
+    b = sorted(round(r["length"], 9) for r in on)
+    assert a == b, f"frame {i}: offline {a} vs pipeline {b}"
+    print(f"frame {i}: {len(a)} rings, identical to rc-plan")
+PY
+
+# 3. Kill rc-rings mid-run.
+"$BIN/rc-collect" --config "$CFG" --input mesh --final rings --expect 2 --timeout 60 --out after_kill.json > collect2.log &
+collect=$!
+sleep 0.3
+pkill -KILL -f "$BIN/rc-rings --config" || fail "no rc-rings to kill"
+for _ in $(seq 1 50); do grep -q "restarting rc-rings" launch.log && break; sleep 0.1; done
+grep -q "rc-rings was killed by signal" launch.log || fail "rc-launch did not report the dead stage"
+sleep 1.5  # restart backoff + start-up
+"$BIN/rc-source" --config "$CFG" --mesh "$M/spool.off" "$M/pipe.off" --first-seq 100 --rate 5 >/dev/null
+wait $collect || fail "no results after the restart: $(cat collect2.log)"
+cat collect2.log
+kill -INT $launch; wait $launch || fail "rc-launch did not exit cleanly"
+pids=()
+grep -q "\[rc-launch\] stopped" launch.log || fail "no clean shutdown"
+echo "pipeline integration: OK"
