@@ -52,3 +52,18 @@ if(ROPECAGE_BUILD_LCM)
   set_tests_properties(pipeline.integration PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77 LABELS "integration;lcm"
                        RUN_SERIAL TRUE)
 endif()
+
+# A Java program decodes messages that C++ encoded, with the types jar lcm-spy uses.
+if(ROPECAGE_BUILD_LCM AND ROPECAGE_TYPES_JAR)
+  add_executable(lcm_encode_samples lcm_encode_samples.cpp)
+  target_link_libraries(lcm_encode_samples PRIVATE ropecage::transport)
+  find_package(Java COMPONENTS Runtime Development)
+  set(JDIR ${CMAKE_CURRENT_BINARY_DIR}/java_decode)
+  set(JCP /usr/share/java/lcm.jar:${ROPECAGE_TYPES_JAR})
+  add_test(NAME lcm.java_decodes_cpp
+           COMMAND ${ROPECAGE_BASH} -c "set -e; mkdir -p ${JDIR}; $<TARGET_FILE:lcm_encode_samples> ${JDIR}; \
+${Java_JAVAC_EXECUTABLE} -nowarn -cp ${JCP} -d ${JDIR} ${CMAKE_CURRENT_SOURCE_DIR}/java/DecodeCppMessages.java; \
+${Java_JAVA_EXECUTABLE} -cp ${JCP}:${JDIR} DecodeCppMessages ${JDIR}")
+  set_tests_properties(lcm.java_decodes_cpp PROPERTIES TIMEOUT 300 LABELS "lcm;java"
+                       PASS_REGULAR_EXPRESSION "java decode: 4 C\\+\\+-encoded messages checked, OK")
+endif()
