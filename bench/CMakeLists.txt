@@ -6,3 +6,9 @@ target_compile_definitions(bench_rings PRIVATE ROPECAGE_DATA_DIR="${ROPECAGE_DAT
 # One-shot planner run on a (subdivided) mesh: per-step times and peak memory.
 add_executable(rc-bench-plan rc_bench_plan.cpp)
 target_link_libraries(rc-bench-plan PRIVATE ropecage::rings ropecage::core CLI11::CLI11)
+
+# Grasp planner (issue 3): 20 rings × 32 samples on ~89k faces, FCL collision included.
+add_executable(bench_grasp bench_grasp.cpp)
+target_link_libraries(bench_grasp PRIVATE ropecage::grasp ropecage::rings ropecage::core benchmark::benchmark)
+target_compile_definitions(bench_grasp PRIVATE ROPECAGE_DATA_DIR="${ROPECAGE_DATA_DIR}"
+                                               ROPECAGE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/configs")

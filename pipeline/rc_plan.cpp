@@ -21,13 +21,18 @@ int main(int argc, char** argv) {
       "Reads OFF/OBJ/PLY/STL, welds duplicate vertices, checks the mesh is a closed orientable 2-manifold\n"
       "(or repairs it with --repair), plans every connected component and writes result.json."};
   std::string mesh_path, up_text = "z", config_path, out_path, rings_ply, mesh_out, log_level = "info";
-  bool repair = false;
+  std::string gripper_path, grasps_ply;
+  bool repair = false, no_grasps = false;
   app.add_option("MESH", mesh_path, "mesh file (.off .obj .ply .stl)")->required();
   app.add_option("--up", up_text, "up direction: x, y, z, -x, -y, -z or a,b,c")->capture_default_str();
   app.add_option("--config", config_path, "YAML options (see configs/rings.yaml)");
   app.add_option("--out", out_path, "result JSON (docs/output-format.md)")->required();
   app.add_option("--rings-ply", rings_ply, "rings as PLY polylines, for MeshLab");
   app.add_option("--mesh-out", mesh_out, "write the mesh that was planned (after welding/repair), .off or .ply");
+  app.add_option("--gripper", gripper_path,
+                 "gripper YAML (configs/gripper/soft_two_finger.yaml, rope.yaml); default: the built-in soft gripper");
+  app.add_flag("--no-grasps", no_grasps, "plan rings only");
+  app.add_option("--grasps-ply", grasps_ply, "grasp candidates as PLY lines (green accepted, red rejected)");
   app.add_flag("--repair", repair, "repair a mesh that is not a closed orientable 2-manifold instead of rejecting it");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off")->capture_default_str();
   try {
@@ -42,7 +47,9 @@ int main(int argc, char** argv) {
   try {
     core::setLogLevel(log_level);
     const core::Vec3 up = pipeline::parseUp(up_text);
-    const pipeline::PlanConfig config = config_path.empty() ? pipeline::PlanConfig{} : pipeline::loadPlanConfig(config_path);
+    pipeline::PlanConfig config = config_path.empty() ? pipeline::PlanConfig{} : pipeline::loadPlanConfig(config_path);
+    config.grasps = !no_grasps;
+    if (!gripper_path.empty()) config.gripper = grasp::loadGripper(gripper_path);
     // Refuse an output format we cannot write before doing any work.
     if (!mesh_out.empty()) {
       const auto dot = mesh_out.rfind('.');
@@ -63,16 +70,23 @@ int main(int argc, char** argv) {
       pipeline::writeRingsPly(rings_ply, report);
       std::cout << "rings:  " << rings_ply << '\n';
     }
+    if (!grasps_ply.empty() && config.grasps) {
+      pipeline::writeGraspsPly(grasps_ply, report);
+      std::cout << "grasps: " << grasps_ply << '\n';
+    }
     if (!mesh_out.empty()) {
       core::saveMesh(mesh_out, report.planned);
       std::cout << "mesh:   " << mesh_out << '\n';
     }
-    size_t rings = 0, failed = 0;
+    size_t rings = 0, failed = 0, grasps = 0, accepted = 0;
     for (const auto& c : report.components) {
       rings += c.plan.rings.size();
       failed += !c.error.empty();
+      grasps += c.grasps.grasps.size();
+      accepted += c.grasps.accepted;
     }
     std::cout << report.components.size() << " component(s), " << rings << " ring(s)";
+    if (config.grasps) std::cout << ", " << grasps << " grasp candidate(s), " << accepted << " accepted";
     if (failed) std::cout << ", " << failed << " component(s) failed (see result)";
     std::cout << '\n';
     return failed == report.components.size() && failed > 0 ? 2 : 0;

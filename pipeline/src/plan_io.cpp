@@ -171,6 +171,13 @@ PlanReport planMeshFile(const std::string& path, const Vec3& up, bool repair, co
       spdlog::info("component {}: {} faces, genus {}: {} rings from {} initial ({} collapsed, {} merged) in {:.1f} ms",
                    i, cp.mesh.numFaces(), cp.mesh.genus(), cp.plan.rings.size(), cp.plan.initial_rings,
                    cp.plan.collapsed, cp.plan.merged, sw.elapsedMs());
+      if (config.grasps) {
+        sw.reset();
+        cp.grasps = grasp::planGrasps(cp.mesh, cp.plan.rings, r.up, cp.plan.field.ground_height, config.gripper,
+                                      config.grasp);
+        spdlog::info("component {}: grasps: {} ({} candidates) in {:.1f} ms", i, cp.grasps.status,
+                     cp.grasps.grasps.size(), sw.elapsedMs());
+      }
       if (!cp.plan.flood.eulerHolds())
         spdlog::warn("component {}: Euler's relation does not hold ({} vs {})", i, cp.plan.flood.flood_euler,
                      cp.plan.flood.mesh_euler);
@@ -234,6 +241,24 @@ json ringJson(const ComponentPlan& cp, const rings::PlannedRing& ring) {
   return j;
 }
 
+json graspJson(const grasp::Grasp& g) {
+  json rot = json::array();
+  for (int r = 0; r < 3; ++r) rot.push_back({g.rotation(r, 0), g.rotation(r, 1), g.rotation(r, 2)});
+  json j{{"ring", g.ring},
+         {"sample", g.sample},
+         {"position", vec(g.position)},
+         {"rotation", rot},
+         {"quaternion", {g.quaternion.x(), g.quaternion.y(), g.quaternion.z(), g.quaternion.w()}},
+         {"fingertips", {vec(g.fingertips[0]), vec(g.fingertips[1])}},
+         {"approach", vec(g.approach)},
+         {"ring_point", vec(g.ring_point)},
+         {"score", g.score},
+         {"accepted", g.accepted},
+         {"clearance", num(g.clearance)}};
+  if (!g.accepted) j["reason"] = g.reason;
+  return j;
+}
+
 }  // namespace
 
 json toJson(const PlanReport& r, const PlanConfig& config) {
@@ -273,6 +298,20 @@ json toJson(const PlanReport& r, const PlanConfig& config) {
     j["indices"] = "input";
   }
   j["up"] = vec(r.up);
+  if (config.grasps) {
+    const auto& gm = config.gripper;
+    j["gripper"] = {{"name", gm.name},
+                    {"palm", {gm.palm.x, gm.palm.y, gm.palm.z}},
+                    {"finger", {{"length", gm.finger.length},
+                                {"width", gm.finger.width},
+                                {"thickness", gm.finger.thickness},
+                                {"max_opening", gm.finger.max_opening},
+                                {"curl", gm.finger.curl}}},
+                    {"thresholds", {{"tau_g", gm.thresholds.tau_g},
+                                    {"tau_f", gm.thresholds.tau_f},
+                                    {"tau_tip", gm.thresholds.tau_tip},
+                                    {"samples_per_ring", gm.thresholds.samples_per_ring}}}};
+  }
   const auto& p = config.planner;
   j["options"] = {{"load", {{"weld", config.load.weld}, {"weld_tolerance", config.load.weld_tolerance}}},
                   {"repair", {{"fill_holes", config.repair.fill_holes},
@@ -341,6 +380,14 @@ json toJson(const PlanReport& r, const PlanConfig& config) {
     json t = json::object();
     for (const auto& s : pl.timings.steps) t[s.first] = s.second;
     t["total"] = pl.timings.total();
+    if (config.grasps) {
+      json gs = json::array();
+      for (const auto& g : cp.grasps.grasps) gs.push_back(graspJson(g));
+      c["grasps"] = gs;
+      c["grasp_status"] = cp.grasps.status;
+      c["grasps_accepted"] = cp.grasps.accepted;
+      t["grasps"] = cp.grasps.timings.total();
+    }
     c["timings_ms"] = t;
     comps.push_back(c);
   }
@@ -383,6 +430,32 @@ void writeRingsPly(const std::string& path, const PlanReport& r) {
       for (size_t i = 0; i < n; ++i) out << base + i << ' ' << base + (i + 1) % n << '\n';
       base += n;
     }
+  if (!out) throw InputError(path + ": write failed");
+}
+
+}  // namespace ropecage::pipeline
+
+namespace ropecage::pipeline {
+
+void writeGraspsPly(const std::string& path, const PlanReport& r) {
+  size_t n = 0;
+  for (const auto& cp : r.components) n += cp.grasps.grasps.size();
+  std::ofstream out(path);
+  if (!out) throw InputError(path + ": cannot open the file for writing");
+  out << "ply\nformat ascii 1.0\ncomment ropecage grasps: hand position p_g to fingertips f_0, f_1 and ring point "
+         "p_r; green = accepted, red = rejected\nelement vertex "
+      << 4 * n << "\nproperty double x\nproperty double y\nproperty double z\nproperty uchar red\nproperty uchar "
+                  "green\nproperty uchar blue\nelement edge "
+      << 3 * n << "\nproperty int vertex1\nproperty int vertex2\nend_header\n";
+  out.precision(17);
+  for (const auto& cp : r.components)
+    for (const auto& g : cp.grasps.grasps) {
+      const char* c = g.accepted ? " 40 200 60\n" : " 220 40 40\n";
+      for (const Vec3& p : {g.position, g.fingertips[0], g.fingertips[1], g.ring_point})
+        out << p.x() << ' ' << p.y() << ' ' << p.z() << c;
+    }
+  for (size_t i = 0; i < n; ++i)
+    out << 4 * i << ' ' << 4 * i + 1 << '\n' << 4 * i << ' ' << 4 * i + 2 << '\n' << 4 * i << ' ' << 4 * i + 3 << '\n';
   if (!out) throw InputError(path + ": write failed");
 }
 

@@ -53,10 +53,17 @@ PipelineConfig loadPipelineConfig(const std::string& path) {
     }
   }
   if (const auto st = root["stages"]) {
+    auto resolve = [&](std::string& path) {
+      if (!path.empty() && std::filesystem::path(path).is_relative())
+        path = (std::filesystem::path(c.base_dir) / path).string();
+    };
     if (const auto r = st["rc-rings"]) {
       str(r, "config", c.rings_config);
-      if (!c.rings_config.empty() && std::filesystem::path(c.rings_config).is_relative())
-        c.rings_config = (std::filesystem::path(c.base_dir) / c.rings_config).string();
+      resolve(c.rings_config);
+    }
+    if (const auto g = st["rc-grasp"]) {
+      str(g, "gripper", c.gripper);
+      resolve(c.gripper);
     }
   }
   return c;
@@ -96,6 +103,40 @@ void RingsStage::onMesh(const ropecage::mesh_t& msg) {
   } catch (const InputError& e) {
     spdlog::warn("seq {}: {}", msg.header.seq, e.what());
     transport::publish(t_, ch_.status, transport::makeStatus("rc-rings", msg.header, false, e.what(), sw.elapsedMs()));
+  }
+}
+
+GraspStage::GraspStage(transport::Transport& t, Channels channels, grasp::GripperModel gripper,
+                       grasp::GraspOptions options)
+    : t_(t), ch_(std::move(channels)), gripper_(std::move(gripper)), options_(options) {
+  grasp::validateGripper(gripper_);
+  grasp::validateOptions(options_);
+  transport::subscribe<ropecage::ring_set_t>(
+      t_, ch_.rings, [this](const ropecage::ring_set_t& m, const transport::RawMessage&) { onRings(m); },
+      [this](const std::string& e, const transport::RawMessage&) { onError(e); });
+}
+
+void GraspStage::onError(const std::string& reason) {
+  ++handled_;
+  spdlog::warn("{}", reason);
+  transport::publish(t_, ch_.status, transport::makeStatus("rc-grasp", transport::makeHeader(-1, ""), false, reason, 0));
+}
+
+void GraspStage::onRings(const ropecage::ring_set_t& msg) {
+  ++handled_;
+  core::Stopwatch sw;
+  try {
+    const transport::MeshInput in = transport::fromMeshMessage(msg.mesh);
+    const auto planned = transport::ringsFromMessage(msg);
+    const core::SurfaceMesh mesh(in.soup.points, in.soup.triangles);
+    const grasp::GraspResult r = grasp::planGrasps(mesh, planned, in.up, in.ground_height, gripper_, options_);
+    transport::publish(t_, ch_.grasps, transport::toGraspSetMessage(msg.header, r));
+    const double ms = sw.elapsedMs();
+    transport::publish(t_, ch_.status, transport::makeStatus("rc-grasp", msg.header, true, r.status, ms));
+    spdlog::info("seq {}: {} ({} candidates) in {:.1f} ms", msg.header.seq, r.status, r.grasps.size(), ms);
+  } catch (const InputError& e) {
+    spdlog::warn("seq {}: {}", msg.header.seq, e.what());
+    transport::publish(t_, ch_.status, transport::makeStatus("rc-grasp", msg.header, false, e.what(), sw.elapsedMs()));
   }
 }
 

@@ -2,6 +2,7 @@
 
 #include "ropecage/core/shapes.hpp"
 #include "ropecage/pipeline/stages.hpp"
+#include "ropecage/grasp_set_t.hpp"
 #include "ropecage/ring_set_t.hpp"
 #include "ropecage/stage_status_t.hpp"
 #include "ropecage/transport/convert.hpp"
@@ -97,4 +98,36 @@ TEST(PipelineConfig, RejectsUnknownKeysAndChannels) {
     EXPECT_STREQ(e.what(), "pipeline config: unknown channel 'channels.meshes' (known: cloud, depth, grasps, mesh, rings, status)");
   }
   EXPECT_THROW(pipeline::loadPipelineConfig(write("bad2.yaml", "lcm: x\n")), core::InputError);
+}
+
+TEST(GraspStage, RingSetInGraspSetOutAndBadInputGivesAnErrorStatus) {
+  transport::InMemoryTransport t;
+  pipeline::Channels ch;
+  pipeline::RingsStage rings(t, ch, {});
+  pipeline::GraspStage grasps(t, ch, grasp::GripperModel{});
+  const auto spool = core::shapes::spool(0.05, 0.02, 0.1, 32, 64);
+  transport::publish(t, ch.mesh, meshMessage(spool, 5));
+  t.handle(0);  // mesh -> rings
+  t.handle(0);  // rings -> grasps
+  const auto out = t.publishedOn(ch.grasps);
+  ASSERT_EQ(out.size(), 1u);
+  ropecage::grasp_set_t gs;
+  ASSERT_TRUE(transport::decode(out[0], &gs, nullptr));
+  EXPECT_EQ(gs.header.seq, 5);
+  EXPECT_GT(gs.num_grasps, 0);
+  for (size_t i = 1; i < gs.grasps.size(); ++i) EXPECT_GE(gs.grasps[i - 1].score, gs.grasps[i].score);
+  // A ring set with a NaN normal: one error status from rc-grasp, nothing on the grasps channel.
+  ropecage::ring_set_t bad;
+  ASSERT_TRUE(transport::decode(t.publishedOn(ch.rings)[0], &bad, nullptr));
+  bad.header.seq = 6;
+  bad.rings[0].normals[0][1] = NAN;
+  transport::publish(t, ch.rings, bad);
+  t.handle(0);
+  EXPECT_EQ(t.publishedOn(ch.grasps).size(), 1u);
+  const auto st = statuses(t, ch.status);
+  ASSERT_EQ(st.size(), 3u);  // rc-rings ok, rc-grasp ok, rc-grasp error
+  EXPECT_EQ(st[2].stage, "rc-grasp");
+  EXPECT_FALSE(st[2].ok);
+  EXPECT_EQ(st[2].input_seq, 6);
+  EXPECT_EQ(st[2].reason, "ring_set_t: ring 0: point 0 is not finite");
 }

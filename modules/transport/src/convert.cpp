@@ -1,6 +1,7 @@
 #include "ropecage/transport/convert.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include "ropecage/transport/transport.hpp"
 
@@ -93,6 +94,71 @@ ropecage::ring_set_t toRingSetMessage(const ropecage::header_t& header, const ro
     m.residual = std::isfinite(res) ? res : -1.0;
     s.rings.push_back(std::move(m));
   }
+  return s;
+}
+
+std::vector<rings::PlannedRing> ringsFromMessage(const ropecage::ring_set_t& msg) {
+  if (msg.num_rings < 0 || static_cast<size_t>(msg.num_rings) != msg.rings.size())
+    throw InputError("ring_set_t: array size does not match num_rings");
+  std::vector<rings::PlannedRing> out;
+  for (int32_t i = 0; i < msg.num_rings; ++i) {
+    const ropecage::ring_t& r = msg.rings[i];
+    const std::string where = "ring_set_t: ring " + std::to_string(i);
+    if (r.num_points < 0 || static_cast<size_t>(r.num_points) != r.points.size() ||
+        static_cast<size_t>(r.num_points) != r.normals.size())
+      throw InputError(where + ": array sizes do not match num_points");
+    rings::PlannedRing pr;
+    for (int32_t k = 0; k < r.num_points; ++k) {
+      if (r.points[k].size() != 3 || r.normals[k].size() != 3)
+        throw InputError(where + ": point " + std::to_string(k) + " does not have 3 coordinates");
+      rings::SurfacePoint p;
+      p.position = core::Vec3(r.points[k][0], r.points[k][1], r.points[k][2]);
+      const core::Vec3 n(r.normals[k][0], r.normals[k][1], r.normals[k][2]);
+      if (!p.position.allFinite() || !n.allFinite())
+        throw InputError(where + ": point " + std::to_string(k) + " is not finite");
+      if (n.norm() < 1e-12) throw InputError(where + ": normal " + std::to_string(k) + " is zero");
+      pr.points.push_back(p);
+      pr.normals.push_back(n.normalized());
+    }
+    if (!std::isfinite(r.length) || !std::isfinite(r.initial_length))
+      throw InputError(where + ": length is not finite");
+    pr.length = r.length;
+    pr.initial_length = r.initial_length;
+    pr.isovalue = r.isovalue;
+    pr.converged = r.residual >= 0;
+    pr.caging.simple = r.simple;
+    pr.caging.separating = r.separating;
+    pr.caging.escape_margin =
+        r.separating ? r.escape_margin : std::numeric_limits<double>::infinity();
+    out.push_back(std::move(pr));
+  }
+  return out;
+}
+
+ropecage::grasp_set_t toGraspSetMessage(const ropecage::header_t& header, const grasp::GraspResult& result) {
+  ropecage::grasp_set_t s;
+  s.header = header;
+  s.num_grasps = static_cast<int32_t>(result.grasps.size());
+  for (const auto& g : result.grasps) {
+    ropecage::grasp_t m;
+    m.ring = g.ring;
+    m.sample = g.sample;
+    for (int k = 0; k < 3; ++k) {
+      m.position[k] = g.position[k];
+      m.approach[k] = g.approach[k];
+      m.fingertips[0][k] = g.fingertips[0][k];
+      m.fingertips[1][k] = g.fingertips[1][k];
+    }
+    m.quaternion[0] = g.quaternion.x();
+    m.quaternion[1] = g.quaternion.y();
+    m.quaternion[2] = g.quaternion.z();
+    m.quaternion[3] = g.quaternion.w();
+    m.score = g.score;
+    m.accepted = g.accepted;
+    m.reason = g.reason;
+    s.grasps.push_back(std::move(m));
+  }
+  s.status = result.status;
   return s;
 }
 

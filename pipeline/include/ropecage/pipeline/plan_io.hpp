@@ -11,6 +11,7 @@
 #include "ropecage/core/io.hpp"
 #include "ropecage/core/repair.hpp"
 #include "ropecage/core/validate.hpp"
+#include "ropecage/grasp/planner.hpp"
 #include "ropecage/rings/planner.hpp"
 
 namespace ropecage::pipeline {
@@ -19,6 +20,9 @@ struct PlanConfig {
   core::LoadOptions load;
   core::RepairOptions repair;
   rings::PlannerOptions planner;
+  bool grasps = true;             ///< plan grasps (rc-plan --no-grasps turns it off)
+  grasp::GripperModel gripper;    ///< rc-plan --gripper FILE; default: the built-in soft two-finger gripper
+  grasp::GraspOptions grasp;
 };
 
 /// Reads a YAML config (sections load, repair, field, rings, stretch,
@@ -35,6 +39,7 @@ struct ComponentPlan {
   bool flipped = false;           ///< faces were reoriented outward
   core::SurfaceMesh mesh;
   rings::PlanResult plan;
+  grasp::GraspResult grasps;      ///< every grasp candidate, best first (when grasps were planned)
   std::string error;              ///< non-empty when planning this component failed
 };
 
@@ -60,5 +65,9 @@ nlohmann::json toJson(const PlanReport& report, const PlanConfig& config);
 
 /// Rings as PLY polylines (vertices + edges), coloured by caging kind.
 void writeRingsPly(const std::string& path, const PlanReport& report);
+
+/// Grasp candidates as PLY line sets: hand position to each fingertip and
+/// the ring point, green when accepted, red when rejected (like the paper's Fig. 8).
+void writeGraspsPly(const std::string& path, const PlanReport& report);
 
 }  // namespace ropecage::pipeline

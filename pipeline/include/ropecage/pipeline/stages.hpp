@@ -7,7 +7,10 @@
 #include <string>
 
 #include "ropecage/pipeline/plan_io.hpp"
+#include "ropecage/grasp/gripper.hpp"
+#include "ropecage/grasp/planner.hpp"
 #include "ropecage/mesh_t.hpp"
+#include "ropecage/ring_set_t.hpp"
 #include "ropecage/transport/transport.hpp"
 
 namespace ropecage::pipeline {
@@ -27,6 +30,7 @@ struct PipelineConfig {
   std::string lcm_url;            ///< "" = LCM_DEFAULT_URL (or LCM's default)
   Channels channels;
   std::string rings_config;       ///< rc-rings: planner YAML (configs/rings.yaml); "" = defaults
+  std::string gripper;            ///< rc-grasp: gripper YAML (configs/gripper/*.yaml); "" = built-in soft gripper
   std::string base_dir;           ///< directory the file was read from (relative paths resolve here)
 };
 
@@ -46,6 +50,23 @@ class RingsStage {
   transport::Transport& t_;
   Channels ch_;
   PlanConfig config_;
+  int handled_ = 0;
+};
+
+/// rc-grasp: ring_set_t in (rings + the mesh they lie on) → grasp_set_t out
+/// (every candidate, best first), status for every input.
+class GraspStage {
+ public:
+  GraspStage(transport::Transport& t, Channels channels, grasp::GripperModel gripper, grasp::GraspOptions options = {});
+  int handled() const { return handled_; }
+
+ private:
+  void onRings(const ropecage::ring_set_t& msg);
+  void onError(const std::string& reason);
+  transport::Transport& t_;
+  Channels ch_;
+  grasp::GripperModel gripper_;
+  grasp::GraspOptions options_;
   int handled_ = 0;
 };
 

@@ -6,6 +6,8 @@
 #include <string>
 
 #include "ropecage/core/mesh.hpp"
+#include "ropecage/grasp/planner.hpp"
+#include "ropecage/grasp_set_t.hpp"
 #include "ropecage/header_t.hpp"
 #include "ropecage/mesh_t.hpp"
 #include "ropecage/ring_set_t.hpp"
@@ -33,6 +35,12 @@ MeshInput fromMeshMessage(const ropecage::mesh_t& msg);
 /// Rings of one planned component, with the mesh they lie on.
 ropecage::ring_set_t toRingSetMessage(const ropecage::header_t& header, const ropecage::mesh_t& mesh,
                                       const rings::PlanResult& plan);
+
+/// The rings of a ring set as planner rings (positions, inward normals,
+/// lengths, caging flags); throws InputError on sizes, NaNs or zero normals.
+std::vector<rings::PlannedRing> ringsFromMessage(const ropecage::ring_set_t& msg);
+
+ropecage::grasp_set_t toGraspSetMessage(const ropecage::header_t& header, const grasp::GraspResult& result);
 
 ropecage::stage_status_t makeStatus(const std::string& stage, const ropecage::header_t& input, bool ok,
                                     const std::string& reason, double latency_ms);

@@ -1,0 +1,156 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "ropecage/core/io.hpp"
+#include "ropecage/grasp/frame.hpp"
+#include "ropecage/grasp/planner.hpp"
+
+using namespace ropecage;
+using core::Vec3;
+
+namespace {
+
+rings::PlannedRing makeRing(const std::vector<Vec3>& pts, const std::vector<Vec3>& normals) {
+  rings::PlannedRing r;
+  for (const Vec3& p : pts) {
+    rings::SurfacePoint s;
+    s.position = p;
+    r.points.push_back(s);
+  }
+  r.normals = normals;
+  r.length = r.initial_length = rings::closedLength(r.points);
+  return r;
+}
+
+void expectRightHandedOrthonormal(const Eigen::Matrix3d& R, const std::string& what) {
+  EXPECT_LT((R.transpose() * R - Eigen::Matrix3d::Identity()).norm(), 1e-9) << what;
+  EXPECT_NEAR(R.determinant(), 1.0, 1e-9) << what;
+  EXPECT_LT((R.col(0).cross(R.col(1)) - R.col(2)).norm(), 1e-9) << what;
+}
+
+}  // namespace
+
+TEST(Sampling, EvenByArcLengthWithRenormalisedNormals) {
+  // Unit square in the xy-plane, normals pointing inwards at the corners.
+  const std::vector<Vec3> pts{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+  const Vec3 c(0.5, 0.5, 0);
+  std::vector<Vec3> n;
+  for (const Vec3& p : pts) n.push_back(3.0 * (c - p));  // not unit: sampleRing normalises
+  const auto s = grasp::sampleRing(makeRing(pts, n), 8);
+  ASSERT_EQ(s.size(), 8u);
+  for (int k = 0; k < 8; ++k) {
+    const int e = k / 2;
+    const Vec3 a = pts[e], b = pts[(e + 1) % 4];
+    const Vec3 expect = k % 2 == 0 ? a : Vec3(0.5 * (a + b));
+    EXPECT_LT((s[k].position - expect).norm(), 1e-12) << k;
+    EXPECT_NEAR(s[k].normal.norm(), 1.0, 1e-12);
+    const Vec3 na = (c - a).normalized(), nb = (c - b).normalized();
+    const Vec3 en = k % 2 == 0 ? na : Vec3((na + nb).normalized());
+    EXPECT_LT((s[k].normal - en).norm(), 1e-12) << k;
+    EXPECT_LT((s[k].tangent - (b - a).normalized()).norm(), 1e-12) << k;
+  }
+  // Three samples: 4/3 apart along the perimeter of 4.
+  const auto s3 = grasp::sampleRing(makeRing(pts, n), 3);
+  EXPECT_LT((s3[1].position - Vec3(1, 1.0 / 3, 0)).norm(), 1e-12);
+  EXPECT_LT((s3[2].position - Vec3(1.0 / 3, 1, 0)).norm(), 1e-12);
+}
+
+TEST(Sampling, DefectsAreReportedNotCrashed) {
+  const Vec3 p(1, 2, 3);
+  EXPECT_EQ(grasp::ringDefect(makeRing({p, p, p}, {Vec3::UnitX(), Vec3::UnitX(), Vec3::UnitX()}), 0),
+            "degenerate ring: all 3 points coincide (length 0)");
+  EXPECT_EQ(grasp::ringDefect(makeRing({p, p + Vec3::UnitX()}, {Vec3::UnitY()}), 0), "bad ring: 2 points but 1 normals");
+  EXPECT_EQ(grasp::ringDefect(makeRing({p}, {Vec3::UnitY()}), 0), "bad ring: 1 point (need at least 2)");
+  EXPECT_EQ(grasp::ringDefect(makeRing({p, p + Vec3::UnitX()}, {Vec3::UnitY(), Vec3::Zero()}), 0),
+            "bad ring: zero normal at point 1");
+  EXPECT_EQ(grasp::ringDefect(makeRing({p, Vec3(NAN, 0, 0)}, {Vec3::UnitY(), Vec3::UnitY()}), 0),
+            "bad ring: non-finite position at point 1");
+  EXPECT_THROW(grasp::sampleRing(makeRing({p, p}, {Vec3::UnitX(), Vec3::UnitX()}), 4), core::InputError);
+}
+
+TEST(HandFrame, FollowsAlgorithm1) {
+  // Circle in the xy-plane travelled counter-clockwise, inward normals.
+  const double a = 0.3, b = 0.5;
+  const Vec3 n_r = -Vec3(std::cos(a), std::sin(a), 0), n_next = -Vec3(std::cos(b), std::sin(b), 0);
+  const auto f = grasp::handFrame(n_r, n_next, Vec3(-std::sin(a), std::cos(a), 0));
+  EXPECT_FALSE(f.degenerate);
+  expectRightHandedOrthonormal(f.rotation, "circle");
+  EXPECT_LT((f.rotation.col(0) - n_r).norm(), 1e-12);
+  EXPECT_LT((f.rotation.col(2) - n_next.cross(n_r).normalized()).norm(), 1e-12);
+  EXPECT_LT((f.rotation.col(2) - (-Vec3::UnitZ())).norm(), 1e-12);
+  // y_p runs along the ring (here in its direction of travel).
+  EXPECT_LT((f.rotation.col(1) - Vec3(-std::sin(a), std::cos(a), 0)).norm(), 1e-12);
+}
+
+TEST(HandFrame, ParallelNormalsUseTheTangent) {
+  const Vec3 n(0, 0, -1), t = Vec3(1, 0, 0.2).normalized();  // t not orthogonal to n: it is projected
+  const auto f = grasp::handFrame(n, n, t);
+  EXPECT_TRUE(f.degenerate);
+  expectRightHandedOrthonormal(f.rotation, "parallel");
+  EXPECT_LT((f.rotation.col(0) - n).norm(), 1e-12);
+  EXPECT_LT((f.rotation.col(2) - Vec3(1, 0, 0).cross(n)).norm(), 1e-12);  // z_p = t × x_p
+  EXPECT_LT((f.rotation.col(1) - Vec3(-1, 0, 0)).norm(), 1e-12);          // y_p = −t
+  // Opposite normals are parallel too; a tangent along the normal falls back to any orthogonal axis.
+  const auto g = grasp::handFrame(n, -n, n);
+  EXPECT_TRUE(g.degenerate);
+  expectRightHandedOrthonormal(g.rotation, "fallback");
+  // Non-unit inputs are normalised.
+  const auto h = grasp::handFrame(5 * Vec3(1, 0, 0), 2 * Vec3(1, 1, 0), Vec3(0, 1, 0));
+  EXPECT_FALSE(h.degenerate);
+  expectRightHandedOrthonormal(h.rotation, "scaled");
+}
+
+// Every sample of every ring of the real meshes: R_p orthonormal and
+// right-handed, x_p the sample's normal, z_p ∥ n_next × n_r (or the tangent
+// rule), p_g and the fingertips exactly as in Algorithm 1.
+TEST(HandFrame, OrthonormalRightHandedOnRealMeshes) {
+  const std::string dir = std::string(ROPECAGE_DATA_DIR) + "/meshes/";
+  const grasp::GripperModel gripper;
+  const auto& th = gripper.thresholds;
+  const int S = th.samples_per_ring;
+  for (const std::string name : {"eight", "pipe", "handle", "elephant"}) {
+    const auto soup = core::loadMesh(dir + name + ".off").soup;
+    const core::SurfaceMesh mesh(soup.points, soup.triangles);
+    const auto plan = rings::planRings(mesh, Vec3::UnitZ());
+    ASSERT_GE(plan.rings.size(), 1u) << name;
+    double ground = std::numeric_limits<double>::infinity();
+    for (const Vec3& p : mesh.positions()) ground = std::min(ground, p.z());
+    const auto res = grasp::planGrasps(mesh, plan.rings, Vec3::UnitZ(), ground, gripper);
+    ASSERT_EQ(res.grasps.size(), plan.rings.size() * S) << name;
+    std::vector<std::vector<grasp::RingSample>> samples;
+    for (const auto& ring : plan.rings) samples.push_back(grasp::sampleRing(ring, S));
+    int degenerate = 0;
+    for (const auto& g : res.grasps) {
+      ASSERT_GE(g.sample, 0) << name;
+      const std::string what = name + " ring " + std::to_string(g.ring) + " sample " + std::to_string(g.sample);
+      expectRightHandedOrthonormal(g.rotation, what);
+      EXPECT_LT((g.quaternion.toRotationMatrix() - g.rotation).norm(), 1e-9) << what;
+      EXPECT_NEAR(g.quaternion.norm(), 1.0, 1e-12) << what;
+      const auto& P = samples[g.ring];
+      const auto& s = P[g.sample];
+      const Vec3 n_next = P[(g.sample + 1) % S].normal;
+      EXPECT_LT((g.rotation.col(0) - s.normal).norm(), 1e-12) << what;
+      EXPECT_LT((g.approach - s.normal).norm(), 1e-12) << what;
+      EXPECT_LT((g.ring_point - s.position).norm(), 1e-12) << what;
+      const Vec3 z = n_next.cross(s.normal);
+      if (g.degenerate_frame) {
+        ++degenerate;
+        EXPECT_LT(z.norm(), 1e-6) << what;
+      } else {
+        EXPECT_LT((g.rotation.col(2) - z.normalized()).norm(), 1e-9) << what;
+      }
+      EXPECT_LT((g.position - (s.position - th.tau_g * g.rotation.col(0))).norm(), 1e-12) << what;
+      double vmax = -1e300, vmin = 1e300;
+      for (const auto& q : P) {
+        vmax = std::max(vmax, (q.position - s.position).dot(g.rotation.col(1)));
+        vmin = std::min(vmin, (q.position - s.position).dot(g.rotation.col(1)));
+      }
+      const Vec3 f0 = s.position + th.tau_f * g.rotation.col(0) + (vmax - th.tau_tip) * g.rotation.col(1);
+      const Vec3 f1 = s.position + th.tau_f * g.rotation.col(0) + (vmin + th.tau_tip) * g.rotation.col(1);
+      EXPECT_LT((g.fingertips[0] - f0).norm(), 1e-12) << what;
+      EXPECT_LT((g.fingertips[1] - f1).norm(), 1e-12) << what;
+    }
+    EXPECT_EQ(degenerate, 0) << name << ": smooth rings should not need the tangent rule";
+  }
+}
