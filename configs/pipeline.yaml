@@ -4,7 +4,9 @@
 # lcm_url: "" uses LCM_DEFAULT_URL (or LCM's default udpm://239.255.76.67:7667?ttl=0).
 # ttl=0 keeps every packet on this host; to run one stage per machine on a LAN,
 # use ttl=1 on every host (same group and port) — multicast then reaches them all.
-lcm_url: "udpm://239.255.76.67:7667?ttl=0"
+# recv_buf_size: a 4 MB socket buffer, so large messages (meshes, grasp sets of
+# a thousand candidates) are not dropped in bursts (capped by net.core.rmem_max).
+lcm_url: "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304"
 channels:
   cloud: ROPECAGE_CLOUD      # point_cloud_t: rc-source -> rc-reconstruct
   depth: ROPECAGE_DEPTH      # depth_frame_t: recorded / simulated frames
@@ -15,3 +17,5 @@ channels:
 stages:
   rc-rings:
     config: rings.yaml       # planner options (relative to this file)
+  rc-grasp:
+    gripper: gripper/soft_two_finger.yaml   # or gripper/rope.yaml

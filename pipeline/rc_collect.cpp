@@ -110,8 +110,8 @@ int main(int argc, char** argv) {
           for (const auto& r : m.rings)
             rings.push_back({{"length", r.length},
                              {"initial_length", r.initial_length},
-                             {"separating", r.separating},
-                             {"simple", r.simple},
+                             {"separating", static_cast<bool>(r.separating)},
+                             {"simple", static_cast<bool>(r.simple)},
                              {"escape_margin", r.escape_margin},
                              {"residual", r.residual},
                              {"points", r.points}});
@@ -133,7 +133,7 @@ int main(int argc, char** argv) {
                               {"fingertips", g.fingertips},
                               {"approach", g.approach},
                               {"score", g.score},
-                              {"accepted", g.accepted},
+                              {"accepted", static_cast<bool>(g.accepted)},
                               {"reason", g.reason}});
           auto& f = frames[m.header.seq];
           f.grasps = {{"seq", m.header.seq}, {"grasps", grasps}, {"status", m.status}};

@@ -5,7 +5,7 @@
 # 1. records a dataset (meshes published by rc-source) with lcm-logger,
 # 2. starts the pipeline with rc-launch, replays the log with lcm-logplayer,
 #    collects with rc-collect: every frame gets a result or an error status,
-#    and the rings equal those of rc-plan run offline on the same meshes,
+#    and the rings and grasps equal those of rc-plan run offline on the same meshes,
 # 3. kills rc-rings mid-run: rc-launch restarts it and later frames still get results.
 # Usage: pipeline_integration.sh BIN_DIR SOURCE_DIR WORK_DIR
 set -euo pipefail
@@ -39,7 +39,7 @@ sleep 0.3; kill -INT $logger; wait $logger || true
 # 2. Replay through the pipeline.
 "$BIN/rc-launch" "$CFG" > launch.log 2>&1 & launch=$!; pids+=($launch)
 sleep 1
-"$BIN/rc-collect" --config "$CFG" --input mesh --final rings --expect ${#MESHES[@]} --timeout 60 --out replay.json > collect.log &
+"$BIN/rc-collect" --config "$CFG" --input mesh --final grasps --expect ${#MESHES[@]} --timeout 60 --out replay.json > collect.log &
 collect=$!
 sleep 0.3
 lcm-logplayer "dataset.lcmlog" >/dev/null
@@ -54,9 +54,10 @@ for f in frames:
     assert f["done"], f"frame {f['seq']} not answered"
 assert frames[-1]["errors"] and "border edges" in frames[-1]["errors"][0]["reason"], frames[-1]
 PY
-# The same rings as rc-plan offline.
+# The same rings and grasps as rc-plan offline.
 for i in 0 1 2; do
-  "$BIN/rc-plan" "${MESHES[$i]}" --up z --config "$SRC/configs/rings.yaml" --out offline_$i.json --log-level warn >/dev/null
+  "$BIN/rc-plan" "${MESHES[$i]}" --up z --config "$SRC/configs/rings.yaml" \
+    --gripper "$SRC/configs/gripper/soft_two_finger.yaml" --out offline_$i.json --log-level warn >/dev/null
 done
 python3 - "$WORK" <<'PY' || fail "pipeline rings differ from rc-plan"
 import json, sys, os
@@ -68,11 +69,16 @@ for i in range(3):
     a = sorted(round(r["length"], 9) for r in off)
     b = sorted(round(r["length"], 9) for r in on)
     assert a == b, f"frame {i}: offline {a} vs pipeline {b}"
-    print(f"frame {i}: {len(a)} rings, identical to rc-plan")
+    key = lambda g: (g["ring"], g["sample"], g["accepted"], g.get("reason", ""), round(g["score"], 9),
+                     tuple(round(x, 9) for x in g["position"]), tuple(round(x, 9) for x in g["quaternion"]))
+    goff = [key(g) for g in json.load(open(os.path.join(w, f"offline_{i}.json")))["components"][0]["grasps"]]
+    gon = [key(g) for g in frames[i]["grasps"]["grasps"]]
+    assert goff == gon, f"frame {i}: grasps differ ({len(goff)} offline, {len(gon)} pipeline)"
+    print(f"frame {i}: {len(a)} rings, {len(gon)} grasp candidates, identical to rc-plan")
 PY
 
 # 3. Kill rc-rings mid-run.
-"$BIN/rc-collect" --config "$CFG" --input mesh --final rings --expect 2 --timeout 60 --out after_kill.json > collect2.log &
+"$BIN/rc-collect" --config "$CFG" --input mesh --final grasps --expect 2 --timeout 60 --out after_kill.json > collect2.log &
 collect=$!
 sleep 0.3
 pkill -KILL -f "$BIN/rc-rings --config" || fail "no rc-rings to kill"

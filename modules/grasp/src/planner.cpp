@@ -222,7 +222,7 @@ GraspResult GraspPlanner::plan(const std::vector<rings::PlannedRing>& rings) con
   std::vector<double> ring_score(rings.size(), 0.0);
   for (size_t i = 0; i < rings.size(); ++i) {
     const auto& ring = rings[i];
-    const bool topological = !ring.caging.separating;
+    const bool topological = ring.caging.simple && !ring.caging.separating;  // a non-simple ring proves nothing
     const double shrink =
         max_shrink > 0 ? std::clamp((ring.initial_length - ring.length) / max_shrink, 0.0, 1.0) : 0.0;
     double margin = 0;

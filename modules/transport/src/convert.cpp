@@ -88,8 +88,8 @@ ropecage::ring_set_t toRingSetMessage(const ropecage::header_t& header, const ro
     m.initial_length = r.initial_length;
     m.isovalue = r.isovalue;
     m.simple = r.caging.simple;
-    m.separating = r.caging.simple && r.caging.separating;
-    m.escape_margin = (m.separating && std::isfinite(r.caging.escape_margin)) ? r.caging.escape_margin : -1.0;
+    m.separating = r.caging.separating;  // stays true (unknown) for a non-simple ring: never claim a topological cage
+    m.escape_margin = (r.caging.simple && m.separating && std::isfinite(r.caging.escape_margin)) ? r.caging.escape_margin : -1.0;
     const double res = r.certificate.residual();
     m.residual = std::isfinite(res) ? res : -1.0;
     s.rings.push_back(std::move(m));
@@ -127,9 +127,10 @@ std::vector<rings::PlannedRing> ringsFromMessage(const ropecage::ring_set_t& msg
     pr.isovalue = r.isovalue;
     pr.converged = r.residual >= 0;
     pr.caging.simple = r.simple;
-    pr.caging.separating = r.separating;
-    pr.caging.escape_margin =
-        r.separating ? r.escape_margin : std::numeric_limits<double>::infinity();
+    pr.caging.separating = r.separating || !r.simple;
+    pr.caging.escape_margin = !pr.caging.separating ? std::numeric_limits<double>::infinity()
+                              : (r.simple && r.escape_margin >= 0) ? r.escape_margin
+                                                                   : std::numeric_limits<double>::quiet_NaN();
     out.push_back(std::move(pr));
   }
   return out;
