@@ -10,9 +10,9 @@ target_link_libraries(rc-plan PRIVATE ropecage_planio CLI11::CLI11 spdlog::spdlo
 
 if(ROPECAGE_BUILD_LCM)
   # Stage logic (socket-free, unit-tested with the in-memory transport) and the stage executables.
-  add_library(ropecage_stages src/stages.cpp)
+  add_library(ropecage_stages src/stages.cpp src/stage_main.cpp)
   target_include_directories(ropecage_stages PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-  target_link_libraries(ropecage_stages PUBLIC ropecage_planio ropecage::transport ropecage::grasp PRIVATE yaml-cpp)
+  target_link_libraries(ropecage_stages PUBLIC ropecage_planio ropecage::transport ropecage::grasp PRIVATE yaml-cpp CLI11::CLI11)
   target_compile_options(ropecage_stages PRIVATE -Wall -Wextra)
 
   add_executable(rc-rings rc_rings.cpp)

@@ -1,0 +1,56 @@
+#include "ropecage/pipeline/stage_main.hpp"
+
+#include <csignal>
+
+#include <CLI/CLI.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include "ropecage/core/log.hpp"
+
+namespace ropecage::pipeline {
+
+namespace {
+volatile std::sig_atomic_t g_stop = 0;
+void onSignal(int) { g_stop = 1; }
+}  // namespace
+
+int stageMain(int argc, char** argv, const std::string& name, const std::string& description,
+              const StageFactory& make) {
+  CLI::App app{name + ": " + description};
+  std::string pipeline_config, lcm_url, log_level = "info";
+  bool url_given = false;
+  app.add_option("--config", pipeline_config, "pipeline YAML (configs/pipeline.yaml): URL, channels, stage settings");
+  app.add_option("--lcm-url", lcm_url, "LCM URL (overrides the config; default LCM_DEFAULT_URL)")
+      ->each([&](const std::string&) { url_given = true; });
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off")->capture_default_str();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  spdlog::set_default_logger(spdlog::stderr_color_mt(name));
+  try {
+    core::setLogLevel(log_level);
+    PipelineConfig pc;
+    if (!pipeline_config.empty()) pc = loadPipelineConfig(pipeline_config);
+    if (url_given) pc.lcm_url = lcm_url;
+    auto t = transport::makeLcmTransport(pc.lcm_url);
+    const auto stage = make(*t, pc);
+    std::signal(SIGINT, onSignal);
+    std::signal(SIGTERM, onSignal);
+    spdlog::info("listening on {} (url '{}')", stage->listeningOn(), pc.lcm_url);
+    while (!g_stop) t->handle(100);
+    spdlog::info("stopping after {} inputs", stage->handled());
+    spdlog::default_logger()->flush();
+    return 0;
+  } catch (const core::InputError& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    spdlog::critical("internal error: {}", e.what());
+    return 1;
+  }
+}
+
+}  // namespace ropecage::pipeline
