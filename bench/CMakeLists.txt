@@ -12,3 +12,8 @@ add_executable(bench_grasp bench_grasp.cpp)
 target_link_libraries(bench_grasp PRIVATE ropecage::grasp ropecage::rings ropecage::core benchmark::benchmark)
 target_compile_definitions(bench_grasp PRIVATE ROPECAGE_DATA_DIR="${ROPECAGE_DATA_DIR}"
                                                ROPECAGE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/configs")
+
+# Reconstruction stage (issue 4): every Poisson back-end on the same simulated
+# clouds (30k points, 3 views) → repaired mesh, with Chamfer error and step times.
+add_executable(bench_reconstruct bench_reconstruct.cpp)
+target_link_libraries(bench_reconstruct PRIVATE ropecage::reconstruct ropecage::cloud ropecage::core benchmark::benchmark)

@@ -6,6 +6,7 @@ PACKAGES=(
   libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev libboost-dev
   libyaml-cpp-dev libspdlog-dev libfmt-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev libfcl-dev
+  libpcl-dev libopencv-dev libopen3d-dev
   liblcm-dev liblcm-bin liblcm-java libglib2.0-dev default-jdk-headless libjchart2d-java iproute2 python3
 )
 missing=()

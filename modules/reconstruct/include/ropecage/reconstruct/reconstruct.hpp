@@ -1,0 +1,142 @@
+// ropecage/reconstruct/reconstruct.hpp — the reconstruction stage: sensor
+// views in, a closed, consistently oriented 2-manifold mesh of the object
+// standing on its support plane out.
+//
+//   cloud::processViews (crop, voxel grid, outliers, RANSAC support plane,
+//   clusters, target, normals)
+//   → Poisson back-end by name (reconstructor.hpp)
+//   → density trimming (back-ends that give densities): vertices below the
+//     `trim.density_quantile` quantile are removed
+//   → vertices closer than 1e-6 of the bounding-box diagonal welded (the
+//     slivers marching cubes leaves), then core::repairMesh (CGAL PMP: degenerate/duplicate faces, non-manifold
+//     vertices, stitching, hole filling with refinement and fairing,
+//     self-intersection check, outward orientation)
+//   → the connected component that is the object (most cloud points nearest to it)
+//   → the part below the support plane cut away, the cut closed by a flat cap
+//     (constrained Delaunay triangulation of the cut loops)
+//   → core::repairMesh once more (fixes what the cut broke, checks for
+//     self-intersections), the object component again, core::validate()
+//   → where that cannot close the surface (or the surface intersects
+//     itself, `wrap.on_self_intersection`): CGAL's 3D alpha wrapping
+//     (P. Alliez, D. Cohen-Steiner, M. Hemmer, C. Portaneri, M. Rouxel-Labbé,
+//     "Alpha Wrapping with an Offset", ACM TOG 41(4), 2022), alpha and offset
+//     in multiples of the cloud's point spacing, then the cut again.
+// The result either passes core::validate() or says what could not be fixed.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "ropecage/cloud/process.hpp"
+#include "ropecage/cloud/view.hpp"
+#include "ropecage/core/log.hpp"
+#include "ropecage/core/repair.hpp"
+#include "ropecage/reconstruct/reconstructor.hpp"
+
+namespace ropecage::reconstruct {
+
+struct TrimOptions {
+  /// Vertices whose density is below this quantile of all densities are
+  /// removed before repair (the holes are filled again); 0 = no trimming.
+  /// Only back-ends that provide densities (open3d_poisson) are trimmed.
+  double density_quantile = 0.02;
+};
+
+struct CutOptions {
+  /// Cut away what lies below the ground (support plane, or the object's
+  /// lowest point when none was found) and close the cut with a flat cap.
+  bool enabled = true;
+  /// The cut plane is this far above the ground (m); may be negative.
+  double offset = 0.0;
+};
+
+struct WrapOptions {
+  /// "fallback": alpha wrap only when repair cannot close the surface;
+  /// "always": wrap every time; "never": report the error instead.
+  std::string mode = "fallback";
+  /// Alpha (the size of the carving ball) in multiples of the object's mean
+  /// point spacing (at least 1/1000 of the object's bounding-box diagonal);
+  /// openings narrower than about alpha get closed.
+  double alpha_spacing = 3.0;
+  /// Offset of the wrap from the input in multiples of the spacing.
+  double offset_spacing = 0.3;
+  /// In "fallback" mode, also wrap when the repaired surface intersects
+  /// itself (it would not bound a solid).
+  bool on_self_intersection = true;
+};
+
+struct ReconstructOptions {
+  cloud::CloudOptions cloud;
+  /// Poisson back-end by name: pcl_poisson or open3d_poisson.
+  std::string backend = "pcl_poisson";
+  PoissonOptions poisson;
+  TrimOptions trim;
+  /// Keep only the connected component of the mesh that holds the object
+  /// (most cloud points have their nearest mesh vertex on it).
+  bool keep_object_component = true;
+  core::RepairOptions repair;
+  CutOptions cut;
+  WrapOptions wrap;
+};
+
+/// Throws core::InputError naming the first invalid option (including an
+/// unknown back-end, with the known ones).
+void validateOptions(const ReconstructOptions& options);
+
+/// Reads configs/reconstruct.yaml (every key optional; unknown sections,
+/// unknown keys and wrong types are rejected with the key's name).
+ReconstructOptions loadReconstructOptions(const std::string& path);
+
+/// What each step did to the surface.
+struct ReconstructionQuality {
+  int raw_vertices = 0, raw_faces = 0;   ///< back-end output
+  int trimmed_vertices = 0;              ///< removed by density trimming
+  int trimmed_faces = 0;
+  int vertices_welded = 0;               ///< closer than 1e-6 of the bbox diagonal (sub-micrometre marching-cubes slivers)
+  int components_removed = 0;            ///< mesh components that are not the object
+  int cut_faces_removed = 0;             ///< faces entirely below the cut plane
+  int cut_faces_split = 0;               ///< faces crossing it (clipped)
+  int cap_faces = 0;                     ///< faces of the flat cap
+  int cap_loops = 0;                     ///< cut loops closed by the cap
+  int holes_filled = 0;                  ///< by repair (all passes)
+  int faces_added = 0;                   ///< by hole filling
+  int degenerate_faces_removed = 0;
+  int duplicate_faces_removed = 0;
+  int non_manifold_vertices_split = 0;
+  int repair_passes = 0;                 ///< core::repairMesh calls (2, or 3 with the wrap)
+  bool self_intersecting = false;        ///< the final mesh, as the last repair pass found it
+  bool wrapped = false;                  ///< alpha wrap made the final mesh
+  std::string wrap_reason;               ///< why it was wrapped
+  double alpha = 0, offset = 0;          ///< alpha-wrap parameters used (m)
+  int vertices = 0, faces = 0;           ///< final mesh
+  int genus = -1;                        ///< final mesh (one component), −1 when not ok
+  double point_spacing = 0;              ///< mean nearest-neighbour distance of the object's points (m)
+};
+
+struct ReconstructionResult {
+  bool ok = false;
+  /// When !ok: what went wrong — the cloud step's message, or "reconstruction
+  /// failed: …" naming what could not be fixed.
+  std::string error;
+  /// When ok: "ok", or "ok; " + notes (no support plane found, alpha wrapped…).
+  std::string status;
+  core::TriangleSoup mesh;     ///< closed, outward-oriented 2-manifold (passes core::validate) when ok
+  Vec3 up = Vec3::UnitZ();     ///< unit
+  double ground_height = 0;    ///< up · p of the ground
+  bool plane_found = false;
+  std::string backend;
+  /// The cloud step's result: the chosen cluster's points and normals,
+  /// cluster sizes, the chosen index, points in/out of every filter, timings.
+  cloud::CloudResult cloud;
+  ReconstructionQuality quality;
+  core::Timings timings;       ///< cloud, poisson, trim, repair, component, cut, wrap, validate (ms)
+};
+
+/// The whole stage. Never throws on bad data (the result says what was
+/// wrong); throws core::InputError on invalid options.
+ReconstructionResult reconstructFromViews(const std::vector<cloud::View>& views, const ReconstructOptions& options = {});
+
+/// The stage after the cloud step (for callers that ran processViews themselves).
+ReconstructionResult reconstructFromCloud(const cloud::CloudResult& cloud, const ReconstructOptions& options = {});
+
+}  // namespace ropecage::reconstruct

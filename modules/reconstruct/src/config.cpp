@@ -1,0 +1,158 @@
+// ropecage/reconstruct/config.cpp — configs/reconstruct.yaml.
+#include <set>
+
+#include <yaml-cpp/yaml.h>
+
+#include "ropecage/reconstruct/reconstruct.hpp"
+
+namespace ropecage::reconstruct {
+
+using core::InputError;
+
+namespace {
+
+/// Typed keys of one YAML section; keys nobody asked for are rejected.
+class Section {
+ public:
+  Section(const YAML::Node& root, const std::string& name) : name_(name) {
+    if (root && root[name] && !root[name].IsNull()) {
+      node_ = root[name];
+      if (!node_.IsMap()) throw InputError("config: '" + name + "' must be a mapping");
+    }
+  }
+  template <class T>
+  void get(const std::string& key, T& value) {
+    known_.insert(key);
+    if (!node_ || !node_[key]) return;
+    try {
+      value = node_[key].as<T>();
+    } catch (const YAML::Exception&) {
+      throw InputError("config: '" + name_ + "." + key + "' has the wrong type");
+    }
+  }
+  void getVec(const std::string& key, Vec3& value) {
+    known_.insert(key);
+    if (!node_ || !node_[key]) return;
+    std::vector<double> v;
+    try {
+      v = node_[key].as<std::vector<double>>();
+    } catch (const YAML::Exception&) {
+      throw InputError("config: '" + name_ + "." + key + "' has the wrong type (expected [x, y, z])");
+    }
+    if (v.size() != 3) throw InputError("config: '" + name_ + "." + key + "' must have 3 numbers");
+    value = Vec3(v[0], v[1], v[2]);
+  }
+  void finish() const {
+    if (!node_) return;
+    for (const auto& kv : node_) {
+      const std::string k = kv.first.as<std::string>();
+      if (!known_.count(k)) {
+        std::string list;
+        for (const auto& x : known_) list += (list.empty() ? "" : ", ") + x;
+        throw InputError("config: unknown key '" + name_ + "." + k + "' (known: " + list + ")");
+      }
+    }
+  }
+
+ private:
+  std::string name_;
+  YAML::Node node_;
+  std::set<std::string> known_;
+};
+
+}  // namespace
+
+ReconstructOptions loadReconstructOptions(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw InputError("config: cannot read '" + path + "'");
+  } catch (const YAML::Exception& e) {
+    throw InputError("config: '" + path + "' is not valid YAML: " + e.what());
+  }
+  ReconstructOptions o;
+  if (!root || root.IsNull()) return o;
+  if (!root.IsMap()) throw InputError("config: '" + path + "' must be a mapping of sections");
+  const std::set<std::string> sections{"cloud", "crop",  "voxel",     "outliers", "plane", "cluster", "target", "normals",
+                                       "poisson", "trim", "component", "repair",   "cut",   "wrap"};
+  for (const auto& kv : root) {
+    const std::string k = kv.first.as<std::string>();
+    if (!sections.count(k)) {
+      std::string list;
+      for (const auto& s : sections) list += (list.empty() ? "" : ", ") + s;
+      throw InputError("config: unknown section '" + k + "' (known: " + list + ")");
+    }
+  }
+  auto& cl = o.cloud;
+  Section s_cloud(root, "cloud");
+  s_cloud.getVec("up", cl.up);
+  s_cloud.get("min_points", cl.min_points);
+  s_cloud.finish();
+  Section crop(root, "crop");
+  crop.get("enabled", cl.crop.enabled);
+  crop.getVec("min", cl.crop.min);
+  crop.getVec("max", cl.crop.max);
+  crop.finish();
+  Section voxel(root, "voxel");
+  voxel.get("leaf_size", cl.voxel_leaf);
+  voxel.finish();
+  Section outliers(root, "outliers");
+  outliers.get("mean_k", cl.outlier_mean_k);
+  outliers.get("std_mul", cl.outlier_std_mul);
+  outliers.finish();
+  Section plane(root, "plane");
+  plane.get("enabled", cl.plane.enabled);
+  plane.get("distance_threshold", cl.plane.distance_threshold);
+  plane.get("max_iterations", cl.plane.max_iterations);
+  plane.get("max_angle_deg", cl.plane.max_angle_deg);
+  plane.get("min_inliers", cl.plane.min_inliers);
+  plane.get("min_inlier_fraction", cl.plane.min_inlier_fraction);
+  plane.finish();
+  Section cluster(root, "cluster");
+  cluster.get("tolerance", cl.cluster.tolerance);
+  cluster.get("min_size", cl.cluster.min_size);
+  cluster.get("max_size", cl.cluster.max_size);
+  cluster.finish();
+  Section target(root, "target");
+  target.get("choice", cl.target);
+  target.get("index", cl.target_index);
+  target.finish();
+  Section normals(root, "normals");
+  normals.get("k", cl.normals.k);
+  normals.get("threads", cl.normals.threads);
+  normals.finish();
+  Section poisson(root, "poisson");
+  poisson.get("backend", o.backend);
+  poisson.get("depth", o.poisson.depth);
+  poisson.get("scale", o.poisson.scale);
+  poisson.get("samples_per_node", o.poisson.samples_per_node);
+  poisson.get("point_weight", o.poisson.point_weight);
+  poisson.get("threads", o.poisson.threads);
+  poisson.finish();
+  Section trim(root, "trim");
+  trim.get("density_quantile", o.trim.density_quantile);
+  trim.finish();
+  Section component(root, "component");
+  component.get("keep_object", o.keep_object_component);
+  component.finish();
+  Section repair(root, "repair");
+  repair.get("fill_holes", o.repair.fill_holes);
+  repair.get("fair_holes", o.repair.fair_holes);
+  repair.get("max_hole_edges", o.repair.max_hole_edges);
+  repair.finish();
+  Section cut(root, "cut");
+  cut.get("enabled", o.cut.enabled);
+  cut.get("offset", o.cut.offset);
+  cut.finish();
+  Section wrap(root, "wrap");
+  wrap.get("mode", o.wrap.mode);
+  wrap.get("alpha_spacing", o.wrap.alpha_spacing);
+  wrap.get("offset_spacing", o.wrap.offset_spacing);
+  wrap.get("on_self_intersection", o.wrap.on_self_intersection);
+  wrap.finish();
+  validateOptions(o);
+  return o;
+}
+
+}  // namespace ropecage::reconstruct

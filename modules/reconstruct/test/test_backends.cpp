@@ -1,0 +1,100 @@
+#include <gtest/gtest.h>
+
+#include <thread>
+
+#include "ropecage/core/repair.hpp"
+#include "ropecage/core/shapes.hpp"
+#include "ropecage/core/validate.hpp"
+#include "ropecage/reconstruct/reconstructor.hpp"
+#include "ropecage/reconstruct/surface.hpp"
+
+using namespace ropecage;
+using core::Vec3;
+
+namespace {
+
+/// Exact oriented samples of a sphere of radius r at c.
+reconstruct::OrientedPoints spherePoints(double r, const Vec3& c, int n) {
+  const auto sphere = core::shapes::icosphere(r, 5, c);
+  reconstruct::OrientedPoints in;
+  in.points = reconstruct::sampleSurface(sphere, n, 3);
+  for (const Vec3& p : in.points) in.normals.push_back((p - c).normalized());
+  return in;
+}
+
+std::string message(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const core::InputError& e) {
+    return e.what();
+  }
+  return "(no InputError)";
+}
+
+}  // namespace
+
+TEST(BackendRegistry, KnowsBothPoissonBackEndsAndRejectsOthers) {
+  EXPECT_EQ(reconstruct::reconstructors().names(), (std::vector<std::string>{"open3d_poisson", "pcl_poisson"}));
+  EXPECT_EQ(message([] { reconstruct::reconstructors().create("meshlab"); }),
+            "unknown back-end 'meshlab' (known: open3d_poisson, pcl_poisson)");
+}
+
+class Backend : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(Backend, ReconstructsASphereFromExactOrientedSamples) {
+  const auto backend = reconstruct::reconstructors().create(GetParam());
+  EXPECT_EQ(backend->name(), GetParam());
+  const Vec3 c(0.1, -0.2, 0.3);
+  const auto in = spherePoints(0.05, c, 6000);
+  reconstruct::PoissonOptions o;
+  const auto out = backend->reconstruct(in, o);
+  ASSERT_GT(out.mesh.triangles.size(), 1000u);
+  if (backend->providesDensities())
+    EXPECT_EQ(out.densities.size(), out.mesh.points.size());
+  else
+    EXPECT_TRUE(out.densities.empty());
+  const auto truth = core::shapes::icosphere(0.05, 5, c);
+  const double diag = core::boundingBox(truth.points).diagonal();
+  EXPECT_LT(reconstruct::chamferDistance(out.mesh, truth, 5000), 0.002 * diag);
+  core::RepairReport rep;
+  const auto repaired = core::repairMesh(out.mesh, {}, &rep);
+  EXPECT_TRUE(core::validate(repaired).ok());
+  EXPECT_EQ(core::SurfaceMesh(repaired.points, repaired.triangles).genus(), 0);
+}
+
+TEST_P(Backend, RejectsUnusableInput) {
+  const auto backend = reconstruct::reconstructors().create(GetParam());
+  auto in = spherePoints(0.05, Vec3::Zero(), 100);
+  in.normals.pop_back();
+  EXPECT_EQ(message([&] { backend->reconstruct(in, {}); }), GetParam() + ": 100 points but 99 normals");
+  in = spherePoints(0.05, Vec3::Zero(), 5);
+  EXPECT_EQ(message([&] { backend->reconstruct(in, {}); }), GetParam() + ": too few points (5, need at least 10)");
+  in = spherePoints(0.05, Vec3::Zero(), 100);
+  in.normals[7] = Vec3::Zero();
+  EXPECT_EQ(message([&] { backend->reconstruct(in, {}); }),
+            GetParam() + ": point 7 has a non-finite position or a zero normal");
+  in = spherePoints(0.05, Vec3::Zero(), 100);
+  reconstruct::PoissonOptions o;
+  o.depth = 0;
+  EXPECT_EQ(message([&] { backend->reconstruct(in, o); }), GetParam() + ": depth must be in [1, 12]");
+}
+
+TEST_P(Backend, IsDeterministicAndSafeFromSeveralThreads) {
+  const auto backend = reconstruct::reconstructors().create(GetParam());
+  const auto a = spherePoints(0.05, Vec3::Zero(), 3000), b = spherePoints(0.04, Vec3(0.1, 0, 0), 3000);
+  reconstruct::PoissonOptions o;
+  o.depth = 6;
+  const auto ra = backend->reconstruct(a, o), rb = backend->reconstruct(b, o);
+  reconstruct::SurfaceResult ta, tb;
+  std::thread t1([&] { ta = backend->reconstruct(a, o); });
+  std::thread t2([&] { tb = backend->reconstruct(b, o); });
+  t1.join();
+  t2.join();
+  EXPECT_EQ(ta.mesh.triangles, ra.mesh.triangles);
+  EXPECT_EQ(ta.mesh.points, ra.mesh.points);
+  EXPECT_EQ(tb.mesh.triangles, rb.mesh.triangles);
+  EXPECT_EQ(tb.mesh.points, rb.mesh.points);
+}
+
+INSTANTIATE_TEST_SUITE_P(AllBackends, Backend, ::testing::Values("pcl_poisson", "open3d_poisson"),
+                         [](const ::testing::TestParamInfo<std::string>& info) { return info.param; });
