@@ -15,6 +15,10 @@ channels:
   grasps: ROPECAGE_GRASPS    # grasp_set_t: rc-grasp -> consumers
   status: ROPECAGE_STATUS    # stage_status_t: every stage, one per input seq
 stages:
+  rc-reconstruct:
+    config: reconstruct.yaml # cloud processing, Poisson back-end, repair (relative to this file)
+    views_per_mesh: 1        # views fused into one mesh; 1 = every view on its own
+    up: z                    # up when no support plane is found
   rc-rings:
     config: rings.yaml       # planner options (relative to this file)
   rc-grasp:

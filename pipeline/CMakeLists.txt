@@ -1,7 +1,7 @@
 # Offline planner library (configs and result files) and the executables.
 add_library(ropecage_planio src/plan_io.cpp)
 target_include_directories(ropecage_planio PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(ropecage_planio PUBLIC ropecage::grasp ropecage::rings ropecage::core nlohmann_json::nlohmann_json
+target_link_libraries(ropecage_planio PUBLIC ropecage::reconstruct ropecage::cloud ropecage::grasp ropecage::rings ropecage::core nlohmann_json::nlohmann_json
                       PRIVATE yaml-cpp)
 target_compile_options(ropecage_planio PRIVATE -Wall -Wextra)
 
@@ -12,11 +12,14 @@ if(ROPECAGE_BUILD_LCM)
   # Stage logic (socket-free, unit-tested with the in-memory transport) and the stage executables.
   add_library(ropecage_stages src/stages.cpp src/stage_main.cpp)
   target_include_directories(ropecage_stages PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-  target_link_libraries(ropecage_stages PUBLIC ropecage_planio ropecage::transport ropecage::grasp PRIVATE yaml-cpp CLI11::CLI11)
+  target_link_libraries(ropecage_stages PUBLIC ropecage_planio ropecage::transport ropecage::grasp ropecage::reconstruct PRIVATE yaml-cpp CLI11::CLI11)
   target_compile_options(ropecage_stages PRIVATE -Wall -Wextra)
 
   add_executable(rc-rings rc_rings.cpp)
   target_link_libraries(rc-rings PRIVATE ropecage_stages CLI11::CLI11 spdlog::spdlog)
+
+  add_executable(rc-reconstruct rc_reconstruct.cpp)
+  target_link_libraries(rc-reconstruct PRIVATE ropecage_stages)
 
   add_executable(rc-grasp rc_grasp.cpp)
   target_link_libraries(rc-grasp PRIVATE ropecage_stages CLI11::CLI11 spdlog::spdlog)

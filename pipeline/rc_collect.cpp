@@ -35,6 +35,7 @@ struct Frame {
   std::vector<json> errors;
   double latency_ms = -1;
   bool done = false;
+  bool buffered = false;
 };
 }  // namespace
 
@@ -90,6 +91,10 @@ int main(int argc, char** argv) {
       f.done = true;
       ++done;
       std::cout << "frame " << seq << ": ";
+      if (f.buffered) {
+        std::cout << "view buffered into a later frame's mesh" << std::endl;
+        return;
+      }
       if (!f.errors.empty() && f.rings.is_null() && f.grasps.is_null()) {
         std::cout << "error from " << f.errors.back()["stage"].get<std::string>() << ": "
                   << f.errors.back()["reason"].get<std::string>() << std::endl;
@@ -144,6 +149,12 @@ int main(int argc, char** argv) {
     transport::subscribe<ropecage::stage_status_t>(
         *t, pc.channels.status,
         [&](const ropecage::stage_status_t& s, const transport::RawMessage&) {
+          if (s.ok && s.reason.find("buffered") != std::string::npos) {  // fused into a later frame's mesh
+            auto& f = frames[s.input_seq];
+            f.buffered = true;
+            finish(s.input_seq, f);
+            return;
+          }
           if (s.ok) return;
           auto& f = frames[s.input_seq];
           f.errors.push_back({{"stage", s.stage}, {"reason", s.reason}, {"input_seq", s.input_seq}});
@@ -158,6 +169,7 @@ int main(int argc, char** argv) {
     for (auto& [seq, f] : frames)
       j.push_back({{"seq", seq},
                    {"done", f.done},
+                   {"buffered", f.buffered},
                    {"rings", f.rings},
                    {"grasps", f.grasps},
                    {"errors", f.errors},

@@ -1,5 +1,9 @@
-// rc-plan — offline ring planner: a mesh file in, locally shortest caging
-// rings out (result.json, and rings as PLY polylines for MeshLab). No LCM.
+// rc-plan — offline planner: a mesh file (or depth-camera views) in, locally
+// shortest caging rings and caging grasps out (result.json, PLYs for MeshLab).
+// No LCM.
+//   rc-plan MESH --up z --out result.json
+//   rc-plan VIEW1.pcd [VIEW2.pcd ...] --out result.json --mesh-out mesh.ply
+//   rc-plan VIEW1.ply VIEW2.ply --views poses.yaml --out result.json
 //
 // Exit codes: 0 success, 2 bad input (file, mesh, options), 1 internal error.
 #include <cstdio>
@@ -20,11 +24,18 @@ int main(int argc, char** argv) {
       "rc-plan: rope caging rings for a closed mesh (Kwok et al., ICRA 2016).\n"
       "Reads OFF/OBJ/PLY/STL, welds duplicate vertices, checks the mesh is a closed orientable 2-manifold\n"
       "(or repairs it with --repair), plans every connected component and writes result.json."};
-  std::string mesh_path, up_text = "z", config_path, out_path, rings_ply, mesh_out, log_level = "info";
-  std::string gripper_path, grasps_ply;
+  std::vector<std::string> inputs;
+  std::string up_text = "z", config_path, out_path, rings_ply, mesh_out, log_level = "info";
+  std::string gripper_path, grasps_ply, views_yaml, reconstruct_config;
   bool repair = false, no_grasps = false;
-  app.add_option("MESH", mesh_path, "mesh file (.off .obj .ply .stl)")->required();
-  app.add_option("--up", up_text, "up direction: x, y, z, -x, -y, -z or a,b,c")->capture_default_str();
+  app.add_option("INPUT", inputs,
+                 "a mesh file (.off .obj .ply .stl), or one or more views (.pcd with VIEWPOINT; .ply/.png with --views)")
+      ->required();
+  app.add_option("--up", up_text,
+                 "up direction: x, y, z, -x, -y, -z or a,b,c (for views: used only when no support plane is found)")
+      ->capture_default_str();
+  app.add_option("--views", views_yaml, "views YAML: pose (and intrinsics) of each PLY/PNG view");
+  app.add_option("--reconstruct-config", reconstruct_config, "reconstruction YAML (configs/reconstruct.yaml)");
   app.add_option("--config", config_path, "YAML options (see configs/rings.yaml)");
   app.add_option("--out", out_path, "result JSON (docs/output-format.md)")->required();
   app.add_option("--rings-ply", rings_ply, "rings as PLY polylines, for MeshLab");
@@ -57,7 +68,19 @@ int main(int argc, char** argv) {
       if (ext != ".off" && ext != ".ply")
         throw core::InputError("--mesh-out: cannot save with extension '" + ext + "' (supported for writing: .off, .ply)");
     }
-    const pipeline::PlanReport report = pipeline::planMeshFile(mesh_path, up, repair, config);
+    if (!reconstruct_config.empty()) config.reconstruct = reconstruct::loadReconstructOptions(reconstruct_config);
+    auto ext = [](const std::string& p) {
+      const auto d = p.rfind('.');
+      std::string e = d == std::string::npos ? "" : p.substr(d);
+      for (auto& c : e) c = static_cast<char>(std::tolower(c));
+      return e;
+    };
+    bool views = !views_yaml.empty();
+    for (const auto& in : inputs) views = views || ext(in) == ".pcd" || ext(in) == ".png";
+    if (!views && inputs.size() > 1)
+      throw core::InputError("several inputs are views: pass .pcd files, or --views for .ply/.png views");
+    const pipeline::PlanReport report = views ? pipeline::planViewFiles(inputs, views_yaml, up, config)
+                                              : pipeline::planMeshFile(inputs.front(), up, repair, config);
     const auto j = pipeline::toJson(report, config);
     {
       std::ofstream out(out_path);

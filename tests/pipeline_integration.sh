@@ -77,6 +77,33 @@ for i in range(3):
     print(f"frame {i}: {len(a)} rings, {len(gon)} grasp candidates, identical to rc-plan")
 PY
 
+# 2b. The bundled recorded datasets: each replayed with lcm-logplayer through
+# the whole pipeline (rc-reconstruct -> rc-rings -> rc-grasp); every frame must
+# end in a grasp set, an error status, or (multi-view) be buffered into the
+# frame that closes its group.
+replay_log() {  # config log input frames
+  local cfg="$SRC/configs/$1.yaml" log="$SRC/datasets/logs/$2.lcmlog"
+  "$BIN/rc-launch" "$cfg" > "launch_$2.log" 2>&1 & local l=$!
+  sleep 1
+  "$BIN/rc-collect" --config "$cfg" --input "$3" --final grasps --expect "$4" --timeout 240 --out "replay_$2.json" \
+    > "collect_$2.log" & local c=$!
+  sleep 0.5
+  lcm-logplayer --lcm-url="udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304" "$log" >/dev/null
+  wait $c || { cat "launch_$2.log"; fail "$2: not every frame answered: $(cat collect_$2.log)"; }
+  tail -2 "collect_$2.log"
+  kill -INT $l; wait $l || fail "$2: rc-launch did not exit cleanly"
+}
+replay_log pipeline kinect_coffee_mug cloud 1
+replay_log pipeline_multiview sim_spool depth 16
+python3 - "$WORK/replay_sim_spool.json" <<'PY' || fail "sim_spool results"
+import json, sys
+frames = json.load(open(sys.argv[1]))["frames"]
+assert len(frames) == 16 and all(f["done"] for f in frames)
+last = frames[-1]
+assert last["grasps"] is not None and last["rings"]["rings"], last
+print(f"sim_spool: 16 views -> {len(last['rings']['rings'])} rings, {len(last['grasps']['grasps'])} grasp candidates")
+PY
+
 # 3. Kill rc-rings mid-run.
 "$BIN/rc-collect" --config "$CFG" --input mesh --final grasps --expect 2 --timeout 60 --out after_kill.json > collect2.log &
 collect=$!

@@ -158,6 +158,42 @@ PlanReport planMeshFile(const std::string& path, const Vec3& up, bool repair, co
     spdlog::info("repaired in {:.0f} ms: {} holes filled, {} faces added", r.timings.steps.back().second,
                  r.repair.holes_filled, r.repair.faces_added);
   }
+  planComponents(r, config);
+  return r;
+}
+
+PlanReport planViewFiles(const std::vector<std::string>& paths, const std::string& views_yaml, const Vec3& up,
+                         const PlanConfig& config) {
+  PlanReport r;
+  r.from_views = true;
+  r.view_paths = paths;
+  r.input_path = paths.empty() ? "" : paths.front();
+  core::Stopwatch sw;
+  const std::vector<cloud::View> views = cloud::loadViews(paths, views_yaml);
+  r.timings.add("load", sw.elapsedMs());
+  reconstruct::ReconstructOptions ro = config.reconstruct;
+  ro.cloud.up = up.normalized();  // used when no support plane is found
+  sw.reset();
+  r.reconstruction = reconstruct::reconstructFromViews(views, ro);
+  r.timings.add("reconstruct", sw.elapsedMs());
+  if (!r.reconstruction.ok) throw InputError("reconstruction failed: " + r.reconstruction.error);
+  spdlog::info("reconstructed {} view(s) with {}: {} ({} faces) in {:.0f} ms", views.size(), r.reconstruction.backend,
+               r.reconstruction.status, r.reconstruction.mesh.triangles.size(), r.timings.steps.back().second);
+  r.up = r.reconstruction.up;
+  r.planned = r.reconstruction.mesh;
+  r.loaded.soup = r.planned;
+  r.loaded.format = "views";
+  sw.reset();
+  r.validation = core::validate(r.planned);
+  r.timings.add("validate", sw.elapsedMs());
+  if (!r.validation.ok())  // the reconstruction promises a valid mesh: anything else is a bug
+    throw std::logic_error("reconstruction returned an invalid mesh: " + r.validation.summary());
+  planComponents(r, config);
+  return r;
+}
+
+void planComponents(PlanReport& r, const PlanConfig& config) {
+  core::Stopwatch sw;
   auto comps = core::splitComponents(r.planned);
   if (comps.size() > 1) spdlog::info("{} connected components: each is planned on its own", comps.size());
   for (size_t i = 0; i < comps.size(); ++i) {
@@ -187,7 +223,6 @@ PlanReport planMeshFile(const std::string& path, const Vec3& up, bool repair, co
     }
     r.components.push_back(std::move(cp));
   }
-  return r;
 }
 
 namespace {
@@ -264,12 +299,35 @@ json graspJson(const grasp::Grasp& g) {
 json toJson(const PlanReport& r, const PlanConfig& config) {
   json j;
   j["ropecage"] = {{"version", "0.1.0"}, {"format", 1}};
+  if (r.from_views) {
+    const auto& rc = r.reconstruction;
+    const auto& q = rc.quality;
+    j["input"] = {{"views", r.view_paths}, {"format", "views"}};
+    j["reconstruction"] = {{"backend", rc.backend},
+                           {"status", rc.status},
+                           {"up", vec(rc.up)},
+                           {"ground_height", rc.ground_height},
+                           {"plane_found", rc.plane_found},
+                           {"vertices", q.vertices},
+                           {"faces", q.faces},
+                           {"genus", q.genus},
+                           {"holes_filled", q.holes_filled},
+                           {"faces_added", q.faces_added},
+                           {"components_removed", q.components_removed},
+                           {"wrapped", q.wrapped},
+                           {"wrap_reason", q.wrap_reason},
+                           {"point_spacing", q.point_spacing}};
+    json t = json::object();
+    for (const auto& st : rc.timings.steps) t[st.first] = st.second;
+    j["reconstruction"]["timings_ms"] = t;
+  } else {
   j["input"] = {{"path", r.input_path},
                 {"format", r.loaded.format},
                 {"file_vertices", r.loaded.input_vertices},
                 {"file_polygons", r.loaded.input_polygons},
                 {"polygons_triangulated", r.loaded.polygons_triangulated},
                 {"welded_vertices", r.loaded.welded_vertices}};
+  }
   const auto& v = r.validation;
   j["validation"] = {{"ok", v.ok()},
                      {"summary", v.summary()},
@@ -281,7 +339,9 @@ json toJson(const PlanReport& r, const PlanConfig& config) {
                      {"duplicate_faces", v.duplicate_faces},
                      {"orientation_conflicts", v.orientation_conflicts},
                      {"components", v.components}};
-  if (r.repaired) {
+  if (r.from_views) {
+    j["indices"] = "reconstructed";
+  } else if (r.repaired) {
     j["indices"] = "repaired";
     j["repair"] = {{"holes_filled", r.repair.holes_filled},
                    {"faces_added", r.repair.faces_added},

@@ -1,6 +1,8 @@
 #include "ropecage/pipeline/stages.hpp"
 
+#include <cmath>
 #include <filesystem>
+#include <limits>
 
 #include <spdlog/spdlog.h>
 #include <yaml-cpp/yaml.h>
@@ -61,6 +63,21 @@ PipelineConfig loadPipelineConfig(const std::string& path) {
       str(r, "config", c.rings_config);
       resolve(c.rings_config);
     }
+    if (const auto rc = st["rc-reconstruct"]) {
+      str(rc, "config", c.reconstruct_config);
+      resolve(c.reconstruct_config);
+      if (rc["views_per_mesh"]) {
+        try {
+          c.views_per_mesh = rc["views_per_mesh"].as<int>();
+        } catch (const YAML::Exception&) {
+          throw InputError("pipeline config: 'stages.rc-reconstruct.views_per_mesh' must be an integer");
+        }
+        if (c.views_per_mesh < 1) throw InputError("pipeline config: 'stages.rc-reconstruct.views_per_mesh' must be >= 1");
+      }
+      std::string up;
+      str(rc, "up", up);
+      if (!up.empty()) c.up = parseUp(up);
+    }
     if (const auto g = st["rc-grasp"]) {
       str(g, "gripper", c.gripper);
       resolve(c.gripper);
@@ -104,6 +121,130 @@ void RingsStage::onMesh(const ropecage::mesh_t& msg) {
     spdlog::warn("seq {}: {}", msg.header.seq, e.what());
     transport::publish(t_, ch_.status, transport::makeStatus("rc-rings", msg.header, false, e.what(), sw.elapsedMs()));
   }
+}
+
+namespace {
+
+Eigen::Isometry3d poseFromMessage(const ropecage::pose_t& p, const std::string& what) {
+  const Eigen::Vector3d t(p.position[0], p.position[1], p.position[2]);
+  Eigen::Quaterniond q(p.orientation[0], p.orientation[1], p.orientation[2], p.orientation[3]);
+  if (!t.allFinite() || !q.coeffs().allFinite() || q.norm() < 1e-9) throw InputError(what + ": invalid sensor pose");
+  q.normalize();
+  Eigen::Isometry3d iso = Eigen::Isometry3d::Identity();
+  iso.linear() = q.toRotationMatrix();
+  iso.translation() = t;
+  return iso;
+}
+
+}  // namespace
+
+cloud::View viewFromMessage(const ropecage::point_cloud_t& m) {
+  const size_t n = static_cast<size_t>(std::max(0, m.num_points));
+  if (m.num_points < 0 || m.x.size() != n || m.y.size() != n || m.z.size() != n)
+    throw InputError("point_cloud_t: array sizes do not match num_points");
+  if (m.width < 0 || m.height < 0 || (m.height > 1 && static_cast<size_t>(m.width) * m.height != n))
+    throw InputError("point_cloud_t: width x height does not match num_points");
+  cloud::View v;
+  v.name = "seq " + std::to_string(m.header.seq);
+  v.sensor_pose = poseFromMessage(m.sensor_pose, "point_cloud_t");
+  v.width = m.height > 1 ? m.width : static_cast<int>(n);
+  v.height = m.height > 1 ? m.height : 1;
+  v.points.reserve(n);
+  for (size_t i = 0; i < n; ++i) v.points.emplace_back(m.x[i], m.y[i], m.z[i]);  // NaN = no return: kept
+  return v;
+}
+
+cloud::View viewFromMessage(const ropecage::depth_frame_t& m) {
+  if (m.width <= 0 || m.height <= 0 || m.num_pixels != m.width * m.height ||
+      m.depth.size() != static_cast<size_t>(m.num_pixels))
+    throw InputError("depth_frame_t: width x height does not match num_pixels");
+  if (!(m.fx > 0) || !(m.fy > 0) || !std::isfinite(m.cx) || !std::isfinite(m.cy) || !(m.depth_scale > 0))
+    throw InputError("depth_frame_t: invalid intrinsics or depth_scale");
+  const Eigen::Isometry3d pose = poseFromMessage(m.camera_pose, "depth_frame_t");
+  cloud::View v;
+  v.name = "seq " + std::to_string(m.header.seq);
+  v.sensor_pose = pose;
+  v.width = m.width;
+  v.height = m.height;
+  v.points.reserve(m.depth.size());
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (int r = 0; r < m.height; ++r)
+    for (int c = 0; c < m.width; ++c) {
+      const int16_t d = m.depth[static_cast<size_t>(r) * m.width + c];
+      if (d <= 0) {
+        v.points.emplace_back(nan, nan, nan);
+        continue;
+      }
+      const double z = d * m.depth_scale;
+      v.points.push_back(pose * Eigen::Vector3d((c - m.cx) * z / m.fx, (r - m.cy) * z / m.fy, z));
+    }
+  return v;
+}
+
+ReconstructStage::ReconstructStage(transport::Transport& t, Channels channels, reconstruct::ReconstructOptions options,
+                                   int views_per_mesh)
+    : t_(t), ch_(std::move(channels)), options_(std::move(options)), views_per_mesh_(views_per_mesh) {
+  reconstruct::validateOptions(options_);
+  if (views_per_mesh_ < 1) throw InputError("rc-reconstruct: views_per_mesh must be >= 1");
+  auto err = [this](const std::string& e, const transport::RawMessage&) { onError(e); };
+  transport::subscribe<ropecage::point_cloud_t>(
+      t_, ch_.cloud,
+      [this](const ropecage::point_cloud_t& m, const transport::RawMessage&) {
+        try {
+          onView(m.header, viewFromMessage(m));
+        } catch (const InputError& e) {
+          ++handled_;
+          transport::publish(t_, ch_.status, transport::makeStatus("rc-reconstruct", m.header, false, e.what(), 0));
+        }
+      },
+      err);
+  transport::subscribe<ropecage::depth_frame_t>(
+      t_, ch_.depth,
+      [this](const ropecage::depth_frame_t& m, const transport::RawMessage&) {
+        try {
+          onView(m.header, viewFromMessage(m));
+        } catch (const InputError& e) {
+          ++handled_;
+          transport::publish(t_, ch_.status, transport::makeStatus("rc-reconstruct", m.header, false, e.what(), 0));
+        }
+      },
+      err);
+}
+
+void ReconstructStage::onError(const std::string& reason) {
+  ++handled_;
+  spdlog::warn("{}", reason);
+  transport::publish(t_, ch_.status,
+                     transport::makeStatus("rc-reconstruct", transport::makeHeader(-1, ""), false, reason, 0));
+}
+
+void ReconstructStage::onView(const ropecage::header_t& header, cloud::View view) {
+  ++handled_;
+  core::Stopwatch sw;
+  buffer_.push_back(std::move(view));
+  if (static_cast<int>(buffer_.size()) < views_per_mesh_) {
+    transport::publish(t_, ch_.status,
+                       transport::makeStatus("rc-reconstruct", header, true,
+                                             "view " + std::to_string(buffer_.size()) + " of " +
+                                                 std::to_string(views_per_mesh_) + " buffered",
+                                             sw.elapsedMs()));
+    return;
+  }
+  std::vector<cloud::View> views;
+  views.swap(buffer_);
+  const reconstruct::ReconstructionResult r = reconstruct::reconstructFromViews(views, options_);
+  const double ms = sw.elapsedMs();
+  if (!r.ok) {
+    spdlog::warn("seq {}: {}", header.seq, r.error);
+    transport::publish(t_, ch_.status, transport::makeStatus("rc-reconstruct", header, false, r.error, ms));
+    return;
+  }
+  const core::SurfaceMesh mesh(r.mesh.points, r.mesh.triangles);
+  transport::publish(t_, ch_.mesh,
+                     transport::toMeshMessage(header, r.mesh, r.up, r.ground_height, true, r.status, mesh.genus()));
+  transport::publish(t_, ch_.status, transport::makeStatus("rc-reconstruct", header, true, r.status, ms));
+  spdlog::info("seq {}: {} views -> {} faces, genus {} ({}) in {:.0f} ms", header.seq, views.size(), mesh.numFaces(),
+               mesh.genus(), r.status, ms);
 }
 
 GraspStage::GraspStage(transport::Transport& t, Channels channels, grasp::GripperModel gripper,

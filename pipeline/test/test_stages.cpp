@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include "ropecage/cloud/simulate.hpp"
 #include "ropecage/core/shapes.hpp"
+#include "ropecage/core/validate.hpp"
 #include "ropecage/pipeline/stages.hpp"
 #include "ropecage/grasp_set_t.hpp"
 #include "ropecage/ring_set_t.hpp"
@@ -130,4 +132,69 @@ TEST(GraspStage, RingSetInGraspSetOutAndBadInputGivesAnErrorStatus) {
   EXPECT_FALSE(st[2].ok);
   EXPECT_EQ(st[2].input_seq, 6);
   EXPECT_EQ(st[2].reason, "ring_set_t: ring 0: point 0 is not finite");
+}
+
+namespace {
+ropecage::point_cloud_t cloudMessage(const cloud::View& v, std::int64_t seq) {
+  ropecage::point_cloud_t m;
+  m.header = transport::makeHeader(seq, "world");
+  const Eigen::Quaterniond q(v.sensor_pose.linear());
+  for (int k = 0; k < 3; ++k) m.sensor_pose.position[k] = v.sensor_pose.translation()[k];
+  m.sensor_pose.orientation[0] = q.w();
+  m.sensor_pose.orientation[1] = q.x();
+  m.sensor_pose.orientation[2] = q.y();
+  m.sensor_pose.orientation[3] = q.z();
+  m.width = v.width;
+  m.height = v.height;
+  m.num_points = static_cast<int32_t>(v.points.size());
+  for (const auto& p : v.points) {
+    m.x.push_back(static_cast<float>(p.x()));
+    m.y.push_back(static_cast<float>(p.y()));
+    m.z.push_back(static_cast<float>(p.z()));
+  }
+  m.num_colors = 0;
+  return m;
+}
+}  // namespace
+
+TEST(ReconstructStage, ViewsInClosedMeshOutAndBadViewsGiveErrors) {
+  transport::InMemoryTransport t;
+  pipeline::Channels ch;
+  cloud::TabletopViews setup;
+  setup.intrinsics.width = 160;
+  setup.intrinsics.height = 120;
+  setup.intrinsics.fx = setup.intrinsics.fy = 130;
+  setup.intrinsics.cx = 79.5;
+  setup.intrinsics.cy = 59.5;
+  const auto views = cloud::simulateTabletop(cloud::tabletopObject("bottle"), setup);
+  ASSERT_EQ(views.size(), 3u);
+  pipeline::ReconstructStage stage(t, ch, {}, 3);  // fuse the three views
+  for (int i = 0; i < 3; ++i) transport::publish(t, ch.cloud, cloudMessage(views[i], 10 + i));
+  auto bad = cloudMessage(views[0], 20);
+  bad.sensor_pose.orientation[0] = NAN;
+  transport::publish(t, ch.cloud, bad);
+  auto sizes = cloudMessage(views[0], 21);
+  sizes.width = 7;  // an organized 7 x 5 image cannot hold num_points points
+  sizes.height = 5;
+  transport::publish(t, ch.cloud, sizes);
+  t.handle(0);
+  const auto meshes = t.publishedOn(ch.mesh);
+  ASSERT_EQ(meshes.size(), 1u);
+  ropecage::mesh_t m;
+  ASSERT_TRUE(transport::decode(meshes[0], &m, nullptr));
+  EXPECT_EQ(m.header.seq, 12);
+  EXPECT_TRUE(m.valid);
+  const auto in = transport::fromMeshMessage(m);
+  EXPECT_TRUE(core::validate(in.soup).ok());
+  EXPECT_GT(in.up.z(), 0.99);  // the table plane
+  const auto st = statuses(t, ch.status);
+  ASSERT_EQ(st.size(), 5u);
+  EXPECT_EQ(st[0].reason, "view 1 of 3 buffered");
+  EXPECT_EQ(st[1].reason, "view 2 of 3 buffered");
+  EXPECT_TRUE(st[2].ok);
+  EXPECT_EQ(st[3].input_seq, 20);
+  EXPECT_FALSE(st[3].ok);
+  EXPECT_EQ(st[3].reason, "point_cloud_t: invalid sensor pose");
+  EXPECT_EQ(st[4].input_seq, 21);
+  EXPECT_EQ(st[4].reason, "point_cloud_t: width x height does not match num_points");
 }

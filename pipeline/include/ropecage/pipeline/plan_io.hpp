@@ -12,6 +12,8 @@
 #include "ropecage/core/repair.hpp"
 #include "ropecage/core/validate.hpp"
 #include "ropecage/grasp/planner.hpp"
+#include "ropecage/cloud/io.hpp"
+#include "ropecage/reconstruct/reconstruct.hpp"
 #include "ropecage/rings/planner.hpp"
 
 namespace ropecage::pipeline {
@@ -23,6 +25,7 @@ struct PlanConfig {
   bool grasps = true;             ///< plan grasps (rc-plan --no-grasps turns it off)
   grasp::GripperModel gripper;    ///< rc-plan --gripper FILE; default: the built-in soft two-finger gripper
   grasp::GraspOptions grasp;
+  reconstruct::ReconstructOptions reconstruct;  ///< rc-plan --reconstruct-config FILE (clouds in)
 };
 
 /// Reads a YAML config (sections load, repair, field, rings, stretch,
@@ -51,6 +54,9 @@ struct PlanReport {
   core::RepairReport repair;
   core::TriangleSoup planned;     ///< the mesh whose indices the output uses
   core::Vec3 up = core::Vec3::UnitZ();
+  bool from_views = false;                          ///< planned on a mesh reconstructed from clouds
+  std::vector<std::string> view_paths;
+  reconstruct::ReconstructionResult reconstruction;  ///< when from_views
   std::vector<ComponentPlan> components;
   core::Timings timings;
 };
@@ -59,6 +65,16 @@ struct PlanReport {
 /// when `repair`), split components, plan each. Throws InputError for bad
 /// input (including a defective mesh without `repair`).
 PlanReport planMeshFile(const std::string& path, const core::Vec3& up, bool repair, const PlanConfig& config);
+
+/// The offline chain for clouds: views (PCD with VIEWPOINT, PLY/PNG with
+/// poses in `views_yaml`) → reconstruction (support plane gives up and
+/// ground; `up` is the fallback) → the same planning as for a mesh. Throws
+/// InputError naming what failed.
+PlanReport planViewFiles(const std::vector<std::string>& paths, const std::string& views_yaml, const core::Vec3& up,
+                         const PlanConfig& config);
+
+/// Splits `report.planned` into components and plans each (rings, grasps).
+void planComponents(PlanReport& report, const PlanConfig& config);
 
 /// result.json (format in docs/output-format.md).
 nlohmann::json toJson(const PlanReport& report, const PlanConfig& config);

@@ -7,7 +7,11 @@
 #include <string>
 
 #include "ropecage/pipeline/plan_io.hpp"
+#include "ropecage/cloud/view.hpp"
+#include "ropecage/depth_frame_t.hpp"
 #include "ropecage/grasp/gripper.hpp"
+#include "ropecage/point_cloud_t.hpp"
+#include "ropecage/reconstruct/reconstruct.hpp"
 #include "ropecage/grasp/planner.hpp"
 #include "ropecage/mesh_t.hpp"
 #include "ropecage/ring_set_t.hpp"
@@ -31,6 +35,9 @@ struct PipelineConfig {
   Channels channels;
   std::string rings_config;       ///< rc-rings: planner YAML (configs/rings.yaml); "" = defaults
   std::string gripper;            ///< rc-grasp: gripper YAML (configs/gripper/*.yaml); "" = built-in soft gripper
+  std::string reconstruct_config; ///< rc-reconstruct: reconstruction YAML (configs/reconstruct.yaml); "" = defaults
+  int views_per_mesh = 1;         ///< rc-reconstruct: views fused into one mesh (1 = every view on its own)
+  core::Vec3 up = core::Vec3::UnitZ();  ///< rc-reconstruct: up when no support plane is found
   std::string base_dir;           ///< directory the file was read from (relative paths resolve here)
 };
 
@@ -52,6 +59,32 @@ class RingsStage {
   PlanConfig config_;
   int handled_ = 0;
 };
+
+/// rc-reconstruct: point_cloud_t (cloud channel) or depth_frame_t (depth
+/// channel) views in → mesh_t out: a closed, oriented 2-manifold on its
+/// support plane (with up and ground height), or an error status naming what
+/// failed. With views_per_mesh = N > 1, views are fused N at a time: the
+/// first N − 1 get an ok status "view k of N buffered", the N-th the mesh.
+class ReconstructStage {
+ public:
+  ReconstructStage(transport::Transport& t, Channels channels, reconstruct::ReconstructOptions options,
+                   int views_per_mesh = 1);
+  int handled() const { return handled_; }
+
+ private:
+  void onView(const ropecage::header_t& header, cloud::View view);
+  void onError(const std::string& reason);
+  transport::Transport& t_;
+  Channels ch_;
+  reconstruct::ReconstructOptions options_;
+  int views_per_mesh_;
+  std::vector<cloud::View> buffer_;
+  int handled_ = 0;
+};
+
+/// Views from messages; throw InputError on bad sizes, intrinsics or poses.
+cloud::View viewFromMessage(const ropecage::point_cloud_t& msg);
+cloud::View viewFromMessage(const ropecage::depth_frame_t& msg);
 
 /// rc-grasp: ring_set_t in (rings + the mesh they lie on) → grasp_set_t out
 /// (every candidate, best first), status for every input.
