@@ -67,3 +67,17 @@ ${Java_JAVA_EXECUTABLE} -cp ${JCP}:${JDIR} DecodeCppMessages ${JDIR}")
   set_tests_properties(lcm.java_decodes_cpp PROPERTIES TIMEOUT 300 LABELS "lcm;java"
                        PASS_REGULAR_EXPRESSION "java decode: 4 C\\+\\+-encoded messages checked, OK")
 endif()
+
+# rc-plan on depth-camera views (issue 4): the real Kinect capture gives a closed
+# mesh and rings; an empty cloud is rejected with the reconstruction's reason.
+add_test(NAME rc_plan.views_kinect_pcd
+         COMMAND ${ROPECAGE_BASH} -c "set -e; d=${CMAKE_CURRENT_BINARY_DIR}/rc_plan/views; mkdir -p $d; \
+$<TARGET_FILE:rc-plan> ${ROPECAGE_DATA_DIR}/clouds/coffee_mug_1_4_186.pcd --up z --out $d/r.json --mesh-out $d/m.ply \
+--log-level warn; grep -q '\"indices\": \"reconstructed\"' $d/r.json; grep -q '\"plane_found\"' $d/r.json; \
+$<TARGET_FILE:rc-plan> $d/m.ply --up z --out $d/r2.json --no-grasps --log-level warn; echo views-ok")
+set_tests_properties(rc_plan.views_kinect_pcd PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "views-ok" LABELS "integration;rc_plan")
+add_test(NAME rc_plan.views_empty_cloud
+         COMMAND ${ROPECAGE_BASH} -c "d=${CMAKE_CURRENT_BINARY_DIR}/rc_plan/views_empty; mkdir -p $d; \
+printf 'VERSION .7\\nFIELDS x y z\\nSIZE 4 4 4\\nTYPE F F F\\nCOUNT 1 1 1\\nWIDTH 0\\nHEIGHT 1\\nVIEWPOINT 0 0 0 1 0 0 0\\nPOINTS 0\\nDATA ascii\\n' > $d/e.pcd; \
+$<TARGET_FILE:rc-plan> $d/e.pcd --out $d/r.json 2>&1; echo exit=$?")
+set_tests_properties(rc_plan.views_empty_cloud PROPERTIES TIMEOUT 120 PASS_REGULAR_EXPRESSION "exit=2" LABELS "integration;rc_plan")
