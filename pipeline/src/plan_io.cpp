@@ -10,6 +10,8 @@
 #include <spdlog/spdlog.h>
 #include <yaml-cpp/yaml.h>
 
+#include "ropecage/core/yaml.hpp"
+
 namespace ropecage::pipeline {
 
 using core::InputError;
@@ -18,42 +20,7 @@ using nlohmann::json;
 
 namespace {
 
-/// Reads typed keys of one YAML section and rejects keys nobody asked for.
-class Section {
- public:
-  Section(const YAML::Node& root, const std::string& name) : name_(name) {
-    if (root && root[name] && !root[name].IsNull()) {  // "name:" with every key commented out = defaults
-      node_ = root[name];
-      if (!node_.IsMap()) throw InputError("config: '" + name + "' must be a mapping");
-    }
-  }
-  template <class T>
-  void get(const std::string& key, T& value) {
-    known_.insert(key);
-    if (!node_ || !node_[key]) return;
-    try {
-      value = node_[key].as<T>();
-    } catch (const YAML::Exception&) {
-      throw InputError("config: '" + name_ + "." + key + "' has the wrong type");
-    }
-  }
-  void finish() const {
-    if (!node_) return;
-    for (const auto& kv : node_) {
-      const std::string k = kv.first.as<std::string>();
-      if (!known_.count(k)) {
-        std::string list;
-        for (const auto& x : known_) list += (list.empty() ? "" : ", ") + x;
-        throw InputError("config: unknown key '" + name_ + "." + k + "' (known: " + list + ")");
-      }
-    }
-  }
-
- private:
-  std::string name_;
-  YAML::Node node_;
-  std::set<std::string> known_;
-};
+using Section = core::YamlSection;
 
 json vec(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
 
@@ -63,14 +30,7 @@ json num(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
 }  // namespace
 
 PlanConfig loadPlanConfig(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw InputError("config: cannot read '" + path + "'");
-  } catch (const YAML::Exception& e) {
-    throw InputError("config: '" + path + "' is not valid YAML: " + e.what());
-  }
+  const YAML::Node root = core::loadYamlFile(path);
   PlanConfig c;
   if (!root || root.IsNull()) return c;
   if (!root.IsMap()) throw InputError("config: '" + path + "' must be a mapping of sections");

@@ -3,6 +3,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "ropecage/core/yaml.hpp"
+
 #include "ropecage/reconstruct/reconstruct.hpp"
 
 namespace ropecage::reconstruct {
@@ -11,66 +13,12 @@ using core::InputError;
 
 namespace {
 
-/// Typed keys of one YAML section; keys nobody asked for are rejected.
-class Section {
- public:
-  Section(const YAML::Node& root, const std::string& name) : name_(name) {
-    if (root && root[name] && !root[name].IsNull()) {
-      node_ = root[name];
-      if (!node_.IsMap()) throw InputError("config: '" + name + "' must be a mapping");
-    }
-  }
-  template <class T>
-  void get(const std::string& key, T& value) {
-    known_.insert(key);
-    if (!node_ || !node_[key]) return;
-    try {
-      value = node_[key].as<T>();
-    } catch (const YAML::Exception&) {
-      throw InputError("config: '" + name_ + "." + key + "' has the wrong type");
-    }
-  }
-  void getVec(const std::string& key, Vec3& value) {
-    known_.insert(key);
-    if (!node_ || !node_[key]) return;
-    std::vector<double> v;
-    try {
-      v = node_[key].as<std::vector<double>>();
-    } catch (const YAML::Exception&) {
-      throw InputError("config: '" + name_ + "." + key + "' has the wrong type (expected [x, y, z])");
-    }
-    if (v.size() != 3) throw InputError("config: '" + name_ + "." + key + "' must have 3 numbers");
-    value = Vec3(v[0], v[1], v[2]);
-  }
-  void finish() const {
-    if (!node_) return;
-    for (const auto& kv : node_) {
-      const std::string k = kv.first.as<std::string>();
-      if (!known_.count(k)) {
-        std::string list;
-        for (const auto& x : known_) list += (list.empty() ? "" : ", ") + x;
-        throw InputError("config: unknown key '" + name_ + "." + k + "' (known: " + list + ")");
-      }
-    }
-  }
-
- private:
-  std::string name_;
-  YAML::Node node_;
-  std::set<std::string> known_;
-};
+using Section = core::YamlSection;
 
 }  // namespace
 
 ReconstructOptions loadReconstructOptions(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw InputError("config: cannot read '" + path + "'");
-  } catch (const YAML::Exception& e) {
-    throw InputError("config: '" + path + "' is not valid YAML: " + e.what());
-  }
+  const YAML::Node root = core::loadYamlFile(path);
   ReconstructOptions o;
   if (!root || root.IsNull()) return o;
   if (!root.IsMap()) throw InputError("config: '" + path + "' must be a mapping of sections");
