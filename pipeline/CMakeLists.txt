@@ -12,11 +12,15 @@ if(ROPECAGE_BUILD_LCM)
   # Stage logic (socket-free, unit-tested with the in-memory transport) and the stage executables.
   add_library(ropecage_stages src/stages.cpp src/stage_main.cpp)
   target_include_directories(ropecage_stages PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-  target_link_libraries(ropecage_stages PUBLIC ropecage_planio ropecage::transport ropecage::grasp ropecage::reconstruct PRIVATE yaml-cpp CLI11::CLI11)
+  target_link_libraries(ropecage_stages PUBLIC ropecage_planio ropecage::transport ropecage::grasp ropecage::reconstruct PRIVATE ropecage::dataset yaml-cpp CLI11::CLI11)
   target_compile_options(ropecage_stages PRIVATE -Wall -Wextra)
 
   add_executable(rc-rings rc_rings.cpp)
   target_link_libraries(rc-rings PRIVATE ropecage_stages CLI11::CLI11 spdlog::spdlog)
+
+  # rc-plan --log: views straight from a recorded LCM log, converted like rc-reconstruct does.
+  target_link_libraries(rc-plan PRIVATE ropecage_stages)
+  target_compile_definitions(rc-plan PRIVATE ROPECAGE_HAVE_LCM=1)
 
   add_executable(rc-reconstruct rc_reconstruct.cpp)
   target_link_libraries(rc-reconstruct PRIVATE ropecage_stages)

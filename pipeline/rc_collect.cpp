@@ -163,6 +163,7 @@ int main(int argc, char** argv) {
         nullptr);
     std::signal(SIGINT, onSignal);
     std::signal(SIGTERM, onSignal);
+    std::cout << "rc-collect: listening" << std::endl;  // scripts wait for this line before replaying
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
     while (!g_stop && (expect == 0 || done < expect) && std::chrono::steady_clock::now() < deadline) t->handle(100);
     json j = json::array();

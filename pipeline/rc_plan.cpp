@@ -16,6 +16,9 @@
 
 #include "ropecage/core/log.hpp"
 #include "ropecage/pipeline/plan_io.hpp"
+#ifdef ROPECAGE_HAVE_LCM
+#include "ropecage/pipeline/stages.hpp"
+#endif
 
 using namespace ropecage;
 
@@ -26,11 +29,15 @@ int main(int argc, char** argv) {
       "(or repairs it with --repair), plans every connected component and writes result.json."};
   std::vector<std::string> inputs;
   std::string up_text = "z", config_path, out_path, rings_ply, mesh_out, log_level = "info";
-  std::string gripper_path, grasps_ply, views_yaml, reconstruct_config;
+  std::string gripper_path, grasps_ply, views_yaml, reconstruct_config, log_path;
   bool repair = false, no_grasps = false;
-  app.add_option("INPUT", inputs,
-                 "a mesh file (.off .obj .ply .stl), or one or more views (.pcd with VIEWPOINT; .ply/.png with --views)")
-      ->required();
+  auto* input_opt = app.add_option(
+      "INPUT", inputs, "a mesh file (.off .obj .ply .stl), or one or more views (.pcd with VIEWPOINT; .ply/.png with --views)");
+#ifdef ROPECAGE_HAVE_LCM
+  app.add_option("--log", log_path,
+                 "views from a recorded LCM log (every depth_frame_t / point_cloud_t event, fused into one mesh)")
+      ->excludes(input_opt);
+#endif
   app.add_option("--up", up_text,
                  "up direction: x, y, z, -x, -y, -z or a,b,c (for views: used only when no support plane is found)")
       ->capture_default_str();
@@ -48,6 +55,7 @@ int main(int argc, char** argv) {
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off")->capture_default_str();
   try {
     app.parse(argc, argv);
+    if (inputs.empty() && log_path.empty()) throw CLI::RequiredError("INPUT (or --log)");
   } catch (const CLI::ParseError& e) {
     // --help / --version exit 0; every command-line error is bad input (2),
     // not CLI11's own codes (106 for a missing option, 109 for an extra one...).
@@ -79,8 +87,16 @@ int main(int argc, char** argv) {
     for (const auto& in : inputs) views = views || ext(in) == ".pcd" || ext(in) == ".png";
     if (!views && inputs.size() > 1)
       throw core::InputError("several inputs are views: pass .pcd files, or --views for .ply/.png views");
-    const pipeline::PlanReport report = views ? pipeline::planViewFiles(inputs, views_yaml, up, config)
-                                              : pipeline::planMeshFile(inputs.front(), up, repair, config);
+    pipeline::PlanReport report;
+#ifdef ROPECAGE_HAVE_LCM
+    if (!log_path.empty()) {
+      std::vector<std::string> names;
+      const auto log_views = pipeline::viewsFromLog(log_path, &names);
+      report = pipeline::planViews(log_views, names, up, config);
+    } else
+#endif
+      report = views ? pipeline::planViewFiles(inputs, views_yaml, up, config)
+                     : pipeline::planMeshFile(inputs.front(), up, repair, config);
     const auto j = pipeline::toJson(report, config);
     {
       std::ofstream out(out_path);

@@ -28,20 +28,31 @@ pids=()
 cleanup() { for p in "${pids[@]:-}"; do kill -INT "$p" 2>/dev/null || true; done; wait 2>/dev/null || true; }
 trap cleanup EXIT
 fail() { echo "FAIL: $*"; echo "--- rc-launch log"; cat launch.log 2>/dev/null || true; exit 1; }
+# wait_for FILE PATTERN [COUNT]: until FILE has COUNT lines matching PATTERN (30 s at most).
+wait_for() {
+  local n="${3:-1}"
+  for _ in $(seq 1 300); do
+    [ "$(grep -c -- "$2" "$1" 2>/dev/null || true)" -ge "$n" ] && return 0
+    sleep 0.1
+  done
+  fail "timed out waiting for '$2' in $1"
+}
+# The stages of a pipeline file, for waiting until every one of them listens.
+stage_count() { grep -c "^  rc-[a-z]*:" "$1"; }
 
 # 1. Record the dataset.
 lcm-logger -c ROPECAGE_MESH dataset.lcmlog >/dev/null 2>&1 & logger=$!
-sleep 0.3
+sleep 1  # lcm-logger prints nothing when it is ready
 "$BIN/rc-source" --config "$CFG" --mesh "${MESHES[@]}" --up z --rate 20 >/dev/null
 sleep 0.3; kill -INT $logger; wait $logger || true
 [ -s dataset.lcmlog ] || fail "lcm-logger wrote nothing"
 
 # 2. Replay through the pipeline.
 "$BIN/rc-launch" "$CFG" > launch.log 2>&1 & launch=$!; pids+=($launch)
-sleep 1
+wait_for launch.log "listening on" "$(stage_count "$CFG")"
 "$BIN/rc-collect" --config "$CFG" --input mesh --final grasps --expect ${#MESHES[@]} --timeout 60 --out replay.json > collect.log &
 collect=$!
-sleep 0.3
+wait_for collect.log "rc-collect: listening"
 lcm-logplayer "dataset.lcmlog" >/dev/null
 wait $collect || fail "rc-collect did not see every frame: $(cat collect.log)"
 cat collect.log
@@ -77,6 +88,9 @@ for i in range(3):
     print(f"frame {i}: {len(a)} rings, {len(gon)} grasp candidates, identical to rc-plan")
 PY
 
+kill -INT $launch; wait $launch || fail "rc-launch did not exit cleanly"
+pids=()
+
 # 2b. The bundled recorded datasets: each replayed with lcm-logplayer through
 # the whole pipeline (rc-reconstruct -> rc-rings -> rc-grasp); every frame must
 # end in a grasp set, an error status, or (multi-view) be buffered into the
@@ -84,34 +98,52 @@ PY
 replay_log() {  # config log input frames
   local cfg="$SRC/configs/$1.yaml" log="$SRC/datasets/logs/$2.lcmlog"
   "$BIN/rc-launch" "$cfg" > "launch_$2.log" 2>&1 & local l=$!
-  sleep 1
+  wait_for "launch_$2.log" "listening on" "$(stage_count "$cfg")"
   "$BIN/rc-collect" --config "$cfg" --input "$3" --final grasps --expect "$4" --timeout 240 --out "replay_$2.json" \
     > "collect_$2.log" & local c=$!
-  sleep 0.5
+  wait_for "collect_$2.log" "rc-collect: listening"
   lcm-logplayer --lcm-url="udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304" "$log" >/dev/null
   wait $c || { cat "launch_$2.log"; fail "$2: not every frame answered: $(cat collect_$2.log)"; }
   tail -2 "collect_$2.log"
   kill -INT $l; wait $l || fail "$2: rc-launch did not exit cleanly"
 }
 replay_log pipeline kinect_coffee_mug cloud 1
-replay_log pipeline_multiview sim_spool depth 16
-python3 - "$WORK/replay_sim_spool.json" <<'PY' || fail "sim_spool results"
+for log in sim_spool sim_mug sim_eight; do
+  replay_log pipeline_multiview $log depth 16
+  # The same input offline: rc-plan --log fuses the log's 16 views the same way.
+  "$BIN/rc-plan" --log "$SRC/datasets/logs/$log.lcmlog" --up z --config "$SRC/configs/rings.yaml" \
+    --reconstruct-config "$SRC/configs/reconstruct.yaml" --gripper "$SRC/configs/gripper/soft_two_finger.yaml" \
+    --out "offline_$log.json" --log-level warn >/dev/null || fail "rc-plan --log $log"
+  python3 - "$WORK/replay_$log.json" "$WORK/offline_$log.json" "$log" <<'PY' || fail "$log: pipeline and rc-plan differ"
 import json, sys
 frames = json.load(open(sys.argv[1]))["frames"]
-assert len(frames) == 16 and all(f["done"] for f in frames)
+assert len(frames) == 16 and all(f["done"] for f in frames), "a frame was not answered"
 last = frames[-1]
-assert last["grasps"] is not None and last["rings"]["rings"], last
-print(f"sim_spool: 16 views -> {len(last['rings']['rings'])} rings, {len(last['grasps']['grasps'])} grasp candidates")
+assert last["grasps"] is not None and last["rings"] is not None, last
+off = json.load(open(sys.argv[2]))["components"][0]
+a = sorted(round(r["length"], 9) for r in off["rings"])
+b = sorted(round(r["length"], 9) for r in last["rings"]["rings"])
+assert a == b, f"rings: offline {len(a)} vs pipeline {len(b)}"
+# Scores hold a clearance term from FCL's iterative GJK distance (tolerance ~1e-6 m): compare them to 1e-4.
+key = lambda g: (g["ring"], g["sample"], g["accepted"], g.get("reason", ""),
+                 tuple(round(x, 9) for x in g["position"]))
+A, B = off["grasps"], last["grasps"]["grasps"]
+assert [key(g) for g in A] == [key(g) for g in B], "grasps differ"
+assert all(abs(a["score"] - b["score"]) < 1e-4 for a, b in zip(A, B)), "grasp scores differ"
+print(f"{sys.argv[3]}: 16 views -> {len(b)} rings, {len(off['grasps'])} grasp candidates, identical to rc-plan --log")
 PY
+done
 
 # 3. Kill rc-rings mid-run.
+"$BIN/rc-launch" "$CFG" > launch.log 2>&1 & launch=$!; pids+=($launch)
+wait_for launch.log "listening on" "$(stage_count "$CFG")"
 "$BIN/rc-collect" --config "$CFG" --input mesh --final grasps --expect 2 --timeout 60 --out after_kill.json > collect2.log &
 collect=$!
-sleep 0.3
+wait_for collect2.log "rc-collect: listening"
 pkill -KILL -f "$BIN/rc-rings --config" || fail "no rc-rings to kill"
 for _ in $(seq 1 50); do grep -q "restarting rc-rings" launch.log && break; sleep 0.1; done
 grep -q "rc-rings was killed by signal" launch.log || fail "rc-launch did not report the dead stage"
-sleep 1.5  # restart backoff + start-up
+wait_for launch.log "rc-rings\] .*listening on" 2  # the restarted rc-rings listens again
 "$BIN/rc-source" --config "$CFG" --mesh "$M/spool.off" "$M/pipe.off" --first-seq 100 --rate 5 >/dev/null
 wait $collect || fail "no results after the restart: $(cat collect2.log)"
 cat collect2.log

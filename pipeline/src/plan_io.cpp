@@ -124,13 +124,21 @@ PlanReport planMeshFile(const std::string& path, const Vec3& up, bool repair, co
 
 PlanReport planViewFiles(const std::vector<std::string>& paths, const std::string& views_yaml, const Vec3& up,
                          const PlanConfig& config) {
-  PlanReport r;
-  r.from_views = true;
-  r.view_paths = paths;
-  r.input_path = paths.empty() ? "" : paths.front();
   core::Stopwatch sw;
   const std::vector<cloud::View> views = cloud::loadViews(paths, views_yaml);
-  r.timings.add("load", sw.elapsedMs());
+  const double load_ms = sw.elapsedMs();
+  PlanReport r = planViews(views, paths, up, config);
+  r.timings.steps.insert(r.timings.steps.begin(), {"load", load_ms});
+  return r;
+}
+
+PlanReport planViews(const std::vector<cloud::View>& views, const std::vector<std::string>& names, const Vec3& up,
+                     const PlanConfig& config) {
+  PlanReport r;
+  r.from_views = true;
+  r.view_paths = names;
+  r.input_path = names.empty() ? "" : names.front();
+  core::Stopwatch sw;
   reconstruct::ReconstructOptions ro = config.reconstruct;
   ro.cloud.up = up.normalized();  // used when no support plane is found
   sw.reset();
@@ -169,8 +177,9 @@ void planComponents(PlanReport& r, const PlanConfig& config) {
                    cp.plan.collapsed, cp.plan.merged, sw.elapsedMs());
       if (config.grasps) {
         sw.reset();
-        cp.grasps = grasp::planGrasps(cp.mesh, cp.plan.rings, r.up, cp.plan.field.ground_height, config.gripper,
-                                      config.grasp);
+        // The table: the support plane found in the clouds, else the mesh's lowest point.
+        const double ground = r.from_views ? r.reconstruction.ground_height : cp.plan.field.ground_height;
+        cp.grasps = grasp::planGrasps(cp.mesh, cp.plan.rings, r.up, ground, config.gripper, config.grasp);
         spdlog::info("component {}: grasps: {} ({} candidates) in {:.1f} ms", i, cp.grasps.status,
                      cp.grasps.grasps.size(), sw.elapsedMs());
       }

@@ -7,6 +7,7 @@
 #include <spdlog/spdlog.h>
 #include <yaml-cpp/yaml.h>
 
+#include "ropecage/dataset/lcm_log.hpp"
 #include "ropecage/transport/convert.hpp"
 
 namespace ropecage::pipeline {
@@ -179,6 +180,29 @@ cloud::View viewFromMessage(const ropecage::depth_frame_t& m) {
       v.points.push_back(pose * Eigen::Vector3d((c - m.cx) * z / m.fx, (r - m.cy) * z / m.fy, z));
     }
   return v;
+}
+
+std::vector<cloud::View> viewsFromLog(const std::string& path, std::vector<std::string>* names) {
+  std::vector<cloud::View> views;
+  for (const auto& e : dataset::readLog(path)) {
+    transport::RawMessage raw{e.channel, e.data, e.timestamp};
+    const std::string what = path + " event " + std::to_string(e.eventnum);
+    std::string error;
+    if (e.type() == "depth_frame_t") {
+      ropecage::depth_frame_t m;
+      if (!transport::decode(raw, &m, &error)) throw InputError(what + ": " + error);
+      views.push_back(viewFromMessage(m));
+    } else if (e.type() == "point_cloud_t") {
+      ropecage::point_cloud_t m;
+      if (!transport::decode(raw, &m, &error)) throw InputError(what + ": " + error);
+      views.push_back(viewFromMessage(m));
+    } else {
+      continue;  // other channels (e.g. results) are not views
+    }
+    if (names) names->push_back(path + "#" + std::to_string(e.eventnum));
+  }
+  if (views.empty()) throw InputError(path + ": the log holds no depth_frame_t or point_cloud_t event");
+  return views;
 }
 
 ReconstructStage::ReconstructStage(transport::Transport& t, Channels channels, reconstruct::ReconstructOptions options,

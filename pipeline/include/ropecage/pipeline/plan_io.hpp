@@ -73,6 +73,10 @@ PlanReport planMeshFile(const std::string& path, const core::Vec3& up, bool repa
 PlanReport planViewFiles(const std::vector<std::string>& paths, const std::string& views_yaml, const core::Vec3& up,
                          const PlanConfig& config);
 
+/// The same for views already in memory (`names` label them in the output).
+PlanReport planViews(const std::vector<cloud::View>& views, const std::vector<std::string>& names,
+                     const core::Vec3& up, const PlanConfig& config);
+
 /// Splits `report.planned` into components and plans each (rings, grasps).
 void planComponents(PlanReport& report, const PlanConfig& config);
 

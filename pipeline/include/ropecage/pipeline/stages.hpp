@@ -86,6 +86,11 @@ class ReconstructStage {
 cloud::View viewFromMessage(const ropecage::point_cloud_t& msg);
 cloud::View viewFromMessage(const ropecage::depth_frame_t& msg);
 
+/// Every view (depth_frame_t or point_cloud_t event) of an LCM log, in log
+/// order, converted exactly as rc-reconstruct converts the messages; `names`
+/// gets "log#event" labels. Throws InputError naming the file or event.
+std::vector<cloud::View> viewsFromLog(const std::string& path, std::vector<std::string>* names = nullptr);
+
 /// rc-grasp: ring_set_t in (rings + the mesh they lie on) → grasp_set_t out
 /// (every candidate, best first), status for every input.
 class GraspStage {
