@@ -29,7 +29,7 @@ if(ROPECAGE_BUILD_LCM)
   target_link_libraries(rc-grasp PRIVATE ropecage_stages CLI11::CLI11 spdlog::spdlog)
 
   add_executable(rc-source rc_source.cpp)
-  target_link_libraries(rc-source PRIVATE ropecage_stages CLI11::CLI11 spdlog::spdlog)
+  target_link_libraries(rc-source PRIVATE ropecage_stages ropecage::dataset CLI11::CLI11 spdlog::spdlog)
 
   add_executable(rc-collect rc_collect.cpp)
   target_link_libraries(rc-collect PRIVATE ropecage_stages CLI11::CLI11)
