@@ -34,3 +34,31 @@ med = statistics.median(lat)
 print(f"{sys.argv[3]:<14} {off['mesh']['faces']:>7} {med:>12.1f} {offline:>12.1f} {med - offline:>+9.1f} ms")
 PY
 done
+
+# The bundled recorded logs: end-to-end latency of the frame that closes the
+# fusion group against rc-plan --log on the same views.
+printf "\n%-20s %7s %12s %12s %10s\n" log views pipeline_ms offline_ms overhead
+for spec in pipeline:kinect_coffee_mug:cloud:1 pipeline_multiview:sim_spool:depth:16 pipeline_multiview:sim_mug:depth:16 pipeline_multiview:sim_eight:depth:16; do
+  IFS=: read -r cfgname log input n <<< "$spec"
+  cfg="$ROOT/configs/$cfgname.yaml"
+  kill -INT $L; wait $L || true
+  "$BIN/rc-launch" "$cfg" > "$W/launch_$log.log" 2>&1 & L=$!
+  sleep 2
+  "$BIN/rc-collect" --config "$cfg" --input "$input" --final grasps --expect "$n" --timeout 240 --out "$W/$log.collect.json" > "$W/$log.collect.log" &
+  C=$!; sleep 0.5
+  lcm-logplayer --lcm-url="udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304" "$ROOT/datasets/logs/$log.lcmlog" >/dev/null
+  wait $C
+  "$BIN/rc-plan" --log "$ROOT/datasets/logs/$log.lcmlog" --up z --config "$ROOT/configs/rings.yaml" \
+    --reconstruct-config "$ROOT/configs/reconstruct.yaml" --gripper "$ROOT/configs/gripper/soft_two_finger.yaml" \
+    --out "$W/$log.offline.json" --log-level warn >/dev/null
+  python3 - "$W/$log.offline.json" "$W/$log.collect.json" "$log" "$n" <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1])); off = j["components"][0]
+on = json.load(open(sys.argv[2]))["frames"]
+last = [f for f in on if f["done"] and not f.get("buffered")][-1]
+t = off["timings_ms"]
+offline = j["timings_ms"]["reconstruct"] + t["total"] + t.get("grasps", 0)
+# The closing frame's latency counts from its own arrival; the group's earlier views arrived before it.
+print(f"{sys.argv[3]:<20} {sys.argv[4]:>7} {last['latency_ms']:>12.1f} {offline:>12.1f} {last['latency_ms'] - offline:>+9.1f} ms")
+PY
+done
