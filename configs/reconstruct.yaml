@@ -51,7 +51,7 @@ poisson:                     # surface reconstruction back-end
   backend: pcl_poisson       # pcl_poisson (pcl::Poisson) | open3d_poisson (Open3D CreateFromPointCloudPoisson)
   depth: 7                   # octree depth (2^depth cells across the reconstruction cube); [1, 12]
   scale: 1.1                 # reconstruction cube / bounding cube of the points; >= 1
-  samples_per_node: 1.5      # pcl_poisson: minimum points per octree node (noisy data: 1.5-5); > 0
+  samples_per_node: 5.0      # pcl_poisson: minimum points per octree node (noisy data: 1.5-5); > 0
   point_weight: 4.0          # pcl_poisson: screening weight of the points; >= 0
   threads: 1                 # solver threads; 1 = deterministic (multithreaded Open3D Poisson is reported to crash); >= 1
 

@@ -36,7 +36,9 @@ struct PoissonOptions {
   /// Ratio of the reconstruction cube to the points' bounding cube.
   double scale = 1.1;
   /// Minimum number of points per octree node (PCL; noisy data wants 1.5–5).
-  double samples_per_node = 1.5;
+  /// 5: at 1.5 the fused 16-view simulated logs grew spurious handles
+  /// (spool genus 5, mug genus 3); at 5 they keep genus 0 and 1.
+  double samples_per_node = 5.0;
   /// Screening weight of the point interpolation (PCL; Open3D does not
   /// expose it and uses its own fixed default).
   double point_weight = 4.0;
