@@ -87,21 +87,24 @@ PipelineConfig loadPipelineConfig(const std::string& path) {
   return c;
 }
 
-RingsStage::RingsStage(transport::Transport& t, Channels channels, PlanConfig config)
-    : t_(t), ch_(std::move(channels)), config_(std::move(config)) {
-  transport::subscribe<ropecage::mesh_t>(
-      t_, ch_.mesh, [this](const ropecage::mesh_t& m, const transport::RawMessage&) { onMesh(m); },
-      [this](const std::string& e, const transport::RawMessage&) { onError(e); });
+void StageBase::status(const ropecage::header_t& input, bool ok, const std::string& reason, double latency_ms) {
+  ++handled_;
+  transport::publish(t_, ch_.status, transport::makeStatus(name_, input, ok, reason, latency_ms));
 }
 
-void RingsStage::onError(const std::string& reason) {
-  ++handled_;
+void StageBase::undecodable(const std::string& reason) {
   spdlog::warn("{}", reason);
-  transport::publish(t_, ch_.status, transport::makeStatus("rc-rings", transport::makeHeader(-1, ""), false, reason, 0));
+  status(transport::makeHeader(-1, ""), false, reason, 0);
+}
+
+RingsStage::RingsStage(transport::Transport& t, Channels channels, PlanConfig config)
+    : StageBase(t, std::move(channels), "rc-rings"), config_(std::move(config)) {
+  transport::subscribe<ropecage::mesh_t>(
+      t_, ch_.mesh, [this](const ropecage::mesh_t& m, const transport::RawMessage&) { onMesh(m); },
+      [this](const std::string& e, const transport::RawMessage&) { undecodable(e); });
 }
 
 void RingsStage::onMesh(const ropecage::mesh_t& msg) {
-  ++handled_;
   core::Stopwatch sw;
   try {
     transport::MeshInput in = transport::fromMeshMessage(msg);
@@ -116,11 +119,11 @@ void RingsStage::onMesh(const ropecage::mesh_t& msg) {
                                                               true, v.summary(), mesh.genus());
     transport::publish(t_, ch_.rings, transport::toRingSetMessage(msg.header, planned, plan));
     const double ms = sw.elapsedMs();
-    transport::publish(t_, ch_.status, transport::makeStatus("rc-rings", msg.header, true, "", ms));
+    status(msg.header, true, "", ms);
     spdlog::info("seq {}: {} rings ({} faces) in {:.1f} ms", msg.header.seq, plan.rings.size(), mesh.numFaces(), ms);
   } catch (const InputError& e) {
     spdlog::warn("seq {}: {}", msg.header.seq, e.what());
-    transport::publish(t_, ch_.status, transport::makeStatus("rc-rings", msg.header, false, e.what(), sw.elapsedMs()));
+    status(msg.header, false, e.what(), sw.elapsedMs());
   }
 }
 
@@ -207,51 +210,35 @@ std::vector<cloud::View> viewsFromLog(const std::string& path, std::vector<std::
 
 ReconstructStage::ReconstructStage(transport::Transport& t, Channels channels, reconstruct::ReconstructOptions options,
                                    int views_per_mesh)
-    : t_(t), ch_(std::move(channels)), options_(std::move(options)), views_per_mesh_(views_per_mesh) {
+    : StageBase(t, std::move(channels), "rc-reconstruct"), options_(std::move(options)), views_per_mesh_(views_per_mesh) {
   reconstruct::validateOptions(options_);
   if (views_per_mesh_ < 1) throw InputError("rc-reconstruct: views_per_mesh must be >= 1");
-  auto err = [this](const std::string& e, const transport::RawMessage&) { onError(e); };
+  auto err = [this](const std::string& e, const transport::RawMessage&) { undecodable(e); };
   transport::subscribe<ropecage::point_cloud_t>(
-      t_, ch_.cloud,
-      [this](const ropecage::point_cloud_t& m, const transport::RawMessage&) {
-        try {
-          onView(m.header, viewFromMessage(m));
-        } catch (const InputError& e) {
-          ++handled_;
-          transport::publish(t_, ch_.status, transport::makeStatus("rc-reconstruct", m.header, false, e.what(), 0));
-        }
-      },
-      err);
+      t_, ch_.cloud, [this](const ropecage::point_cloud_t& m, const transport::RawMessage&) { onMessage(m); }, err);
   transport::subscribe<ropecage::depth_frame_t>(
-      t_, ch_.depth,
-      [this](const ropecage::depth_frame_t& m, const transport::RawMessage&) {
-        try {
-          onView(m.header, viewFromMessage(m));
-        } catch (const InputError& e) {
-          ++handled_;
-          transport::publish(t_, ch_.status, transport::makeStatus("rc-reconstruct", m.header, false, e.what(), 0));
-        }
-      },
-      err);
+      t_, ch_.depth, [this](const ropecage::depth_frame_t& m, const transport::RawMessage&) { onMessage(m); }, err);
 }
 
-void ReconstructStage::onError(const std::string& reason) {
-  ++handled_;
-  spdlog::warn("{}", reason);
-  transport::publish(t_, ch_.status,
-                     transport::makeStatus("rc-reconstruct", transport::makeHeader(-1, ""), false, reason, 0));
+template <class Message>
+void ReconstructStage::onMessage(const Message& m) {
+  cloud::View view;
+  try {
+    view = viewFromMessage(m);
+  } catch (const InputError& e) {
+    status(m.header, false, e.what(), 0);
+    return;
+  }
+  onView(m.header, std::move(view));
 }
 
 void ReconstructStage::onView(const ropecage::header_t& header, cloud::View view) {
-  ++handled_;
   core::Stopwatch sw;
   buffer_.push_back(std::move(view));
   if (static_cast<int>(buffer_.size()) < views_per_mesh_) {
-    transport::publish(t_, ch_.status,
-                       transport::makeStatus("rc-reconstruct", header, true,
-                                             "view " + std::to_string(buffer_.size()) + " of " +
-                                                 std::to_string(views_per_mesh_) + " buffered",
-                                             sw.elapsedMs()));
+    status(header, true,
+           "view " + std::to_string(buffer_.size()) + " of " + std::to_string(views_per_mesh_) + " buffered",
+           sw.elapsedMs());
     return;
   }
   std::vector<cloud::View> views;
@@ -260,35 +247,28 @@ void ReconstructStage::onView(const ropecage::header_t& header, cloud::View view
   const double ms = sw.elapsedMs();
   if (!r.ok) {
     spdlog::warn("seq {}: {}", header.seq, r.error);
-    transport::publish(t_, ch_.status, transport::makeStatus("rc-reconstruct", header, false, r.error, ms));
+    status(header, false, r.error, ms);
     return;
   }
   const core::SurfaceMesh mesh(r.mesh.points, r.mesh.triangles);
   transport::publish(t_, ch_.mesh,
                      transport::toMeshMessage(header, r.mesh, r.up, r.ground_height, true, r.status, mesh.genus()));
-  transport::publish(t_, ch_.status, transport::makeStatus("rc-reconstruct", header, true, r.status, ms));
+  status(header, true, r.status, ms);
   spdlog::info("seq {}: {} views -> {} faces, genus {} ({}) in {:.0f} ms", header.seq, views.size(), mesh.numFaces(),
                mesh.genus(), r.status, ms);
 }
 
 GraspStage::GraspStage(transport::Transport& t, Channels channels, grasp::GripperModel gripper,
                        grasp::GraspOptions options)
-    : t_(t), ch_(std::move(channels)), gripper_(std::move(gripper)), options_(options) {
+    : StageBase(t, std::move(channels), "rc-grasp"), gripper_(std::move(gripper)), options_(options) {
   grasp::validateGripper(gripper_);
   grasp::validateOptions(options_);
   transport::subscribe<ropecage::ring_set_t>(
       t_, ch_.rings, [this](const ropecage::ring_set_t& m, const transport::RawMessage&) { onRings(m); },
-      [this](const std::string& e, const transport::RawMessage&) { onError(e); });
-}
-
-void GraspStage::onError(const std::string& reason) {
-  ++handled_;
-  spdlog::warn("{}", reason);
-  transport::publish(t_, ch_.status, transport::makeStatus("rc-grasp", transport::makeHeader(-1, ""), false, reason, 0));
+      [this](const std::string& e, const transport::RawMessage&) { undecodable(e); });
 }
 
 void GraspStage::onRings(const ropecage::ring_set_t& msg) {
-  ++handled_;
   core::Stopwatch sw;
   try {
     const transport::MeshInput in = transport::fromMeshMessage(msg.mesh);
@@ -297,11 +277,11 @@ void GraspStage::onRings(const ropecage::ring_set_t& msg) {
     const grasp::GraspResult r = grasp::planGrasps(mesh, planned, in.up, in.ground_height, gripper_, options_);
     transport::publish(t_, ch_.grasps, transport::toGraspSetMessage(msg.header, r));
     const double ms = sw.elapsedMs();
-    transport::publish(t_, ch_.status, transport::makeStatus("rc-grasp", msg.header, true, r.status, ms));
+    status(msg.header, true, r.status, ms);
     spdlog::info("seq {}: {} ({} candidates) in {:.1f} ms", msg.header.seq, r.status, r.grasps.size(), ms);
   } catch (const InputError& e) {
     spdlog::warn("seq {}: {}", msg.header.seq, e.what());
-    transport::publish(t_, ch_.status, transport::makeStatus("rc-grasp", msg.header, false, e.what(), sw.elapsedMs()));
+    status(msg.header, false, e.what(), sw.elapsedMs());
   }
 }
 

@@ -44,20 +44,36 @@ struct PipelineConfig {
 /// Reads configs/pipeline.yaml-style files; throws InputError naming the key.
 PipelineConfig loadPipelineConfig(const std::string& path);
 
+/// What every stage shares: its transport, channels and name, and the rule
+/// that each input ends in exactly one stage_status_t (handled() counts them).
+class StageBase {
+ public:
+  int handled() const { return handled_; }
+
+ protected:
+  StageBase(transport::Transport& t, Channels channels, std::string name)
+      : t_(t), ch_(std::move(channels)), name_(std::move(name)) {}
+  /// The one status of one input.
+  void status(const ropecage::header_t& input, bool ok, const std::string& reason, double latency_ms);
+  /// An undecodable message: an error status with input_seq −1.
+  void undecodable(const std::string& reason);
+  transport::Transport& t_;
+  Channels ch_;
+  std::string name_;
+
+ private:
+  int handled_ = 0;
+};
+
 /// rc-rings: mesh_t in → ring_set_t out (one per mesh; the largest component
 /// when a mesh has several), status for every input.
-class RingsStage {
+class RingsStage : public StageBase {
  public:
   RingsStage(transport::Transport& t, Channels channels, PlanConfig config);
-  int handled() const { return handled_; }
 
  private:
   void onMesh(const ropecage::mesh_t& msg);
-  void onError(const std::string& reason);
-  transport::Transport& t_;
-  Channels ch_;
   PlanConfig config_;
-  int handled_ = 0;
 };
 
 /// rc-reconstruct: point_cloud_t (cloud channel) or depth_frame_t (depth
@@ -65,21 +81,18 @@ class RingsStage {
 /// support plane (with up and ground height), or an error status naming what
 /// failed. With views_per_mesh = N > 1, views are fused N at a time: the
 /// first N − 1 get an ok status "view k of N buffered", the N-th the mesh.
-class ReconstructStage {
+class ReconstructStage : public StageBase {
  public:
   ReconstructStage(transport::Transport& t, Channels channels, reconstruct::ReconstructOptions options,
                    int views_per_mesh = 1);
-  int handled() const { return handled_; }
 
  private:
+  template <class Message>
+  void onMessage(const Message& m);
   void onView(const ropecage::header_t& header, cloud::View view);
-  void onError(const std::string& reason);
-  transport::Transport& t_;
-  Channels ch_;
   reconstruct::ReconstructOptions options_;
   int views_per_mesh_;
   std::vector<cloud::View> buffer_;
-  int handled_ = 0;
 };
 
 /// Views from messages; throw InputError on bad sizes, intrinsics or poses.
@@ -93,19 +106,14 @@ std::vector<cloud::View> viewsFromLog(const std::string& path, std::vector<std::
 
 /// rc-grasp: ring_set_t in (rings + the mesh they lie on) → grasp_set_t out
 /// (every candidate, best first), status for every input.
-class GraspStage {
+class GraspStage : public StageBase {
  public:
   GraspStage(transport::Transport& t, Channels channels, grasp::GripperModel gripper, grasp::GraspOptions options = {});
-  int handled() const { return handled_; }
 
  private:
   void onRings(const ropecage::ring_set_t& msg);
-  void onError(const std::string& reason);
-  transport::Transport& t_;
-  Channels ch_;
   grasp::GripperModel gripper_;
   grasp::GraspOptions options_;
-  int handled_ = 0;
 };
 
 }  // namespace ropecage::pipeline
