@@ -81,3 +81,18 @@ add_test(NAME rc_plan.views_empty_cloud
 printf 'VERSION .7\\nFIELDS x y z\\nSIZE 4 4 4\\nTYPE F F F\\nCOUNT 1 1 1\\nWIDTH 0\\nHEIGHT 1\\nVIEWPOINT 0 0 0 1 0 0 0\\nPOINTS 0\\nDATA ascii\\n' > $d/e.pcd; \
 $<TARGET_FILE:rc-plan> $d/e.pcd --out $d/r.json 2>&1; echo exit=$?")
 set_tests_properties(rc_plan.views_empty_cloud PROPERTIES TIMEOUT 120 PASS_REGULAR_EXPRESSION "exit=2" LABELS "integration;rc_plan")
+
+# Bad input to the LCM tools: clear errors and exit code 2, nothing sent.
+if(ROPECAGE_BUILD_LCM)
+  add_test(NAME lcm_tools.bad_input
+           COMMAND ${ROPECAGE_BASH} -c "d=${CMAKE_CURRENT_BINARY_DIR}/lcm_tools; mkdir -p $d; \
+printf 'stages:\\n  rc-nothing: {}\\n' > $d/p.yaml; \
+$<TARGET_FILE:rc-launch> $d/p.yaml 2>&1; echo launch=$?; \
+printf 'stages:\\n  rc-rings: {}\\nchannels:\\n  meshes: M\\n' > $d/q.yaml; \
+$<TARGET_FILE:rc-rings> --config $d/q.yaml 2>&1; echo rings=$?; \
+printf 'OFF\\n3 1 0\\n0 0 0\\n1 0 0\\n0 1 nan\\n3 0 1 2\\n' > $d/bad.off; \
+$<TARGET_FILE:rc-source> --mesh $d/bad.off 2>&1; echo source=$?; \
+$<TARGET_FILE:rc-source> 2>&1; echo source_none=$?")
+  set_tests_properties(lcm_tools.bad_input PROPERTIES TIMEOUT 60 LABELS "lcm"
+    PASS_REGULAR_EXPRESSION "has no executable.*launch=2.*unknown channel 'channels.meshes'.*rings=2.*non-finite coordinate.*source=2.*--mesh, --cloud or --simulate.*source_none=2")
+endif()
