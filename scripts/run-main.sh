@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The README's main command: installs dependencies, builds, runs the LCM
-# pipeline (rc-launch: rc-rings -> rc-grasp) on the bundled meshes and also
-# plans one mesh offline with rc-plan. Prints where the results are.
+# pipeline (rc-launch: rc-reconstruct -> rc-rings -> rc-grasp) on the bundled
+# recorded depth log and meshes (scripts/run-pipeline.sh), and also plans one
+# mesh offline with rc-plan. Prints where the results are.
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD_DIR="${BUILD_DIR:-$ROOT/build}"

@@ -1,6 +1,10 @@
 #!/usr/bin/env bash
-# Runs the LCM pipeline (rc-launch with configs/pipeline.yaml) on a bundled
-# dataset, collects every result with rc-collect and prints where it is.
+# Runs the LCM pipeline on bundled datasets and prints where the results are:
+# 1. the recorded 16-view depth log datasets/logs/sim_spool.lcmlog, replayed
+#    with lcm-logplayer through rc-reconstruct -> rc-rings -> rc-grasp
+#    (configs/pipeline_multiview.yaml fuses the 16 views into one mesh);
+# 2. the bundled meshes (or MESH ...), published by rc-source on the mesh channel.
+# Results are collected by rc-collect, all traffic logged by lcm-logger.
 # With root it runs inside a private network namespace (no packet leaves the
 # machine); otherwise on this host's loopback with ttl=0.
 #   scripts/run-pipeline.sh [MESH ...]     (default: bundled spool, eight, pipe, mushroom)
@@ -21,16 +25,33 @@ M="$ROOT/datasets/meshes"
 meshes=("$@")
 [ ${#meshes[@]} -gt 0 ] || meshes=("$M/spool.off" "$M/eight.off" "$M/pipe.off" "$M/mushroom.off")
 mkdir -p "$OUT"
-"$BIN/rc-launch" "$CFG" > "$OUT/pipeline.log" 2>&1 & launch=$!
+wait_for() { for _ in $(seq 1 300); do [ "$(grep -c -- "$2" "$1" 2>/dev/null || true)" -ge "$3" ] && return 0; sleep 0.1; done; return 1; }
+
+# 1. A recorded depth log through the whole pipeline.
+MV="$ROOT/configs/pipeline_multiview.yaml"
+"$BIN/rc-launch" "$MV" > "$OUT/pipeline_log.log" 2>&1 & launch=$!
 trap 'kill -INT $launch 2>/dev/null || true; wait $launch 2>/dev/null || true' EXIT
-sleep 1
+wait_for "$OUT/pipeline_log.log" "listening on" 3
+"$BIN/rc-collect" --config "$MV" --input depth --final grasps --expect 16 --timeout 240 \
+  --out "$OUT/sim_spool_results.json" > "$OUT/sim_spool_collect.log" & collect=$!
+wait_for "$OUT/sim_spool_collect.log" "rc-collect: listening" 1
+lcm-logplayer --lcm-url="udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304" "$ROOT/datasets/logs/sim_spool.lcmlog" >/dev/null
+wait $collect || true
+tail -2 "$OUT/sim_spool_collect.log"
+kill -INT $launch; wait $launch || true
+
+# 2. Meshes through rc-rings -> rc-grasp.
+"$BIN/rc-launch" "$CFG" > "$OUT/pipeline.log" 2>&1 & launch=$!
+wait_for "$OUT/pipeline.log" "listening on" 3
 lcm-logger -c 'ROPECAGE_.*' "$OUT/pipeline.lcmlog" >/dev/null 2>&1 & logger=$!
 "$BIN/rc-collect" --config "$CFG" --input mesh --final grasps --expect ${#meshes[@]} --timeout 120 \
-  --out "$OUT/pipeline_results.json" & collect=$!
-sleep 0.5
+  --out "$OUT/pipeline_results.json" > "$OUT/pipeline_collect.log" & collect=$!
+wait_for "$OUT/pipeline_collect.log" "rc-collect: listening" 1
 "$BIN/rc-source" --config "$CFG" --mesh "${meshes[@]}" --rate 2 >/dev/null
 wait $collect || true
+cat "$OUT/pipeline_collect.log"
 kill -INT $logger; wait $logger || true
-echo "pipeline results: $OUT/pipeline_results.json (every grasp set / error per frame)"
+echo "pipeline results: $OUT/sim_spool_results.json (recorded 16-view depth log: reconstruct, rings, grasps)"
+echo "                  $OUT/pipeline_results.json (bundled meshes: every grasp set / error per frame)"
 echo "LCM log of all channels: $OUT/pipeline.lcmlog (replay: lcm-logplayer; watch: scripts/lcm-spy.sh)"
 echo "stage logs: $OUT/pipeline.log"
