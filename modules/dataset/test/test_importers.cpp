@@ -16,6 +16,7 @@
 
 #include "ropecage/core/io.hpp"
 #include "ropecage/core/shapes.hpp"
+#include "test_support.hpp"
 #include "ropecage/dataset/files.hpp"
 #include "ropecage/dataset/simulator.hpp"
 
@@ -28,24 +29,8 @@ namespace {
 const std::string kData = ROPECAGE_DATA_DIR;
 const std::string kMugPcd = kData + "/clouds/coffee_mug_1_4_186.pcd";
 
-fs::path tempDir() { return fs::temp_directory_path() / ("ropecage_test_importers_" + std::to_string(::getpid())); }
-std::string tempPath(const std::string& name) {
-  fs::create_directories(tempDir());
-  return (tempDir() / name).string();
-}
-class TempDirCleanup : public ::testing::Environment {
- public:
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(tempDir(), ec);
-  }
-};
-[[maybe_unused]] ::testing::Environment* const kCleanup = ::testing::AddGlobalTestEnvironment(new TempDirCleanup);
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+using ropecage::dataset::testing::slurp;
+using ropecage::dataset::testing::tempPath;
 std::string writeFile(const std::string& name, const std::string& content) {
   const std::string path = tempPath(name);
   std::ofstream out(path, std::ios::binary | std::ios::trunc);

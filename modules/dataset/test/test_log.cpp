@@ -12,6 +12,7 @@
 #include <limits>
 #include <random>
 
+#include "test_support.hpp"
 #include "ropecage/dataset/lcm_log.hpp"
 #include "ropecage/dataset/simulator.hpp"
 
@@ -24,24 +25,8 @@ namespace {
 const std::string kData = ROPECAGE_DATA_DIR;
 const std::string kLogs = kData + "/logs";
 
-fs::path tempDir() { return fs::temp_directory_path() / ("ropecage_test_log_" + std::to_string(::getpid())); }
-std::string tempPath(const std::string& name) {
-  fs::create_directories(tempDir());
-  return (tempDir() / name).string();
-}
-class TempDirCleanup : public ::testing::Environment {
- public:
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(tempDir(), ec);
-  }
-};
-[[maybe_unused]] ::testing::Environment* const kCleanup = ::testing::AddGlobalTestEnvironment(new TempDirCleanup);
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+using ropecage::dataset::testing::slurp;
+using ropecage::dataset::testing::tempPath;
 
 void spit(const std::string& path, const std::string& bytes) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
