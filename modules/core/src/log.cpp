@@ -1,5 +1,7 @@
 #include "ropecage/core/log.hpp"
 
+#include <algorithm>
+
 #include "ropecage/core/mesh.hpp"
 
 namespace ropecage::core {
@@ -9,6 +11,28 @@ void setLogLevel(const std::string& level) {
   if (l == spdlog::level::off && level != "off")
     throw InputError("unknown log level '" + level + "' (known: trace, debug, info, warn, error, off)");
   spdlog::set_level(l);
+}
+
+Progress::Progress(std::string task, double total, double interval_s)
+    : task_(std::move(task)), total_(total), interval_s_(interval_s) {}
+
+void Progress::update(double done, const std::string& step) {
+  const double t = elapsedS();
+  if (finished_ || t - last_log_s_ < interval_s_) return;
+  last_log_s_ = t;
+  const double f = total_ > 0 ? std::min(1.0, std::max(0.0, done / total_)) : 0.0;
+  const std::string what = step.empty() ? "" : step + " ";
+  if (f > 0)
+    spdlog::info("{}: {}{:.0f}% ({:.0f} of {:.0f}), {:.1f} s elapsed, ETA {:.1f} s", task_, what, 100 * f, done, total_,
+                 t, t * (1 - f) / f);
+  else
+    spdlog::info("{}: {}started, {:.1f} s elapsed", task_, what, t);
+}
+
+void Progress::finish() {
+  if (finished_) return;
+  finished_ = true;
+  spdlog::info("{}: done in {:.1f} s", task_, elapsedS());
 }
 
 }  // namespace ropecage::core

@@ -10,6 +10,15 @@ namespace ropecage::rings {
 using core::InputError;
 using core::SurfaceMesh;
 
+std::string toString(CageKind kind) {
+  switch (kind) {
+    case CageKind::Linked: return "linked";
+    case CageKind::Waist: return "waist";
+    case CageKind::None: return "none";
+  }
+  return "none";
+}
+
 void validateOptions(const PlannerOptions& o) {
   if (o.isovalues < 1) throw InputError("rings.isovalues must be >= 1 (got " + std::to_string(o.isovalues) + ")");
   auto finiteNonNegative = [](double x) { return std::isfinite(x) && x >= 0; };
@@ -176,7 +185,21 @@ PlanResult planRings(const SurfaceMesh& mesh, const Vec3& up, const PlannerOptio
       ring.normals.push_back(-n.normalized());
     }
     if (!ring.converged) ++r.unconverged;
+    // Provisional classification: non-separating counts as linked until
+    // the linking-number test replaces it.
+    if (!ring.caging.simple) {
+      ring.cage = CageKind::None;
+      ring.cage_reason = "not simple: crosses a face twice, sides not computed";
+    } else if (!ring.caging.separating) {
+      ring.cage = CageKind::Linked;
+    } else if (ring.caging.escape_margin > 0) {
+      ring.cage = CageKind::Waist;
+    } else {
+      ring.cage = CageKind::None;
+      ring.cage_reason = "separating with no escape margin";
+    }
   }
+  for (size_t i = 0; i < kept.size(); ++i) kept[i].rank = static_cast<int>(i);
   r.rings = std::move(kept);
   r.timings.add("caging", sw.elapsedMs());
   return r;

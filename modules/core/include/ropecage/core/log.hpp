@@ -38,4 +38,25 @@ struct Timings {
   }
 };
 
+/// Progress of long work, logged at info level at most every `interval_s`
+/// seconds (and once at the end): "<task>: <step> 40% (12 of 30), 1.2 s
+/// elapsed, ETA 1.8 s". The ETA extrapolates the elapsed time linearly.
+class Progress {
+ public:
+  Progress(std::string task, double total, double interval_s = 1.0);
+  /// `done` units of `total` finished; `step` names what is running now.
+  void update(double done, const std::string& step = "");
+  /// Logs the final line ("<task>: done in 3.1 s") once.
+  void finish();
+  double elapsedS() const { return clock_.elapsedMs() / 1000.0; }
+
+ private:
+  std::string task_;
+  double total_;
+  double interval_s_;
+  double last_log_s_ = 0;
+  bool finished_ = false;
+  Stopwatch clock_;
+};
+
 }  // namespace ropecage::core

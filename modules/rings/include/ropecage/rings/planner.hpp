@@ -40,7 +40,31 @@ struct PlannerOptions {
 /// Throws InputError naming the first invalid option.
 void validateOptions(const PlannerOptions& options);
 
+/// What a ring can cage (paper-notes, "Beyond the paper").
+enum class CageKind {
+  /// Linked with the solid (non-trivial in H1 of the space around the
+  /// object): a closed rope on it cannot come off, whatever its length.
+  Linked,
+  /// Separating, with an escape margin above the minimum: it cages a rope
+  /// whose length lies between the ring's length and its escape width.
+  Waist,
+  /// Neither (e.g. non-separating but unlinked, no escape margin, not
+  /// simple): no grasp is planned on it; `cage_reason` says why.
+  None,
+};
+/// "linked", "waist", "none" (the spelling in result.json and ring_t).
+std::string toString(CageKind kind);
+
 struct PlannedRing {
+  /// What the ring cages, and why not when None.
+  CageKind cage = CageKind::None;
+  std::string cage_reason;
+  /// Linking numbers of the ring with a basis of the solid's cycles (empty
+  /// when not computed); some non-zero entry means Linked.
+  std::vector<int> linking;
+  /// 0 = the best ring of the result (linked cages first, then waists by
+  /// escape margin relative to length); -1 = not ranked.
+  int rank = -1;
   std::vector<SurfacePoint> points;
   std::vector<Vec3> normals;          ///< inward unit normals, parallel to points
   double length = 0;                  ///< final length (metres)
