@@ -16,4 +16,4 @@ target_compile_definitions(bench_grasp PRIVATE ROPECAGE_DATA_DIR="${ROPECAGE_DAT
 # Reconstruction stage (issue 4): every Poisson back-end on the same simulated
 # clouds (30k points, 3 views) → repaired mesh, with Chamfer error and step times.
 add_executable(bench_reconstruct bench_reconstruct.cpp)
-target_link_libraries(bench_reconstruct PRIVATE ropecage::reconstruct ropecage::cloud ropecage::core benchmark::benchmark)
+target_link_libraries(bench_reconstruct PRIVATE ropecage::reconstruct ropecage::sensing ropecage::core ropecage::testing benchmark::benchmark)

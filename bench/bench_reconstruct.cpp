@@ -11,31 +11,23 @@
 
 #include <map>
 
-#include "ropecage/cloud/simulate.hpp"
 #include "ropecage/core/mesh.hpp"
+#include "ropecage/core/shapes.hpp"
 #include "ropecage/reconstruct/reconstruct.hpp"
 #include "ropecage/reconstruct/surface.hpp"
+#include "ropecage/sensing/simulator.hpp"
+#include "ropecage/testing/scenes.hpp"
 
 using namespace ropecage;
 
 namespace {
 
-/// The same sensors as the tests (modules/reconstruct/test/test_reconstruct.cpp).
-cloud::TabletopViews sensors() {
-  cloud::TabletopViews s;
-  s.intrinsics.width = 320;
-  s.intrinsics.height = 240;
-  s.intrinsics.fx = s.intrinsics.fy = 262.5;
-  s.intrinsics.cx = 159.5;
-  s.intrinsics.cy = 119.5;
-  s.table_half_size = 0.165;  // ~30k points in the three views (29.6k sphere, 34.2k bottle, 30.2k mug)
-  s.elevation_deg = 20;
-  return s;
-}
+/// The same sensors as the tests (test::qvgaSensors).
+sensing::TabletopViews sensors() { return test::qvgaSensors(); }
 
 struct Scene {
   core::TriangleSoup truth;
-  std::vector<cloud::View> views;
+  std::vector<sensing::View> views;
   int points = 0;
 };
 
@@ -44,8 +36,8 @@ const Scene& scene(const std::string& object) {
   auto it = cache.find(object);
   if (it != cache.end()) return it->second;
   Scene s;
-  s.truth = cloud::tabletopObject(object);
-  s.views = cloud::simulateTabletop(s.truth, sensors());
+  s.truth = core::shapes::testObject(object);
+  s.views = sensing::simulateTabletop(s.truth, sensors());
   for (const auto& v : s.views) s.points += v.finitePoints();
   return cache.emplace(object, std::move(s)).first->second;
 }
@@ -88,7 +80,7 @@ void stage(benchmark::State& state, const std::string& backend, const std::strin
 /// The back-end alone on the processed cloud.
 void poissonOnly(benchmark::State& state, const std::string& backend, const std::string& object, int depth) {
   const Scene& s = scene(object);
-  const auto c = cloud::processViews(s.views, {});
+  const auto c = sensing::processViews(s.views, {});
   reconstruct::PoissonOptions o;
   o.depth = depth;
   const auto b = reconstruct::reconstructors().create(backend);

@@ -17,7 +17,7 @@
 #include "ropecage/grasp_set_t.hpp"
 #include "ropecage/mesh_t.hpp"
 #include "ropecage/point_cloud_t.hpp"
-#include "ropecage/pipeline/stages.hpp"
+#include "ropecage/pipeline/config.hpp"
 #include "ropecage/ring_set_t.hpp"
 #include "ropecage/stage_status_t.hpp"
 #include "ropecage/transport/transport.hpp"
@@ -28,6 +28,14 @@ using nlohmann::json;
 namespace {
 volatile std::sig_atomic_t g_stop = 0;
 void onSignal(int) { g_stop = 1; }
+
+/// A ring's or grasp's result.json entry carried in its message, with its component.
+json entry(const std::string& details, int component) {
+  json j = json::parse(details, nullptr, /*allow_exceptions=*/false);
+  if (j.is_discarded() || !j.is_object()) j = {{"error", "the message's details_json is not a JSON object"}};
+  j["component"] = component;
+  return j;
+}
 
 struct Frame {
   json rings = nullptr;
@@ -111,15 +119,9 @@ int main(int argc, char** argv) {
     transport::subscribe<ropecage::ring_set_t>(
         *t, pc.channels.rings,
         [&](const ropecage::ring_set_t& m, const transport::RawMessage& raw) {
+          // Each ring's result.json entry, as rc-plan writes it (plan::ringJson), with its component.
           json rings = json::array();
-          for (const auto& r : m.rings)
-            rings.push_back({{"length", r.length},
-                             {"initial_length", r.initial_length},
-                             {"separating", static_cast<bool>(r.separating)},
-                             {"simple", static_cast<bool>(r.simple)},
-                             {"escape_margin", r.escape_margin},
-                             {"residual", r.residual},
-                             {"points", r.points}});
+          for (const auto& r : m.rings) rings.push_back(entry(r.details_json, r.component));
           auto& f = frames[m.header.seq];
           f.rings = {{"seq", m.header.seq}, {"rings", rings}, {"mesh_triangles", m.mesh.num_triangles}};
           f.latency_ms = latency(m.header.seq, raw);
@@ -130,16 +132,7 @@ int main(int argc, char** argv) {
         *t, pc.channels.grasps,
         [&](const ropecage::grasp_set_t& m, const transport::RawMessage& raw) {
           json grasps = json::array();
-          for (const auto& g : m.grasps)
-            grasps.push_back({{"ring", g.ring},
-                              {"sample", g.sample},
-                              {"position", g.position},
-                              {"quaternion", g.quaternion},
-                              {"fingertips", g.fingertips},
-                              {"approach", g.approach},
-                              {"score", g.score},
-                              {"accepted", static_cast<bool>(g.accepted)},
-                              {"reason", g.reason}});
+          for (const auto& g : m.grasps) grasps.push_back(entry(g.details_json, g.component));
           auto& f = frames[m.header.seq];
           f.grasps = {{"seq", m.header.seq}, {"grasps", grasps}, {"status", m.status}};
           f.latency_ms = latency(m.header.seq, raw);

@@ -14,11 +14,11 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include "ropecage/core/direction.hpp"
 #include "ropecage/core/log.hpp"
-#include "ropecage/pipeline/plan_io.hpp"
-#ifdef ROPECAGE_HAVE_LCM
-#include "ropecage/pipeline/stages.hpp"
-#endif
+#include "ropecage/plan/ply.hpp"
+#include "ropecage/plan/result_json.hpp"
+#include "ropecage/plan/views.hpp"
 
 using namespace ropecage;
 
@@ -33,11 +33,9 @@ int main(int argc, char** argv) {
   bool repair = false, no_grasps = false;
   auto* input_opt = app.add_option(
       "INPUT", inputs, "a mesh file (.off .obj .ply .stl), or one or more views (.pcd with VIEWPOINT; .ply/.png with --views)");
-#ifdef ROPECAGE_HAVE_LCM
   app.add_option("--log", log_path,
                  "views from a recorded LCM log (every depth_frame_t / point_cloud_t event, fused into one mesh)")
       ->excludes(input_opt);
-#endif
   app.add_option("--up", up_text,
                  "up direction: x, y, z, -x, -y, -z or a,b,c (for views: used only when no support plane is found)")
       ->capture_default_str();
@@ -65,8 +63,8 @@ int main(int argc, char** argv) {
   spdlog::set_default_logger(spdlog::stderr_color_mt("rc-plan"));
   try {
     core::setLogLevel(log_level);
-    const core::Vec3 up = pipeline::parseUp(up_text);
-    pipeline::PlanConfig config = config_path.empty() ? pipeline::PlanConfig{} : pipeline::loadPlanConfig(config_path);
+    const core::Vec3 up = core::parseDirection(up_text);
+    plan::PlanConfig config = config_path.empty() ? plan::PlanConfig{} : plan::loadPlanConfig(config_path);
     config.grasps = !no_grasps;
     if (!gripper_path.empty()) config.gripper = grasp::loadGripper(gripper_path);
     // Refuse an output format we cannot write before doing any work.
@@ -76,7 +74,6 @@ int main(int argc, char** argv) {
       if (ext != ".off" && ext != ".ply")
         throw core::InputError("--mesh-out: cannot save with extension '" + ext + "' (supported for writing: .off, .ply)");
     }
-    if (!reconstruct_config.empty()) config.reconstruct = reconstruct::loadReconstructOptions(reconstruct_config);
     auto ext = [](const std::string& p) {
       const auto d = p.rfind('.');
       std::string e = d == std::string::npos ? "" : p.substr(d);
@@ -87,17 +84,23 @@ int main(int argc, char** argv) {
     for (const auto& in : inputs) views = views || ext(in) == ".pcd" || ext(in) == ".png";
     if (!views && inputs.size() > 1)
       throw core::InputError("several inputs are views: pass .pcd files, or --views for .ply/.png views");
-    pipeline::PlanReport report;
-#ifdef ROPECAGE_HAVE_LCM
-    if (!log_path.empty()) {
-      std::vector<std::string> names;
-      const auto log_views = pipeline::viewsFromLog(log_path, &names);
-      report = pipeline::planViews(log_views, names, up, config);
-    } else
-#endif
-      report = views ? pipeline::planViewFiles(inputs, views_yaml, up, config)
-                     : pipeline::planMeshFile(inputs.front(), up, repair, config);
-    const auto j = pipeline::toJson(report, config);
+    plan::PlanReport report;
+    if (views || !log_path.empty()) {
+      plan::ViewsInput in{inputs, views_yaml, log_path, reconstruct_config, up};
+      plan::ReconstructedViews scene = plan::reconstructViews(in);
+      report.input_path = log_path.empty() ? inputs.front() : log_path;
+      report.planned = std::move(scene.mesh);
+      report.loaded.format = "views";
+      report.views_input = std::move(scene.input);
+      report.reconstruction = std::move(scene.reconstruction);
+      report.timings = scene.timings;
+      plan::planReport(report, scene.up, scene.ground_height, config);
+    } else {
+      if (!reconstruct_config.empty())
+        throw core::InputError("--reconstruct-config applies to views (.pcd/.png files, --views or --log), not to a mesh");
+      report = plan::planMeshFile(inputs.front(), up, repair, config);
+    }
+    const auto j = plan::resultJson(report, config);
     {
       std::ofstream out(out_path);
       if (!out) throw core::InputError(out_path + ": cannot open the file for writing");
@@ -106,29 +109,24 @@ int main(int argc, char** argv) {
     }
     std::cout << "result: " << out_path << '\n';
     if (!rings_ply.empty()) {
-      pipeline::writeRingsPly(rings_ply, report);
+      plan::writeRingsPly(rings_ply, report.plan);
       std::cout << "rings:  " << rings_ply << '\n';
     }
     if (!grasps_ply.empty() && config.grasps) {
-      pipeline::writeGraspsPly(grasps_ply, report);
+      plan::writeGraspsPly(grasps_ply, report.plan);
       std::cout << "grasps: " << grasps_ply << '\n';
     }
     if (!mesh_out.empty()) {
       core::saveMesh(mesh_out, report.planned);
       std::cout << "mesh:   " << mesh_out << '\n';
     }
-    size_t rings = 0, failed = 0, grasps = 0, accepted = 0;
-    for (const auto& c : report.components) {
-      rings += c.plan.rings.size();
-      failed += !c.error.empty();
-      grasps += c.grasps.grasps.size();
-      accepted += c.grasps.accepted;
-    }
-    std::cout << report.components.size() << " component(s), " << rings << " ring(s)";
-    if (config.grasps) std::cout << ", " << grasps << " grasp candidate(s), " << accepted << " accepted";
+    const plan::MeshPlan& mp = report.plan;
+    const int failed = mp.failed();
+    std::cout << mp.components.size() << " component(s), " << mp.rings() << " ring(s)";
+    if (config.grasps) std::cout << ", " << mp.grasps() << " grasp candidate(s), " << mp.accepted() << " accepted";
     if (failed) std::cout << ", " << failed << " component(s) failed (see result)";
     std::cout << '\n';
-    return failed == report.components.size() && failed > 0 ? 2 : 0;
+    return failed == static_cast<int>(mp.components.size()) && failed > 0 ? 2 : 0;
   } catch (const core::InputError& e) {
     spdlog::error("{}", e.what());
     return 2;

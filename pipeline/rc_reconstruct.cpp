@@ -1,6 +1,7 @@
 // rc-reconstruct — LCM stage: point_cloud_t (cloud channel) or depth_frame_t
 // (depth channel) views in, mesh_t on the mesh channel out, a
 // stage_status_t for every input. Runs until SIGINT/SIGTERM.
+#include "ropecage/pipeline/reconstruct_stage.hpp"
 #include "ropecage/pipeline/stage_main.hpp"
 
 using namespace ropecage;

@@ -1,6 +1,7 @@
 // rc-rings — LCM stage: mesh_t on the mesh channel in, ring_set_t on the
 // rings channel out, a stage_status_t for every input. Runs until SIGINT/SIGTERM.
 #include "ropecage/pipeline/stage_main.hpp"
+#include "ropecage/pipeline/stages.hpp"
 
 using namespace ropecage;
 
@@ -8,7 +9,7 @@ namespace {
 struct Running final : pipeline::RunningStage {
   Running(transport::Transport& t, const pipeline::PipelineConfig& pc)
       : mesh(pc.channels.mesh),
-        stage(t, pc.channels, pc.rings_config.empty() ? pipeline::PlanConfig{} : pipeline::loadPlanConfig(pc.rings_config)) {}
+        stage(t, pc.channels, pc.rings_config.empty() ? plan::PlanConfig{} : plan::loadPlanConfig(pc.rings_config)) {}
   int handled() const override { return stage.handled(); }
   std::string listeningOn() const override { return mesh; }
   std::string mesh;

@@ -19,14 +19,16 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
-#include "ropecage/cloud/io.hpp"
+#include "ropecage/core/direction.hpp"
 #include "ropecage/core/io.hpp"
-#include "ropecage/dataset/lcm_log.hpp"
-#include "ropecage/dataset/simulator.hpp"
+#include "ropecage/core/shapes.hpp"
 #include "ropecage/core/validate.hpp"
-#include "ropecage/pipeline/plan_io.hpp"
-#include "ropecage/pipeline/stages.hpp"
+#include "ropecage/pipeline/config.hpp"
+#include "ropecage/sensing/simulator.hpp"
+#include "ropecage/sensing/views.hpp"
 #include "ropecage/transport/convert.hpp"
+#include "ropecage/transport/transport.hpp"
+#include "ropecage/transport/views.hpp"
 
 using namespace ropecage;
 
@@ -54,7 +56,7 @@ int main(int argc, char** argv) {
                                  "simulate a depth camera circling an object: a built-in name (" +
                                      [] {
                                        std::string n;
-                                       for (const auto& x : dataset::builtinObjectNames()) n += (n.empty() ? "" : ", ") + x;
+                                       for (const auto& x : core::shapes::testObjectNames()) n += (n.empty() ? "" : ", ") + x;
                                        return n;
                                      }() +
                                      ") or a mesh file");
@@ -83,7 +85,7 @@ int main(int argc, char** argv) {
     pipeline::PipelineConfig pc;
     if (!config.empty()) pc = pipeline::loadPipelineConfig(config);
     if (url_given) pc.lcm_url = lcm_url;
-    const core::Vec3 up = pipeline::parseUp(up_text);
+    const core::Vec3 up = core::parseDirection(up_text);
     // Prepare everything first: a bad file is an error before anything is sent.
     struct Frame {
       std::string channel, what;
@@ -102,45 +104,36 @@ int main(int argc, char** argv) {
                           transport::publish(t, ch, *msg);
                         }});
     }
-    for (const auto& view : clouds.empty() ? std::vector<cloud::View>{} : cloud::loadViews(clouds, views_yaml)) {
-      dataset::Cloud c;
-      c.frame_name = frame;
-      c.sensor_pose = dataset::Pose::fromTransform(view.sensor_pose);
-      c.width = view.height > 1 ? view.width : static_cast<int>(view.points.size());
-      c.height = view.height > 1 ? view.height : 1;
-      for (const auto& p : view.points) {
-        c.x.push_back(static_cast<float>(p.x()));
-        c.y.push_back(static_cast<float>(p.y()));
-        c.z.push_back(static_cast<float>(p.z()));
-      }
-      auto msg = std::make_shared<ropecage::point_cloud_t>(dataset::toLcm(c));
+    for (sensing::View view : clouds.empty() ? std::vector<sensing::View>{} : sensing::loadViews(clouds, views_yaml)) {
+      view.frame_name = frame;
+      auto msg = std::make_shared<ropecage::point_cloud_t>(transport::toLcm(view));
       frames.push_back({pc.channels.cloud, view.name, [msg, frame](transport::Transport& t, const std::string& ch, std::int64_t seq) {
                           msg->header = transport::makeHeader(seq, frame);
                           transport::publish(t, ch, *msg);
                         }});
     }
     if (!simulate.empty()) {
-      const auto names = dataset::builtinObjectNames();
+      const auto names = core::shapes::testObjectNames();
       core::TriangleSoup object;
       if (std::find(names.begin(), names.end(), simulate) != names.end()) {
-        object = dataset::builtinObject(simulate);
+        object = core::shapes::testObject(simulate);
       } else {
-        dataset::Placement pl;
+        sensing::Placement pl;
         pl.up = up;
         pl.size = sim_size;
-        object = dataset::placeOnTable(core::loadMesh(simulate).soup, pl);
+        object = sensing::placeOnTable(core::loadMesh(simulate).soup, pl);
       }
-      const dataset::DepthSimulator sim(object);
+      const sensing::DepthSimulator sim(object);
       const core::Vec3 target = 0.5 * (sim.objectBox().min + sim.objectBox().max);
-      dataset::ViewCircle circle;
+      sensing::ViewCircle circle;
       circle.views = sim_views;
       circle.radius = sim_radius;
-      circle.height = dataset::heightForElevation(target, sim_radius, sim_elevation);
-      dataset::SequenceOptions so;
+      circle.height = sensing::heightForElevation(target, sim_radius, sim_elevation);
+      sensing::SequenceOptions so;
       so.seed = seed;
       so.render.frame_name = frame;
-      for (const auto& f : dataset::simulateSequence(sim, dataset::circleViews(target, circle), so)) {
-        auto msg = std::make_shared<ropecage::depth_frame_t>(dataset::toLcm(f));
+      for (const auto& f : sensing::simulateSequence(sim, sensing::circleViews(target, circle), so)) {
+        auto msg = std::make_shared<ropecage::depth_frame_t>(transport::toLcm(f));
         frames.push_back({pc.channels.depth, simulate + " view " + std::to_string(frames.size()),
                           [msg, frame](transport::Transport& t, const std::string& ch, std::int64_t seq) {
                             msg->header = transport::makeHeader(seq, frame);

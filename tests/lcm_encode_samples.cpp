@@ -41,7 +41,7 @@ int main(int argc, char** argv) {
   g.num_grasps = 1;
   g.grasps.resize(1);
   g.grasps[0].reason = "table collision";
-  g.grasps[0].quaternion[3] = 1.0;
+  g.grasps[0].quaternion[0] = 1.0;
   g.status = "0 accepted of 1";
   write(dir + "/grasp_set_t.bin", bytes(g));
   auto corrupt = bytes(mesh);

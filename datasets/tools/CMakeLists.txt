@@ -1,6 +1,6 @@
 # rc-dataset: makes the bundled datasets (see datasets/README.md and datasets/make_datasets.sh).
 add_executable(rc-dataset rc_dataset.cpp)
-target_link_libraries(rc-dataset PRIVATE ropecage::dataset ropecage::core CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(rc-dataset PRIVATE ropecage::sensing ropecage::transport ropecage::core CLI11::CLI11 spdlog::spdlog)
 target_compile_options(rc-dataset PRIVATE -Wall -Wextra)
 
 # Command-line tests: ctest --test-dir build -R rc_dataset --output-on-failure

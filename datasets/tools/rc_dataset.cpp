@@ -5,6 +5,7 @@
 //   info          lists the events of a log
 //
 // Exit codes: 0 success, 2 bad input (files, options), 1 internal error.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -17,12 +18,21 @@
 
 #include "ropecage/core/io.hpp"
 #include "ropecage/core/log.hpp"
-#include "ropecage/dataset/files.hpp"
-#include "ropecage/dataset/lcm_log.hpp"
-#include "ropecage/dataset/simulator.hpp"
+#include "ropecage/core/direction.hpp"
+#include "ropecage/core/shapes.hpp"
+#include "ropecage/sensing/backproject.hpp"
+#include "ropecage/sensing/depth_png.hpp"
+#include "ropecage/sensing/frame_yaml.hpp"
+#include "ropecage/sensing/pcd.hpp"
+#include "ropecage/sensing/ply_cloud.hpp"
+#include "ropecage/sensing/simulator.hpp"
+#include "ropecage/sensing/views.hpp"
+#include "ropecage/transport/log.hpp"
 
 using namespace ropecage;
-using namespace ropecage::dataset;
+using namespace ropecage::sensing;
+using namespace ropecage::transport;
+using Pose = Eigen::Isometry3d;
 using core::InputError;
 
 namespace {
@@ -83,18 +93,23 @@ class FrameSink {
     if (format_ == "depth") {
       log_.write(channel_, f);
     } else {
-      const Cloud c = depthToCloud(f, organized_);
+      const View full = backProject(f);
+      const View c = organized_ ? full : dropMissing(full);
       log_.write(channel_, c);
       if (!pcd_dir_.empty()) {
         char name[32];
         std::snprintf(name, sizeof name, "%06lld.pcd", static_cast<long long>(f.seq));
-        savePcd((std::filesystem::path(pcd_dir_) / name).string(), c);
+        writePcd((std::filesystem::path(pcd_dir_) / name).string(), c);
       }
     }
     if (!png_dir_.empty()) {
       writeFrameFiles(png_dir_, f);
-      if (log_.events() == 1)
-        writeIntrinsicsYaml((std::filesystem::path(png_dir_) / "intrinsics.yaml").string(), f.intrinsics, f.depth_scale);
+      if (log_.events() == 1) {
+        FrameMeta shared;
+        shared.intrinsics = f.intrinsics;
+        shared.depth_scale = f.depth_scale;
+        writeTextFile((std::filesystem::path(png_dir_) / "intrinsics.yaml").string(), frameMetaYaml(shared));
+      }
     }
   }
 
@@ -166,7 +181,7 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 1;
   auto* g_obj = sim->add_option_group("object");
   g_obj->add_option("--mesh", mesh_path, "mesh file (.off .obj .ply .stl), placed upright with --up");
-  g_obj->add_option("--object", object, "built-in object: spool, mug or genus2 (sizes in metres; see datasets/README.md)");
+  g_obj->add_option("--object", object, "built-in object: bottle, genus2, mug, sphere or spool (core::shapes::testObject; sizes in metres, see datasets/README.md)");
   g_obj->require_option(1);
   sim->add_option("--up", up_text, "the mesh's up direction: x, y, z, -x, -y, -z or a,b,c")->capture_default_str();
   sim->add_option("--size", size, "scale so the largest bounding-box extent is SIZE metres (overrides --scale)");
@@ -208,7 +223,7 @@ int main(int argc, char** argv) {
   sim->add_option("--start-utime", seq_opts.start_utime, "utime of the first frame, microseconds")->capture_default_str();
   sim->add_option("--period-us", seq_opts.period_us, "utime step between frames")->capture_default_str();
   sim->add_option("--first-seq", seq_opts.first_seq, "sequence number of the first frame")->capture_default_str();
-  sim->add_option("--format", format, "depth (depth_frame_t) or cloud (point_cloud_t, world frame)")->capture_default_str();
+  sim->add_option("--format", format, "depth (depth_frame_t) or cloud (point_cloud_t: points in the camera frame, its pose in the world)")->capture_default_str();
   sim->add_flag("--organized", organized, "with --format cloud: keep width x height with NaN for missing pixels");
   sim->add_option("--out", out, "LCM log to write")->required();
   sim->add_option("--channel", channel, "LCM channel (default ROPECAGE_DEPTH, or ROPECAGE_CLOUD for --format cloud)");
@@ -239,7 +254,7 @@ int main(int argc, char** argv) {
   imd->footer(
       "Converts a folder of 16-bit depth PNGs (sorted by name) to depth_frame_t (or point_cloud_t) events.\n"
       "Intrinsics from --intrinsics or DIR/intrinsics.yaml (width, height, fx, fy, cx, cy, depth_scale);\n"
-      "optional per-frame sidecars <name>.yaml with utime, seq, frame_name, camera_pose (as written by --png-dir).");
+      "optional per-frame sidecars <name>.yaml with utime, seq, frame_name, sensor_pose (as written by --png-dir).");
   std::string depth_dir, intrinsics_yaml, imd_out, imd_channel, imd_format = "depth", imd_frame = "camera";
   std::int64_t imd_start = 1700000000000000, imd_period = 33333;
   bool imd_organized = false;
@@ -303,7 +318,7 @@ int main(int argc, char** argv) {
       noise.validate();
 
       Placement placement;
-      placement.up = parseDirection(up_text);
+      placement.up = core::parseDirection(up_text, "--up");
       placement.scale = scale;
       placement.size = size;
       placement.yaw_deg = yaw;
@@ -311,7 +326,13 @@ int main(int argc, char** argv) {
       if (!mesh_path.empty()) {
         soup = core::loadMesh(mesh_path).soup;
       } else {
-        soup = builtinObject(object);
+        const auto names = core::shapes::testObjectNames();
+        if (std::find(names.begin(), names.end(), object) == names.end()) {
+          std::string known;
+          for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
+          throw InputError("unknown built-in object '" + object + "' (known: " + known + ")");
+        }
+        soup = core::shapes::testObject(object);
         if (up_text != "z") throw InputError("--up applies to --mesh only (built-in objects are upright)");
       }
       soup = placeOnTable(soup, placement);
@@ -364,14 +385,17 @@ int main(int argc, char** argv) {
         throw InputError("--pose: give one YAML for every file or one per file (" + std::to_string(cloud_files.size()) +
                          " files, " + std::to_string(pose_files.size()) + " --pose)");
       if (imc_period < 0) throw InputError("--period-us must not be negative");
-      std::vector<Cloud> clouds;
+      std::vector<View> clouds;
       for (size_t i = 0; i < cloud_files.size(); ++i) {
-        CloudImportOptions o;
-        if (!pose_files.empty()) o.pose_yaml = pose_files.size() == 1 ? pose_files[0] : pose_files[i];
-        o.frame_name = imc_frame;
-        o.utime = imc_start + static_cast<std::int64_t>(i) * imc_period;
-        o.seq = imc_seq + static_cast<std::int64_t>(i);
-        clouds.push_back(importCloud(cloud_files[i], o));
+        const std::string& file = cloud_files[i];
+        const std::string ext = std::filesystem::path(file).extension().string();
+        if (ext != ".pcd" && ext != ".ply") throw InputError(file + ": unknown cloud format '" + ext + "' (supported: .pcd, .ply)");
+        View v = ext == ".pcd" ? readPcd(file) : readPlyCloud(file);
+        v.frame_name = imc_frame.empty() ? "world" : imc_frame;
+        v.utime = imc_start + static_cast<std::int64_t>(i) * imc_period;
+        v.seq = imc_seq + static_cast<std::int64_t>(i);
+        if (!pose_files.empty()) applyFrameMeta(v, loadFrameMeta(pose_files.size() == 1 ? pose_files[0] : pose_files[i]));
+        clouds.push_back(std::move(v));
       }
       {
         LogWriter log(imc_out);
@@ -409,7 +433,7 @@ int main(int argc, char** argv) {
           std::cout << "  seq " << f.seq << "  frame " << f.frame_name << "  " << f.intrinsics.width << "x"
                     << f.intrinsics.height << "  valid " << f.validPixels();
         } else if (e.type() == "point_cloud_t") {
-          const Cloud c = decodeCloud(e, what);
+          const View c = decodeView(e, what);
           std::cout << "  seq " << c.seq << "  frame " << c.frame_name << "  " << c.width << "x" << c.height
                     << "  finite " << c.finitePoints() << "  colours " << c.rgb.size();
         }

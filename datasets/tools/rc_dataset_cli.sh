@@ -70,10 +70,10 @@ case "$CASE" in
     reject "--views" simulate --object spool --views three --out out.lcmlog
     ;;
   bad_input)
-    reject "unknown built-in object 'teapot' (known: spool, mug, genus2)" simulate --object teapot --out out.lcmlog
+    reject "unknown built-in object 'teapot' (known: bottle, genus2, mug, sphere, spool)" simulate --object teapot --out out.lcmlog
     reject "missing.off" simulate --mesh missing.off --out out.lcmlog
     reject "--image: expected WIDTHxHEIGHT" simulate --object spool --image 640by480 --out out.lcmlog
-    reject "bad direction 'q'" simulate --mesh "$DATA/meshes/eight.off" --up q --out out.lcmlog
+    reject "--up must be one of x, y, z, -x, -y, -z or a non-zero vector 'a,b,c' (got 'q')" simulate --mesh "$DATA/meshes/eight.off" --up q --out out.lcmlog
     reject "--up applies to --mesh only" simulate --object mug --up x --out out.lcmlog
     reject "--elevations: 'abc' is not a number" simulate --object spool --elevations 30,abc --out out.lcmlog
     reject "give --elevations or --heights, not both" simulate --object spool --elevations 30 --heights 0.4 --out out.lcmlog
@@ -100,7 +100,7 @@ case "$CASE" in
     printf 'width: 8\nheight: 6\nfx: 10\nfy: 10\ncx: 3.5\ncy: 2.5\n' >bad_png/intrinsics.yaml
     reject "bad_png/000000.png: cannot decode" import-depth bad_png --out out.lcmlog
     printf 'xxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxx' >garbage.lcmlog
-    check 2 stderr "garbage.lcmlog: not an LCM log" -- "$RC" info garbage.lcmlog
+    check 2 stderr "garbage.lcmlog: event 0 at byte 0: bad sync word (not an LCM log" -- "$RC" info garbage.lcmlog
     check 2 stderr "nolog.lcmlog: no such log file" -- "$RC" info nolog.lcmlog
     ;;
   simulate_roundtrip)
@@ -116,7 +116,25 @@ case "$CASE" in
     [ -f png/000005.png ] && [ -f png/000005.yaml ] && [ -f png/intrinsics.yaml ] || fail "PNG + YAML frames missing"
     [ -s mug.off ] || fail "truth mesh missing"
     check 0 stdout "wrote d.lcmlog: 6 depth frames" -- "$RC" import-depth png --out d.lcmlog
-    cmp a.lcmlog d.lcmlog || fail "PNG + YAML frames did not import back to the same log"
+    # The same frames: every byte equal except the poses, which pass through a
+    # rotation matrix (Eigen::Isometry3d) and so agree to rounding only.
+    python3 - a.lcmlog d.lcmlog <<'PY' || fail "PNG + YAML frames did not import back to the same log"
+import struct, sys
+def events(path):
+    b = open(path, "rb").read(); i = 0; out = []
+    while i < len(b):
+        sync, num, ts, cl, dl = struct.unpack(">IqqII", b[i:i + 28]); i += 28
+        ch = b[i:i + cl]; i += cl; out.append((ch, b[i:i + dl])); i += dl
+    return out
+a, d = events(sys.argv[1]), events(sys.argv[2])
+assert len(a) == len(d), (len(a), len(d))
+for (ca, x), (cd, y) in zip(a, d):
+    assert ca == cd and len(x) == len(y)
+    pose = 28 + struct.unpack(">i", x[24:28])[0]  # after hash, utime, seq, frame_name
+    assert x[:pose] == y[:pose] and x[pose + 56:] == y[pose + 56:], "bytes other than the pose differ"
+    pa, pd = struct.unpack(">7d", x[pose:pose + 56]), struct.unpack(">7d", y[pose:pose + 56])
+    assert max(abs(u - v) for u, v in zip(pa, pd)) < 1e-12, (pa, pd)
+PY
     check 0 stdout "6 event(s), ROPECAGE_DEPTH: 6" -- "$RC" info a.lcmlog
     check 0 stdout "160x120" -- "$RC" info a.lcmlog
     check 0 stdout "wrote e.lcmlog: 6 clouds on ROPECAGE_CLOUD" -- \

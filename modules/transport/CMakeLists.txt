@@ -1,5 +1,15 @@
-# LCM transport and message conversions: the only module that includes LCM headers.
+# transport: the LCM wrapper (Transport interface, LCM and in-memory
+# implementations) and every LCM message <-> C++ conversion (meshes, rings,
+# grasps, statuses: convert.cpp; views and depth frames: views.cpp; event
+# logs: log.cpp). The only module that includes LCM headers. It carries
+# sensing's data types without linking the sensing library (no PCL/OpenCV).
 ropecage_module(transport
-  SOURCES src/transport.cpp src/convert.cpp
-  DEPS ropecage::grasp ropecage::rings ropecage::core ropecage_lcm_types
-  TESTS test/test_transport.cpp)
+  SOURCES src/transport.cpp src/convert.cpp src/views.cpp src/log.cpp
+  DEPS ropecage::plan ropecage::grasp ropecage::rings ropecage::core ropecage::sensing_types ropecage_lcm_types
+  PRIVATE_DEPS spdlog::spdlog
+  TESTS test/test_transport.cpp test/test_log.cpp
+  TEST_DEPS ropecage::sensing ropecage::testing)
+if(TARGET test_transport)
+  find_program(ROPECAGE_LCM_LOGPLAYER lcm-logplayer)
+  target_compile_definitions(test_transport PRIVATE ROPECAGE_LCM_LOGPLAYER="${ROPECAGE_LCM_LOGPLAYER}")
+endif()

@@ -50,6 +50,9 @@ int stageMain(int argc, char** argv, const std::string& name, const std::string&
   } catch (const std::exception& e) {
     spdlog::critical("internal error: {}", e.what());
     return 1;
+  } catch (...) {
+    spdlog::critical("internal error: unknown exception");
+    return 1;
   }
 }
 

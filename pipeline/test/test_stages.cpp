@@ -1,9 +1,17 @@
 #include <gtest/gtest.h>
 
-#include "ropecage/cloud/simulate.hpp"
+#include <functional>
+#include <new>
+
+#include <stdexcept>
+
 #include "ropecage/core/shapes.hpp"
 #include "ropecage/core/validate.hpp"
+#include "ropecage/pipeline/reconstruct_stage.hpp"
 #include "ropecage/pipeline/stages.hpp"
+#include "ropecage/sensing/simulator.hpp"
+#include "ropecage/testing/scenes.hpp"
+#include "ropecage/transport/views.hpp"
 #include "ropecage/grasp_set_t.hpp"
 #include "ropecage/ring_set_t.hpp"
 #include "ropecage/stage_status_t.hpp"
@@ -106,7 +114,7 @@ TEST(GraspStage, RingSetInGraspSetOutAndBadInputGivesAnErrorStatus) {
   transport::InMemoryTransport t;
   pipeline::Channels ch;
   pipeline::RingsStage rings(t, ch, {});
-  pipeline::GraspStage grasps(t, ch, grasp::GripperModel{});
+  pipeline::GraspStage grasps(t, ch, {});
   const auto spool = core::shapes::spool(0.05, 0.02, 0.1, 32, 64);
   transport::publish(t, ch.mesh, meshMessage(spool, 5));
   t.handle(0);  // mesh -> rings
@@ -135,38 +143,16 @@ TEST(GraspStage, RingSetInGraspSetOutAndBadInputGivesAnErrorStatus) {
 }
 
 namespace {
-ropecage::point_cloud_t cloudMessage(const cloud::View& v, std::int64_t seq) {
-  ropecage::point_cloud_t m;
-  m.header = transport::makeHeader(seq, "world");
-  const Eigen::Quaterniond q(v.sensor_pose.linear());
-  for (int k = 0; k < 3; ++k) m.sensor_pose.position[k] = v.sensor_pose.translation()[k];
-  m.sensor_pose.orientation[0] = q.w();
-  m.sensor_pose.orientation[1] = q.x();
-  m.sensor_pose.orientation[2] = q.y();
-  m.sensor_pose.orientation[3] = q.z();
-  m.width = v.width;
-  m.height = v.height;
-  m.num_points = static_cast<int32_t>(v.points.size());
-  for (const auto& p : v.points) {
-    m.x.push_back(static_cast<float>(p.x()));
-    m.y.push_back(static_cast<float>(p.y()));
-    m.z.push_back(static_cast<float>(p.z()));
-  }
-  m.num_colors = 0;
-  return m;
+ropecage::point_cloud_t cloudMessage(sensing::View v, std::int64_t seq) {
+  v.seq = seq;
+  return transport::toLcm(v);
 }
 }  // namespace
 
 TEST(ReconstructStage, ViewsInClosedMeshOutAndBadViewsGiveErrors) {
   transport::InMemoryTransport t;
   pipeline::Channels ch;
-  cloud::TabletopViews setup;
-  setup.intrinsics.width = 160;
-  setup.intrinsics.height = 120;
-  setup.intrinsics.fx = setup.intrinsics.fy = 130;
-  setup.intrinsics.cx = 79.5;
-  setup.intrinsics.cy = 59.5;
-  const auto views = cloud::simulateTabletop(cloud::tabletopObject("bottle"), setup);
+  const auto views = sensing::simulateTabletop(core::shapes::testObject("bottle"), test::smallSensors());
   ASSERT_EQ(views.size(), 3u);
   pipeline::ReconstructStage stage(t, ch, {}, 3);  // fuse the three views
   for (int i = 0; i < 3; ++i) transport::publish(t, ch.cloud, cloudMessage(views[i], 10 + i));
@@ -194,7 +180,63 @@ TEST(ReconstructStage, ViewsInClosedMeshOutAndBadViewsGiveErrors) {
   EXPECT_TRUE(st[2].ok);
   EXPECT_EQ(st[3].input_seq, 20);
   EXPECT_FALSE(st[3].ok);
-  EXPECT_EQ(st[3].reason, "point_cloud_t: invalid sensor pose");
+  EXPECT_EQ(st[3].reason, "point_cloud_t seq 20: invalid pose (non-finite, or a zero quaternion)");
   EXPECT_EQ(st[4].input_seq, 21);
-  EXPECT_EQ(st[4].reason, "point_cloud_t: width x height does not match num_points");
+  EXPECT_EQ(st[4].reason, "point_cloud_t seq 21: width x height = 7x5 does not match num_points = 19200");
+}
+
+// The one error convention: whatever a stage's work throws, that input gets
+// one error status (InputError: its message; anything else: "internal
+// error: ..."), and the stage serves the next input.
+TEST(Stages, EveryExceptionBecomesAnErrorStatusAndTheStageGoesOn) {
+  struct Kind {
+    std::function<void()> raise;
+    std::string reason;
+  };
+  const std::vector<Kind> kinds = {
+      {[] { throw core::InputError("bad input here"); }, "bad input here"},
+      {[] { throw std::invalid_argument("an invalid argument"); }, "internal error: an invalid argument"},
+      {[] { throw std::logic_error("a broken invariant"); }, "internal error: a broken invariant"},
+      {[] { throw std::bad_alloc(); }, "internal error: std::bad_alloc"},
+      {[] { throw 42; }, "internal error: unknown exception"},
+  };
+  const auto spool = core::shapes::spool(0.05, 0.02, 0.1, 16, 32);
+  const auto views = sensing::simulateTabletop(core::shapes::testObject("bottle"), test::smallSensors());
+  for (const std::string which : {"rc-rings", "rc-grasp", "rc-reconstruct"}) {
+    SCOPED_TRACE(which);
+    transport::InMemoryTransport t;
+    pipeline::Channels ch;
+    pipeline::RingsStage rings(t, ch, {});
+    pipeline::GraspStage grasps(t, ch, {});
+    pipeline::ReconstructStage recon(t, ch, {}, 1);
+    pipeline::StageBase* stage = which == "rc-rings" ? static_cast<pipeline::StageBase*>(&rings)
+                                 : which == "rc-grasp" ? static_cast<pipeline::StageBase*>(&grasps)
+                                                       : static_cast<pipeline::StageBase*>(&recon);
+    size_t next = 0;
+    stage->setInputHook([&](std::int64_t seq) {
+      if (seq < 100) kinds[next++].raise();  // seqs >= 100 go through
+    });
+    auto feed = [&](std::int64_t seq) {
+      if (which == "rc-reconstruct")
+        transport::publish(t, ch.cloud, cloudMessage(views[0], seq));
+      else
+        transport::publish(t, ch.mesh, meshMessage(spool, seq));
+      while (t.handle(0) > 0) {
+      }
+    };
+    for (size_t k = 0; k < kinds.size(); ++k) feed(static_cast<std::int64_t>(k));
+    feed(100);
+    std::vector<ropecage::stage_status_t> mine;
+    for (const auto& s : statuses(t, ch.status))
+      if (s.stage == which) mine.push_back(s);
+    ASSERT_EQ(mine.size(), kinds.size() + 1);
+    for (size_t k = 0; k < kinds.size(); ++k) {
+      EXPECT_FALSE(mine[k].ok);
+      EXPECT_EQ(mine[k].input_seq, static_cast<std::int64_t>(k));
+      EXPECT_EQ(mine[k].reason, kinds[k].reason);
+    }
+    EXPECT_TRUE(mine.back().ok) << mine.back().reason;
+    EXPECT_EQ(mine.back().input_seq, 100);
+    EXPECT_EQ(stage->handled(), static_cast<int>(kinds.size()) + 1);
+  }
 }

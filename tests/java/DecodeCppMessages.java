@@ -33,7 +33,7 @@ public class DecodeCppMessages {
     check(s.reason.equals("mesh_t: vertex 3 has a non-finite coordinate"), "status reason");
     ropecage.grasp_set_t g = new ropecage.grasp_set_t(open(dir, "grasp_set_t.bin"));
     check(g.num_grasps == 1 && g.grasps[0].reason.equals("table collision"), "grasp set");
-    check(g.grasps[0].quaternion[3] == 1.0, "grasp quaternion w");
+    check(g.grasps[0].quaternion[0] == 1.0, "grasp quaternion w");
     try {
       new ropecage.mesh_t(open(dir, "corrupt.bin"));
       check(false, "a corrupted buffer must not decode");

@@ -336,4 +336,69 @@ TriangleSoup genus2(int cells) {
   return implicitSurface(f, Vec3(-1.25, -0.75, -0.35), Vec3(1.25, 0.75, 0.35), cells);
 }
 
+TriangleSoup concatenate(const std::vector<TriangleSoup>& parts) {
+  TriangleSoup out;
+  for (const auto& part : parts) {
+    const int base = static_cast<int>(out.points.size());
+    out.points.insert(out.points.end(), part.points.begin(), part.points.end());
+    for (const auto& t : part.triangles) out.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+  }
+  return out;
+}
+
+namespace {
+
+/// Smooth minimum (polynomial, k = blend radius).
+double smoothMin(double a, double b, double k) {
+  const double h = std::clamp(0.5 + 0.5 * (b - a) / k, 0.0, 1.0);
+  return b + (a - b) * h - k * h * (1.0 - h);
+}
+
+/// Bounding-box centre onto the z axis, lowest point onto z = 0.
+TriangleSoup standOnTable(TriangleSoup soup) {
+  const BoundingBox b = boundingBox(soup.points);
+  return translate(std::move(soup), Vec3(-(b.min.x() + b.max.x()) / 2, -(b.min.y() + b.max.y()) / 2, -b.min.z()));
+}
+
+}  // namespace
+
+std::vector<std::string> testObjectNames() { return {"bottle", "genus2", "mug", "sphere", "spool"}; }
+
+TriangleSoup testObject(const std::string& name) {
+  if (name == "sphere") return standOnTable(icosphere(0.05, 4));
+  if (name == "bottle") {
+    const std::vector<std::pair<double, double>> profile{
+        {0.031, 0.0},   {0.035, 0.004}, {0.035, 0.04},  {0.035, 0.08},  {0.035, 0.12},  {0.033, 0.132},
+        {0.028, 0.145}, {0.021, 0.156}, {0.015, 0.165}, {0.013, 0.172}, {0.013, 0.195}, {0.012, 0.2}};
+    return standOnTable(revolveProfile(profile, 0.0, 0.2, 96));
+  }
+  if (name == "spool") return standOnTable(spool(0.04, 0.02, 0.10, 48, 64));
+  if (name == "mug") {
+    const double R = 0.04, H = 0.1, round = 0.004;
+    auto f = [=](const Vec3& p) {
+      // Rounded solid cylinder standing on z = 0.
+      const double dr = std::hypot(p.x(), p.y()) - (R - round);
+      const double dz = std::abs(p.z() - H / 2) - (H / 2 - round);
+      const double body = std::min(std::max(dr, dz), 0.0) + std::hypot(std::max(dr, 0.0), std::max(dz, 0.0)) - round;
+      // Handle: torus around the y axis through (0.055, 0, 0.05).
+      const double qx = std::hypot(p.x() - 0.055, p.z() - 0.05) - 0.03;
+      const double handle = std::hypot(qx, p.y()) - 0.008;
+      return smoothMin(body, handle, 0.004);
+    };
+    // Kept where marching tetrahedra put it (the body's axis is the z axis),
+    // only lifted onto the table.
+    TriangleSoup soup = implicitSurface(f, Vec3(-0.05, -0.05, -0.01), Vec3(0.1, 0.05, 0.11), 48);
+    const double lowest = boundingBox(soup.points).min.z();
+    return translate(std::move(soup), Vec3(0, 0, -lowest));
+  }
+  if (name == "genus2") {
+    TriangleSoup soup = genus2(48);
+    for (auto& p : soup.points) p *= 0.1;
+    return standOnTable(std::move(soup));
+  }
+  std::string known;
+  for (const auto& n : testObjectNames()) known += (known.empty() ? "" : ", ") + n;
+  throw std::invalid_argument("unknown test object '" + name + "' (known: " + known + ")");
+}
+
 }  // namespace ropecage::core::shapes

@@ -19,7 +19,7 @@ using core::Stopwatch;
 using core::TriangleSoup;
 
 void validateOptions(const ReconstructOptions& o) {
-  cloud::validateOptions(o.cloud);
+  sensing::validateOptions(o.cloud);
   reconstructors().create(o.backend);  // unknown: InputError listing the known back-ends
   auto fail = [](const std::string& what) { throw InputError("reconstruct options: " + what); };
   const PoissonOptions& p = o.poisson;
@@ -116,7 +116,7 @@ double meanEdge(const TriangleSoup& s) {
 
 }  // namespace
 
-ReconstructionResult reconstructFromCloud(const cloud::CloudResult& c, const ReconstructOptions& o) {
+ReconstructionResult reconstructFromCloud(const sensing::CloudResult& c, const ReconstructOptions& o) {
   validateOptions(o);
   ReconstructionResult r;
   r.cloud = c;
@@ -263,9 +263,9 @@ ReconstructionResult reconstructFromCloud(const cloud::CloudResult& c, const Rec
   return r;
 }
 
-ReconstructionResult reconstructFromViews(const std::vector<cloud::View>& views, const ReconstructOptions& o) {
+ReconstructionResult reconstructFromViews(const std::vector<sensing::View>& views, const ReconstructOptions& o) {
   validateOptions(o);
-  const cloud::CloudResult c = cloud::processViews(views, o.cloud);
+  const sensing::CloudResult c = sensing::processViews(views, o.cloud);
   ReconstructionResult r = reconstructFromCloud(c, o);
   r.timings.steps.insert(r.timings.steps.begin(), {"cloud", c.timings.total()});
   return r;

@@ -6,33 +6,22 @@
 #include <limits>
 #include <tuple>
 
-#include "ropecage/cloud/io.hpp"
-#include "ropecage/cloud/simulate.hpp"
 #include "ropecage/core/mesh.hpp"
 #include "ropecage/core/shapes.hpp"
 #include "ropecage/core/validate.hpp"
 #include "ropecage/reconstruct/reconstruct.hpp"
 #include "ropecage/reconstruct/surface.hpp"
+#include "ropecage/sensing/simulator.hpp"
+#include "ropecage/sensing/views.hpp"
+#include "ropecage/testing/scenes.hpp"
 
 using namespace ropecage;
 using core::Vec3;
 
 namespace {
 
-/// The benchmark's sensors: three QVGA depth cameras at 0.6 m, 20° above the
-/// table (low enough to see most of a sphere's lower half), 120° apart, the
-/// first looking through the mug's handle; ~10k points per view, table included.
-cloud::TabletopViews sensors() {
-  cloud::TabletopViews s;
-  s.intrinsics.width = 320;
-  s.intrinsics.height = 240;
-  s.intrinsics.fx = s.intrinsics.fy = 262.5;
-  s.intrinsics.cx = 159.5;
-  s.intrinsics.cy = 119.5;
-  s.table_half_size = 0.165;  // ~30k points in the three views (29.6k sphere, 34.2k bottle, 30.2k mug)
-  s.elevation_deg = 20;
-  return s;
-}
+/// The benchmark's sensors (test::qvgaSensors).
+sensing::TabletopViews sensors() { return test::qvgaSensors(); }
 
 int genusOf(const std::string& object) { return object == "mug" ? 1 : 0; }
 
@@ -58,8 +47,8 @@ class GroundTruth : public ::testing::TestWithParam<std::tuple<std::string, std:
 
 TEST_P(GroundTruth, ThreeNoisyViewsGiveAClosedManifoldWithinOnePercent) {
   const auto& [backend, object] = GetParam();
-  const auto truth = cloud::tabletopObject(object);
-  const auto views = cloud::simulateTabletop(truth, sensors());
+  const auto truth = core::shapes::testObject(object);
+  const auto views = sensing::simulateTabletop(truth, sensors());
   reconstruct::ReconstructOptions o;
   o.backend = backend;
   const auto r = reconstruct::reconstructFromViews(views, o);
@@ -97,10 +86,10 @@ INSTANTIATE_TEST_SUITE_P(
     [](const auto& info) { return std::get<0>(info.param) + "_" + std::get<1>(info.param); });
 
 TEST(ReconstructFallback, AlphaWrapAlsoMeetsTheBarAndKeepsTheHandle) {
-  const auto truth = cloud::tabletopObject("mug");
+  const auto truth = core::shapes::testObject("mug");
   reconstruct::ReconstructOptions o;
   o.wrap.mode = "always";
-  const auto r = reconstruct::reconstructFromViews(cloud::simulateTabletop(truth, sensors()), o);
+  const auto r = reconstruct::reconstructFromViews(sensing::simulateTabletop(truth, sensors()), o);
   ASSERT_TRUE(r.ok) << r.error;
   EXPECT_EQ(r.status, "ok; alpha wrapped (wrap.mode = always)");
   EXPECT_TRUE(r.quality.wrapped);
@@ -116,7 +105,7 @@ TEST(ReconstructFallback, WithoutTheWrapAnUnclosableSurfaceIsAnErrorNamingTheDef
   o.repair.fill_holes = false;  // the Poisson surface's holes stay open
   o.cut.enabled = false;
   o.wrap.mode = "never";
-  const auto r = reconstruct::reconstructFromViews(cloud::simulateTabletop(cloud::tabletopObject("sphere"), sensors()), o);
+  const auto r = reconstruct::reconstructFromViews(sensing::simulateTabletop(core::shapes::testObject("sphere"), sensors()), o);
   ASSERT_FALSE(r.ok);
   const std::string prefix = "reconstruction failed: repair could not fix: ";
   EXPECT_EQ(r.error.substr(0, prefix.size()), prefix) << r.error;
@@ -124,7 +113,7 @@ TEST(ReconstructFallback, WithoutTheWrapAnUnclosableSurfaceIsAnErrorNamingTheDef
   EXPECT_TRUE(r.mesh.triangles.empty());
   // The same with the fallback: closed.
   o.wrap.mode = "fallback";
-  const auto w = reconstruct::reconstructFromViews(cloud::simulateTabletop(cloud::tabletopObject("sphere"), sensors()), o);
+  const auto w = reconstruct::reconstructFromViews(sensing::simulateTabletop(core::shapes::testObject("sphere"), sensors()), o);
   ASSERT_TRUE(w.ok) << w.error;
   EXPECT_TRUE(w.quality.wrapped);
   EXPECT_EQ(w.status.rfind("ok; alpha wrapped (repair could not fix: ", 0), 0u) << w.status;
@@ -137,7 +126,7 @@ class RealCloud : public ::testing::TestWithParam<std::tuple<std::string, std::s
 
 TEST_P(RealCloud, SingleKinectViewGivesAClosedManifold) {
   const auto& [backend, file] = GetParam();
-  const auto views = cloud::loadViews({std::string(ROPECAGE_DATA_DIR) + "/clouds/" + file});
+  const auto views = sensing::loadViews({std::string(ROPECAGE_DATA_DIR) + "/clouds/" + file});
   reconstruct::ReconstructOptions o;
   o.backend = backend;
   // The Washington clouds are object-only crops (no table): up comes from the options.
@@ -169,19 +158,19 @@ INSTANTIATE_TEST_SUITE_P(BackendsAndFiles, RealCloud,
 TEST(ReconstructBadInput, EachGivesItsDocumentedError) {
   reconstruct::ReconstructOptions o;
   EXPECT_EQ(reconstruct::reconstructFromViews({}, o).error, "no points: the views hold 0 points");
-  cloud::View nans;
+  sensing::View nans;
   nans.points.assign(500, Vec3::Constant(std::numeric_limits<double>::quiet_NaN()));
   const auto rn = reconstruct::reconstructFromViews({nans}, o);
   EXPECT_FALSE(rn.ok);
   EXPECT_EQ(rn.error, "no valid points: all 500 points are NaN or infinite");
   EXPECT_TRUE(rn.mesh.triangles.empty());
-  cloud::View few;
+  sensing::View few;
   for (int i = 0; i < 99; ++i) few.points.emplace_back(0.001 * (i % 10), 0.001 * (i / 10), 0.5);
   EXPECT_EQ(reconstruct::reconstructFromViews({few}, o).error, "too few points after finite: 99 left, min_points = 100");
   auto setup = sensors();
-  setup.noise.enabled = false;
+  setup.noise = sensing::NoiseModel::none();
   const auto table = reconstruct::reconstructFromViews(
-      cloud::simulateTabletop(cloud::tableTop(Vec3(0, 0, 0), 0.001, 1), setup), o);
+      sensing::simulateTabletop(test::speck(), setup), o);
   EXPECT_FALSE(table.ok);
   EXPECT_EQ(table.error.rfind("nothing above the support plane: all ", 0), 0u) << table.error;
   int on_plane = 0;
@@ -195,7 +184,7 @@ TEST(ReconstructBadInput, TwoObjectsWithLargestReconstructTheBiggerOne) {
   const auto small = core::shapes::icosphere(0.025, 3, Vec3(0.13, 0, 0.025));
   reconstruct::ReconstructOptions o;
   ASSERT_EQ(o.cloud.target, "largest");
-  const auto r = reconstruct::reconstructFromViews(cloud::simulateTabletop(cloud::concat(big, small), sensors()), o);
+  const auto r = reconstruct::reconstructFromViews(sensing::simulateTabletop(core::shapes::concatenate({big, small}), sensors()), o);
   ASSERT_TRUE(r.ok) << r.error;
   ASSERT_EQ(r.cloud.cluster_sizes.size(), 2u);
   EXPECT_GT(r.cloud.cluster_sizes[0], 2 * r.cloud.cluster_sizes[1]);
@@ -301,7 +290,7 @@ TEST(ReconstructConfig, RejectsUnknownKeysWrongTypesAndBadValues) {
 }
 
 TEST(ReconstructDeterminism, TheSameViewsGiveTheSameMesh) {
-  const auto views = cloud::simulateTabletop(cloud::tabletopObject("bottle"), sensors());
+  const auto views = sensing::simulateTabletop(core::shapes::testObject("bottle"), sensors());
   for (const std::string backend : {"pcl_poisson", "open3d_poisson"}) {
     reconstruct::ReconstructOptions o;
     o.backend = backend;

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 
+#include "ropecage/plan/result_json.hpp"
 #include "ropecage/transport/transport.hpp"
 
 namespace ropecage::transport {
@@ -70,96 +71,172 @@ MeshInput fromMeshMessage(const ropecage::mesh_t& m) {
 }
 
 ropecage::ring_set_t toRingSetMessage(const ropecage::header_t& header, const ropecage::mesh_t& mesh,
-                                      const rings::PlanResult& plan) {
+                                      const plan::MeshPlan& plan) {
   ropecage::ring_set_t s;
   s.header = header;
   s.mesh = mesh;
-  s.num_rings = static_cast<int32_t>(plan.rings.size());
-  for (const auto& r : plan.rings) {
-    ropecage::ring_t m;
-    m.num_points = static_cast<int32_t>(r.points.size());
-    for (size_t i = 0; i < r.points.size(); ++i) {
-      const auto& p = r.points[i].position;
-      const auto& n = r.normals[i];
-      m.points.push_back({p.x(), p.y(), p.z()});
-      m.normals.push_back({n.x(), n.y(), n.z()});
+  for (size_t c = 0; c < plan.components.size(); ++c) {
+    const plan::ComponentPlan& cp = plan.components[c];
+    const auto& gid = cp.component.vertex_ids;  // component vertex -> mesh vertex
+    for (const auto& r : cp.plan.rings) {
+      ropecage::ring_t m;
+      m.component = static_cast<int32_t>(c);
+      m.num_points = static_cast<int32_t>(r.points.size());
+      for (size_t i = 0; i < r.points.size(); ++i) {
+        const auto& q = r.points[i];
+        const auto& p = q.position;
+        const auto& n = r.normals[i];
+        m.points.push_back({p.x(), p.y(), p.z()});
+        m.normals.push_back({n.x(), n.y(), n.z()});
+        m.on_vertex.push_back(q.onVertex() ? gid[q.vertex] : -1);
+        m.on_edge.push_back(q.onVertex() ? std::vector<int32_t>{-1, -1} : std::vector<int32_t>{gid[q.a], gid[q.b]});
+        m.on_t.push_back(q.onVertex() ? 0.0 : q.t);
+      }
+      m.length = r.length;
+      m.initial_length = r.initial_length;
+      m.isovalue = r.isovalue;
+      m.cage = rings::toString(r.cage);
+      m.cage_reason = r.cage_reason;
+      m.rank = r.rank;
+      m.simple = r.caging.simple;
+      m.separating = r.caging.separating || !r.caging.simple;  // never claim a non-separating non-simple ring
+      const bool sides = r.caging.simple && r.caging.separating;
+      m.escape_margin = sides && std::isfinite(r.caging.escape_margin) ? r.caging.escape_margin : -1.0;
+      for (int k = 0; k < 2; ++k) {
+        m.side_toward_ground[k] = sides && r.caging.sides[k].touches_ground;
+        m.side_width[k] = sides && std::isfinite(r.caging.sides[k].width) ? r.caging.sides[k].width : -1.0;
+      }
+      const double res = r.certificate.residual();
+      m.residual = std::isfinite(res) ? res : -1.0;
+      m.details_json = plan::ringJson(r, gid).dump();
+      s.rings.push_back(std::move(m));
     }
-    m.length = r.length;
-    m.initial_length = r.initial_length;
-    m.isovalue = r.isovalue;
-    m.simple = r.caging.simple;
-    m.separating = r.caging.separating;  // stays true (unknown) for a non-simple ring: never claim a topological cage
-    m.escape_margin = (r.caging.simple && m.separating && std::isfinite(r.caging.escape_margin)) ? r.caging.escape_margin : -1.0;
-    const double res = r.certificate.residual();
-    m.residual = std::isfinite(res) ? res : -1.0;
-    s.rings.push_back(std::move(m));
   }
+  s.num_rings = static_cast<int32_t>(s.rings.size());
   return s;
 }
 
-std::vector<rings::PlannedRing> ringsFromMessage(const ropecage::ring_set_t& msg) {
+plan::MeshPlan meshPlanFromMessage(const ropecage::ring_set_t& msg, core::TriangleSoup* soup) {
+  const MeshInput in = fromMeshMessage(msg.mesh);
+  plan::MeshPlan out;
+  out.up = in.up;
+  out.ground_height = in.ground_height;
+  auto comps = core::splitComponents(in.soup);
+  // mesh vertex -> (component, local index)
+  std::vector<std::pair<int, int>> local(in.soup.points.size(), {-1, -1});
+  for (size_t c = 0; c < comps.size(); ++c)
+    for (size_t v = 0; v < comps[c].vertex_ids.size(); ++v)
+      local[comps[c].vertex_ids[v]] = {static_cast<int>(c), static_cast<int>(v)};
+  for (auto& c : comps) {
+    plan::ComponentPlan cp;
+    cp.component = std::move(c);
+    out.components.push_back(std::move(cp));
+  }
   if (msg.num_rings < 0 || static_cast<size_t>(msg.num_rings) != msg.rings.size())
     throw InputError("ring_set_t: array size does not match num_rings");
-  std::vector<rings::PlannedRing> out;
+  const int nv = static_cast<int>(in.soup.points.size());
   for (int32_t i = 0; i < msg.num_rings; ++i) {
     const ropecage::ring_t& r = msg.rings[i];
     const std::string where = "ring_set_t: ring " + std::to_string(i);
-    if (r.num_points < 0 || static_cast<size_t>(r.num_points) != r.points.size() ||
-        static_cast<size_t>(r.num_points) != r.normals.size())
+    if (r.component < 0 || r.component >= static_cast<int32_t>(out.components.size()))
+      throw InputError(where + ": component " + std::to_string(r.component) + " out of range (" +
+                       std::to_string(out.components.size()) + " components)");
+    const size_t n = static_cast<size_t>(std::max(0, r.num_points));
+    if (r.num_points < 0 || r.points.size() != n || r.normals.size() != n || r.on_vertex.size() != n ||
+        r.on_edge.size() != n || r.on_t.size() != n)
       throw InputError(where + ": array sizes do not match num_points");
     rings::PlannedRing pr;
-    for (int32_t k = 0; k < r.num_points; ++k) {
-      if (r.points[k].size() != 3 || r.normals[k].size() != 3)
+    auto localIndex = [&](int32_t v, size_t k) {
+      if (v < 0 || v >= nv || local[v].first != r.component)
+        throw InputError(where + ": point " + std::to_string(k) + " refers to vertex " + std::to_string(v) +
+                         ", not a vertex of component " + std::to_string(r.component));
+      return local[v].second;
+    };
+    for (size_t k = 0; k < n; ++k) {
+      if (r.points[k].size() != 3 || r.normals[k].size() != 3 || r.on_edge[k].size() != 2)
         throw InputError(where + ": point " + std::to_string(k) + " does not have 3 coordinates");
       rings::SurfacePoint p;
       p.position = core::Vec3(r.points[k][0], r.points[k][1], r.points[k][2]);
-      const core::Vec3 n(r.normals[k][0], r.normals[k][1], r.normals[k][2]);
-      if (!p.position.allFinite() || !n.allFinite())
+      const core::Vec3 nrm(r.normals[k][0], r.normals[k][1], r.normals[k][2]);
+      if (!p.position.allFinite() || !nrm.allFinite() || !std::isfinite(r.on_t[k]))
         throw InputError(where + ": point " + std::to_string(k) + " is not finite");
-      if (n.norm() < 1e-12) throw InputError(where + ": normal " + std::to_string(k) + " is zero");
+      if (nrm.norm() < 1e-12) throw InputError(where + ": normal " + std::to_string(k) + " is zero");
+      if (r.on_vertex[k] >= 0) {
+        p.vertex = localIndex(r.on_vertex[k], k);
+      } else {
+        p.a = localIndex(r.on_edge[k][0], k);
+        p.b = localIndex(r.on_edge[k][1], k);
+        p.t = r.on_t[k];
+      }
       pr.points.push_back(p);
-      pr.normals.push_back(n.normalized());
+      pr.normals.push_back(nrm.normalized());
     }
     if (!std::isfinite(r.length) || !std::isfinite(r.initial_length))
       throw InputError(where + ": length is not finite");
     pr.length = r.length;
     pr.initial_length = r.initial_length;
     pr.isovalue = r.isovalue;
+    pr.rank = r.rank;
+    pr.cage_reason = r.cage_reason;
+    if (r.cage == "linked")
+      pr.cage = rings::CageKind::Linked;
+    else if (r.cage == "waist")
+      pr.cage = rings::CageKind::Waist;
+    else if (r.cage == "none")
+      pr.cage = rings::CageKind::None;
+    else
+      throw InputError(where + ": unknown cage kind '" + r.cage + "' (known: linked, waist, none)");
     pr.converged = r.residual >= 0;
     pr.caging.simple = r.simple;
     pr.caging.separating = r.separating || !r.simple;
     pr.caging.escape_margin = !pr.caging.separating ? std::numeric_limits<double>::infinity()
                               : (r.simple && r.escape_margin >= 0) ? r.escape_margin
                                                                    : std::numeric_limits<double>::quiet_NaN();
-    out.push_back(std::move(pr));
+    for (int k = 0; k < 2; ++k) {
+      pr.caging.sides[k].touches_ground = r.side_toward_ground[k];
+      pr.caging.sides[k].width = r.side_width[k] >= 0 ? r.side_width[k] : std::numeric_limits<double>::quiet_NaN();
+      pr.caging.sides[k].margin = pr.caging.sides[k].width - pr.length;
+    }
+    out.components[r.component].plan.rings.push_back(std::move(pr));
   }
+  if (soup) *soup = in.soup;
   return out;
 }
 
-ropecage::grasp_set_t toGraspSetMessage(const ropecage::header_t& header, const grasp::GraspResult& result) {
+ropecage::grasp_set_t toGraspSetMessage(const ropecage::header_t& header, const plan::MeshPlan& plan) {
   ropecage::grasp_set_t s;
   s.header = header;
-  s.num_grasps = static_cast<int32_t>(result.grasps.size());
-  for (const auto& g : result.grasps) {
-    ropecage::grasp_t m;
-    m.ring = g.ring;
-    m.sample = g.sample;
-    for (int k = 0; k < 3; ++k) {
-      m.position[k] = g.position[k];
-      m.approach[k] = g.approach[k];
-      m.fingertips[0][k] = g.fingertips[0][k];
-      m.fingertips[1][k] = g.fingertips[1][k];
+  std::string status;
+  for (size_t c = 0; c < plan.components.size(); ++c) {
+    const plan::ComponentPlan& cp = plan.components[c];
+    if (!cp.grasps_planned) continue;
+    if (plan.components.size() > 1)
+      status += (status.empty() ? "" : "; ") + std::string("component ") + std::to_string(c) + ": ";
+    status += cp.grasps.status;
+    for (const auto& g : cp.grasps.grasps) {
+      ropecage::grasp_t m;
+      m.component = static_cast<int32_t>(c);
+      m.ring = g.ring;
+      m.sample = g.sample;
+      for (int k = 0; k < 3; ++k) {
+        m.position[k] = g.position[k];
+        m.approach[k] = g.approach[k];
+        m.fingertips[0][k] = g.fingertips[0][k];
+        m.fingertips[1][k] = g.fingertips[1][k];
+      }
+      m.quaternion[0] = g.quaternion.w();
+      m.quaternion[1] = g.quaternion.x();
+      m.quaternion[2] = g.quaternion.y();
+      m.quaternion[3] = g.quaternion.z();
+      m.score = g.score;
+      m.accepted = g.accepted;
+      m.reason = g.reason;
+      m.details_json = plan::graspJson(g).dump();
+      s.grasps.push_back(std::move(m));
     }
-    m.quaternion[0] = g.quaternion.x();
-    m.quaternion[1] = g.quaternion.y();
-    m.quaternion[2] = g.quaternion.z();
-    m.quaternion[3] = g.quaternion.w();
-    m.score = g.score;
-    m.accepted = g.accepted;
-    m.reason = g.reason;
-    s.grasps.push_back(std::move(m));
   }
-  s.status = result.status;
+  s.num_grasps = static_cast<int32_t>(s.grasps.size());
+  s.status = status.empty() ? "no rings: nothing to grasp" : status;
   return s;
 }
 

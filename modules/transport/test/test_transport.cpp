@@ -6,6 +6,7 @@
 #include "ropecage/depth_frame_t.hpp"
 #include "ropecage/grasp_set_t.hpp"
 #include "ropecage/point_cloud_t.hpp"
+#include "ropecage/plan/plan.hpp"
 #include "ropecage/transport/convert.hpp"
 #include "ropecage/transport/transport.hpp"
 
@@ -75,11 +76,8 @@ TEST(Messages, EveryTypeRoundTripsAndRejectsCorruptBytes) {
   roundTrip(df);
   const auto mesh = spoolMessage();
   roundTrip(mesh);
-  rings::PlanResult plan;
-  plan.rings.resize(1);
-  plan.rings[0].points = {rings::SurfacePoint{}, rings::SurfacePoint{}};
-  plan.rings[0].normals = {core::Vec3::UnitX(), core::Vec3::UnitY()};
-  plan.rings[0].caging.separating = false;
+  const auto in = transport::fromMeshMessage(mesh);
+  const plan::MeshPlan plan = plan::planRingsOnMesh(in.soup, in.up, in.ground_height, {});
   roundTrip(transport::toRingSetMessage(transport::makeHeader(7, "world"), mesh, plan));
   ropecage::grasp_set_t gs;
   gs.header = transport::makeHeader(9, "world");
@@ -138,4 +136,55 @@ TEST(InMemoryTransport, DeliversTypedMessagesAndReportsUndecodableOnes) {
   EXPECT_EQ(error, "undecodable message on STATUS: not a valid stage_status_t (3 bytes)");
   EXPECT_EQ(t.publishedOn("OTHER").size(), 1u);
   EXPECT_EQ(t.handle(0), 0);
+}
+
+// The ring set carries what the grasp stage plans with: back from the
+// message, every ring has its component, cage kind, rank, lengths, sides and
+// surface locations (which reproduce its positions on the mesh), and its
+// result.json entry.
+TEST(Messages, RingSetRoundTripKeepsWhatGraspingNeeds) {
+  const auto spool = core::shapes::spool(0.05, 0.02, 0.1, 32, 64);
+  const auto two = core::shapes::concatenate({spool, core::shapes::translate(spool, core::Vec3(0.3, 0, 0))});
+  const auto msg = transport::toMeshMessage(transport::makeHeader(3, "world"), two, core::Vec3::UnitZ(), 0.0, true, "", 0);
+  const plan::MeshPlan plan = plan::planRingsOnMesh(two, core::Vec3::UnitZ(), 0.0, {});
+  ASSERT_EQ(plan.components.size(), 2u);
+  ASSERT_GT(plan.rings(), 1);
+  const auto set = transport::toRingSetMessage(msg.header, msg, plan);
+  EXPECT_EQ(set.num_rings, plan.rings());
+  core::TriangleSoup soup;
+  const plan::MeshPlan back = transport::meshPlanFromMessage(set, &soup);
+  ASSERT_EQ(back.components.size(), 2u);
+  EXPECT_EQ(soup.points.size(), two.points.size());
+  for (size_t c = 0; c < 2; ++c) {
+    const auto& a = plan.components[c].plan.rings;
+    const auto& b = back.components[c].plan.rings;
+    ASSERT_EQ(a.size(), b.size());
+    const auto& pts = back.components[c].component.soup.points;
+    for (size_t i = 0; i < a.size(); ++i) {
+      EXPECT_EQ(a[i].length, b[i].length);
+      EXPECT_EQ(a[i].cage, b[i].cage);
+      EXPECT_EQ(a[i].rank, b[i].rank);
+      EXPECT_EQ(a[i].caging.separating, b[i].caging.separating);
+      ASSERT_EQ(a[i].points.size(), b[i].points.size());
+      for (size_t k = 0; k < b[i].points.size(); ++k) {
+        const auto& q = b[i].points[k];
+        const core::Vec3 at = q.onVertex() ? pts[q.vertex] : core::Vec3((1 - q.t) * pts[q.a] + q.t * pts[q.b]);
+        EXPECT_LT((at - q.position).norm(), 1e-12) << "ring " << i << " point " << k;
+      }
+    }
+  }
+  const auto j = nlohmann::json::parse(set.rings[0].details_json);
+  EXPECT_EQ(j["length"].get<double>(), set.rings[0].length);
+  // Bad messages name the ring and the field.
+  auto bad = set;
+  bad.rings[1].component = 5;
+  try {
+    transport::meshPlanFromMessage(bad, nullptr);
+    FAIL();
+  } catch (const core::InputError& e) {
+    EXPECT_STREQ(e.what(), "ring_set_t: ring 1: component 5 out of range (2 components)");
+  }
+  bad = set;
+  bad.rings[0].cage = "maybe";
+  EXPECT_THROW(transport::meshPlanFromMessage(bad, nullptr), core::InputError);
 }

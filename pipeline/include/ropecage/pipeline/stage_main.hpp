@@ -7,7 +7,8 @@
 #include <memory>
 #include <string>
 
-#include "ropecage/pipeline/stages.hpp"
+#include "ropecage/pipeline/config.hpp"
+#include "ropecage/transport/transport.hpp"
 
 namespace ropecage::pipeline {
 

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <functional>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -70,6 +71,29 @@ TriangleSoup genus2(int cells);
 /// profile runs counter-clockwise in the (r, z) half-plane (bottom to top).
 TriangleSoup revolveProfile(const std::vector<std::pair<double, double>>& profile, double z_bottom, double z_top,
                             int segments);
+
+/// The soups one after the other (indices shifted): a union of closed
+/// meshes that may overlap (a ray caster sees the union's visible surface).
+TriangleSoup concatenate(const std::vector<TriangleSoup>& parts);
+
+/// Closed test objects in metres, outward oriented, standing on z = 0 with
+/// their bounding-box centre on the z axis, with known topology — the one
+/// set the tests, benchmarks and simulated datasets use:
+///  - "sphere": icosphere of radius 0.05 (genus 0, touches the table at one point);
+///  - "bottle": surface of revolution, body radius 0.035, neck radius 0.013,
+///    height 0.2, flat bottom and top (genus 0, a neck);
+///  - "spool": spool(0.04, 0.02, 0.10, 48, 64): flanges R = 40 mm, neck
+///    r = 20 mm at z = 50 mm, height 100 mm (genus 0, a waist);
+///  - "mug": rounded solid cylinder of radius 0.04 and height 0.1 with a
+///    handle (torus of radii 0.03 / 0.008 in the xz-plane, centred 0.055
+///    from the axis at z = 0.05), smooth union by marching tetrahedra: one
+///    closed manifold of genus 1 whose handle hole is about 37 × 44 mm; its
+///    body's axis (not its bounding-box centre) is the z axis, the handle on +x;
+///  - "genus2": genus2(48) scaled by 0.1 (a 250 × 150 × 40 mm pretzel lying flat).
+/// Throws std::invalid_argument on another name, listing the known ones.
+TriangleSoup testObject(const std::string& name);
+/// Names accepted by testObject, sorted.
+std::vector<std::string> testObjectNames();
 
 /// The soup with every point moved by `offset`.
 TriangleSoup translate(TriangleSoup soup, const Vec3& offset);

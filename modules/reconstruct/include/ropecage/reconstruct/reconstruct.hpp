@@ -2,7 +2,7 @@
 // views in, a closed, consistently oriented 2-manifold mesh of the object
 // standing on its support plane out.
 //
-//   cloud::processViews (crop, voxel grid, outliers, RANSAC support plane,
+//   sensing::processViews (crop, voxel grid, outliers, RANSAC support plane,
 //   clusters, target, normals)
 //   → Poisson back-end by name (reconstructor.hpp)
 //   → density trimming (back-ends that give densities): vertices below the
@@ -27,8 +27,8 @@
 #include <string>
 #include <vector>
 
-#include "ropecage/cloud/process.hpp"
-#include "ropecage/cloud/view.hpp"
+#include "ropecage/sensing/tabletop.hpp"
+#include "ropecage/sensing/view.hpp"
 #include "ropecage/core/log.hpp"
 #include "ropecage/core/repair.hpp"
 #include "ropecage/reconstruct/reconstructor.hpp"
@@ -66,7 +66,7 @@ struct WrapOptions {
 };
 
 struct ReconstructOptions {
-  cloud::CloudOptions cloud;
+  sensing::CloudOptions cloud;
   /// Poisson back-end by name: pcl_poisson or open3d_poisson.
   std::string backend = "pcl_poisson";
   PoissonOptions poisson;
@@ -127,16 +127,16 @@ struct ReconstructionResult {
   std::string backend;
   /// The cloud step's result: the chosen cluster's points and normals,
   /// cluster sizes, the chosen index, points in/out of every filter, timings.
-  cloud::CloudResult cloud;
+  sensing::CloudResult cloud;
   ReconstructionQuality quality;
   core::Timings timings;       ///< cloud, poisson, trim, repair, component, cut, wrap, validate (ms)
 };
 
 /// The whole stage. Never throws on bad data (the result says what was
 /// wrong); throws core::InputError on invalid options.
-ReconstructionResult reconstructFromViews(const std::vector<cloud::View>& views, const ReconstructOptions& options = {});
+ReconstructionResult reconstructFromViews(const std::vector<sensing::View>& views, const ReconstructOptions& options = {});
 
 /// The stage after the cloud step (for callers that ran processViews themselves).
-ReconstructionResult reconstructFromCloud(const cloud::CloudResult& cloud, const ReconstructOptions& options = {});
+ReconstructionResult reconstructFromCloud(const sensing::CloudResult& cloud, const ReconstructOptions& options = {});
 
 }  // namespace ropecage::reconstruct

@@ -6,12 +6,11 @@
 #include <string>
 
 #include "ropecage/core/mesh.hpp"
-#include "ropecage/grasp/planner.hpp"
 #include "ropecage/grasp_set_t.hpp"
 #include "ropecage/header_t.hpp"
 #include "ropecage/mesh_t.hpp"
+#include "ropecage/plan/plan.hpp"
 #include "ropecage/ring_set_t.hpp"
-#include "ropecage/rings/planner.hpp"
 #include "ropecage/stage_status_t.hpp"
 
 namespace ropecage::transport {
@@ -32,15 +31,23 @@ ropecage::mesh_t toMeshMessage(const ropecage::header_t& header, const core::Tri
 /// the first problem ("mesh_t: vertex 12 has a non-finite coordinate").
 MeshInput fromMeshMessage(const ropecage::mesh_t& msg);
 
-/// Rings of one planned component, with the mesh they lie on.
+/// The rings of every component of `plan`, with the mesh `mesh` they lie
+/// on (the whole mesh the components were split from): surface locations in
+/// its vertex indices, each ring's component, and its result.json entry.
 ropecage::ring_set_t toRingSetMessage(const ropecage::header_t& header, const ropecage::mesh_t& mesh,
-                                      const rings::PlanResult& plan);
+                                      const plan::MeshPlan& plan);
 
-/// The rings of a ring set as planner rings (positions, inward normals,
-/// lengths, caging flags); throws InputError on sizes, NaNs or zero normals.
-std::vector<rings::PlannedRing> ringsFromMessage(const ropecage::ring_set_t& msg);
+/// A ring set back as a plan for grasping: `soup` gets the mesh, the plan
+/// one component per component of the mesh (split as rc-rings split it),
+/// each with its rings (positions, inward normals, lengths, cage kind,
+/// rank, sides; surface locations in the component's own indices). Throws
+/// InputError on sizes, NaNs, zero normals, a component or vertex index out
+/// of range.
+plan::MeshPlan meshPlanFromMessage(const ropecage::ring_set_t& msg, core::TriangleSoup* soup);
 
-ropecage::grasp_set_t toGraspSetMessage(const ropecage::header_t& header, const grasp::GraspResult& result);
+/// Every component's grasp candidates (best first within a component), each
+/// with its result.json entry; the status sums them up.
+ropecage::grasp_set_t toGraspSetMessage(const ropecage::header_t& header, const plan::MeshPlan& plan);
 
 ropecage::stage_status_t makeStatus(const std::string& stage, const ropecage::header_t& input, bool ok,
                                     const std::string& reason, double latency_ms);

@@ -1,0 +1,30 @@
+// ropecage/plan/result_json.hpp — result.json (format in
+// docs/output-format.md): one writer for rings and grasps, used by rc-plan,
+// and by rc-collect for what the pipeline's stages publish.
+#pragma once
+
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "ropecage/plan/plan.hpp"
+
+namespace ropecage::plan {
+
+/// A ring; `vertex_ids` maps its mesh's vertex indices to the indices the
+/// output uses (a component's to the planned mesh's; empty = identity).
+nlohmann::json ringJson(const rings::PlannedRing& ring, const std::vector<int>& vertex_ids = {});
+
+/// A grasp candidate.
+nlohmann::json graspJson(const grasp::Grasp& grasp);
+
+/// The gripper model as result.json's "gripper".
+nlohmann::json gripperJson(const grasp::GripperModel& gripper);
+
+/// The whole result.json.
+nlohmann::json resultJson(const PlanReport& report, const PlanConfig& config);
+
+/// A JSON number, or null for inf/NaN (JSON has neither).
+nlohmann::json number(double x);
+
+}  // namespace ropecage::plan

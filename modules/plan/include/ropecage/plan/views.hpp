@@ -1,0 +1,43 @@
+// ropecage/plan/views.hpp — what rc-plan does with depth-camera views instead
+// of a mesh: load them (files with a views file, or every view of a recorded
+// LCM log, converted exactly as rc-reconstruct converts the messages),
+// reconstruct the object on its support plane (reconstruct::
+// reconstructFromViews), and hand the closed mesh to the same planning as a
+// mesh file (plan.hpp). The implementation links the heavy libraries (PCL,
+// Open3D, OpenCV, LCM); this header does not, so rc-plan on a mesh never
+// loads them.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "ropecage/core/log.hpp"
+#include "ropecage/core/mesh.hpp"
+
+namespace ropecage::plan {
+
+struct ViewsInput {
+  std::vector<std::string> files;   ///< .pcd / .ply / .png views
+  std::string views_yaml;           ///< their poses etc. (sensing/frame_yaml.hpp); "" = none
+  std::string lcm_log;              ///< or every view of this LCM log
+  std::string reconstruct_config;   ///< configs/reconstruct.yaml; "" = defaults
+  core::Vec3 up = core::Vec3::UnitZ();  ///< used when no support plane is found
+};
+
+/// The views reconstructed into a closed mesh, ready for planReport().
+struct ReconstructedViews {
+  core::TriangleSoup mesh;      ///< closed, outward-oriented 2-manifold
+  core::Vec3 up = core::Vec3::UnitZ();
+  double ground_height = 0;     ///< the support plane's height along up
+  nlohmann::json input;         ///< result.json's "input" block
+  nlohmann::json reconstruction;  ///< result.json's "reconstruction" block
+  core::Timings timings;        ///< load, reconstruct (ms)
+};
+
+/// Throws core::InputError naming what failed (a file, an event, the
+/// reconstruction's reason).
+ReconstructedViews reconstructViews(const ViewsInput& input);
+
+}  // namespace ropecage::plan

@@ -1,0 +1,63 @@
+#include "ropecage/plan/config.hpp"
+
+#include <set>
+
+#include <yaml-cpp/yaml.h>
+
+#include "ropecage/core/yaml.hpp"
+
+namespace ropecage::plan {
+
+using core::InputError;
+using Section = core::YamlSection;
+
+PlanConfig loadPlanConfig(const std::string& path) {
+  const YAML::Node root = core::loadYamlFile(path);
+  PlanConfig c;
+  if (!root || root.IsNull()) return c;
+  if (!root.IsMap()) throw InputError("config: '" + path + "' must be a mapping of sections");
+  const std::set<std::string> sections{"load", "repair", "field", "rings", "stretch", "caging"};
+  for (const auto& kv : root) {
+    const std::string k = kv.first.as<std::string>();
+    if (!sections.count(k))
+      throw InputError("config: unknown section '" + k + "' (known: caging, field, load, repair, rings, stretch)");
+  }
+  Section load(root, "load");
+  load.get("weld", c.load.weld);
+  load.get("weld_tolerance", c.load.weld_tolerance);
+  load.finish();
+  Section repair(root, "repair");
+  repair.get("fill_holes", c.repair.fill_holes);
+  repair.get("fair_holes", c.repair.fair_holes);
+  repair.get("max_hole_edges", c.repair.max_hole_edges);
+  repair.get("keep_largest_component_only", c.repair.keep_largest_component_only);
+  repair.finish();
+  auto& p = c.planner;
+  Section field(root, "field");
+  field.get("method", p.field.method);
+  field.get("steiner_points", p.field.steiner_points);
+  field.get("ground_tolerance", p.field.ground_tolerance);
+  field.finish();
+  Section rings(root, "rings");
+  rings.get("isovalues", p.isovalues);
+  rings.get("missed_branches", p.missed_branches);
+  rings.get("merge_tolerance", p.merge_tolerance);
+  rings.get("early_merge", p.early_merge);
+  rings.finish();
+  Section stretch(root, "stretch");
+  stretch.get("angle_tolerance", p.stretch.angle_tolerance);
+  stretch.get("max_rounds", p.stretch.max_rounds);
+  stretch.get("bisection_iterations", p.stretch.bisection_iterations);
+  stretch.get("collapse_length", p.stretch.collapse_length);
+  stretch.finish();
+  Section caging(root, "caging");
+  caging.get("sweep_levels", p.caging.sweep_levels);
+  caging.finish();
+  if (!(c.load.weld_tolerance >= 0)) throw InputError("config: 'load.weld_tolerance' must be >= 0");
+  if (c.repair.max_hole_edges < 3) throw InputError("config: 'repair.max_hole_edges' must be >= 3");
+  rings::validateOptions(p);
+  topology::fieldSolvers().create(p.field.method);  // unknown method: InputError with the known names
+  return c;
+}
+
+}  // namespace ropecage::plan

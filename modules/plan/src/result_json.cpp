@@ -1,0 +1,231 @@
+#include "ropecage/plan/result_json.hpp"
+
+#include <cmath>
+
+namespace ropecage::plan {
+
+using core::Vec3;
+using nlohmann::json;
+
+namespace {
+
+json vec(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
+
+}  // namespace
+
+json number(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
+
+json ringJson(const rings::PlannedRing& ring, const std::vector<int>& vertex_ids) {
+  auto gid = [&](int v) { return vertex_ids.empty() ? v : vertex_ids[v]; };
+  json pts = json::array(), on = json::array(), normals = json::array();
+  for (size_t i = 0; i < ring.points.size(); ++i) {
+    const auto& p = ring.points[i];
+    pts.push_back(vec(p.position));
+    normals.push_back(vec(ring.normals[i]));
+    if (p.onVertex())
+      on.push_back({{"vertex", gid(p.vertex)}});
+    else
+      on.push_back({{"edge", {gid(p.a), gid(p.b)}}, {"t", p.t}});
+  }
+  const auto& c = ring.caging;
+  json j{{"points", pts},
+         {"on", on},
+         {"normals", normals},
+         {"length", ring.length},
+         {"initial_length", ring.initial_length},
+         {"isovalue", ring.isovalue},
+         {"merged_isovalues", ring.merged_isovalues},
+         {"separating", c.simple ? json(c.separating) : json(nullptr)},
+         {"simple", c.simple},
+         {"converged", ring.converged},
+         {"residual",
+          {{"max", number(ring.certificate.residual())},
+           {"edge", ring.certificate.edge_residual},
+           {"vertex", ring.certificate.vertex_residual},
+           {"min_vertex_angle", number(ring.certificate.min_vertex_angle)},
+           {"vertex_points", ring.certificate.vertex_points}}},
+         {"rounds", ring.rounds},
+         {"pushes", ring.pushes}};
+  if (!c.simple) {
+    j["escape_margin"] = nullptr;
+    j["cage"] = "unknown";
+  } else if (!c.separating) {
+    j["escape_margin"] = nullptr;
+    j["cage"] = "topological";
+  } else {
+    j["cage"] = "length";
+    j["escape_margin"] = number(c.escape_margin);
+    j["margin_method"] = c.method;
+    json sides = json::array();
+    for (const auto& s : c.sides)
+      sides.push_back({{"toward_ground", s.touches_ground}, {"faces", s.faces}, {"width", s.width}, {"margin", s.margin}});
+    j["sides"] = sides;
+  }
+  return j;
+}
+
+json graspJson(const grasp::Grasp& g) {
+  json rot = json::array();
+  for (int r = 0; r < 3; ++r) rot.push_back({g.rotation(r, 0), g.rotation(r, 1), g.rotation(r, 2)});
+  json j{{"ring", g.ring},
+         {"sample", g.sample},
+         {"position", vec(g.position)},
+         {"rotation", rot},
+         {"quaternion", {g.quaternion.w(), g.quaternion.x(), g.quaternion.y(), g.quaternion.z()}},
+         {"fingertips", {vec(g.fingertips[0]), vec(g.fingertips[1])}},
+         {"approach", vec(g.approach)},
+         {"ring_point", vec(g.ring_point)},
+         {"score", g.score},
+         {"accepted", g.accepted},
+         {"clearance", number(g.clearance)}};
+  if (!g.accepted) j["reason"] = g.reason;
+  return j;
+}
+
+json resultJson(const PlanReport& r, const PlanConfig& config) {
+  json j;
+  j["ropecage"] = {{"version", "0.1.0"}, {"format", 1}};
+  const bool from_views = !r.views_input.is_null();
+  if (from_views) {
+    j["input"] = r.views_input;
+    j["reconstruction"] = r.reconstruction;
+  } else {
+    j["input"] = {{"path", r.input_path},
+                {"format", r.loaded.format},
+                {"file_vertices", r.loaded.input_vertices},
+                {"file_polygons", r.loaded.input_polygons},
+                {"polygons_triangulated", r.loaded.polygons_triangulated},
+                {"welded_vertices", r.loaded.welded_vertices}};
+  }
+  const auto& v = r.validation;
+  j["validation"] = {{"ok", v.ok()},
+                     {"summary", v.summary()},
+                     {"border_edges", v.border_edges},
+                     {"holes", v.holes},
+                     {"non_manifold_edges", v.non_manifold_edges},
+                     {"non_manifold_vertices", v.non_manifold_vertices},
+                     {"degenerate_faces", v.degenerate_faces},
+                     {"duplicate_faces", v.duplicate_faces},
+                     {"orientation_conflicts", v.orientation_conflicts},
+                     {"components", v.components}};
+  if (from_views) {
+    j["indices"] = "reconstructed";
+  } else if (r.repaired) {
+    j["indices"] = "repaired";
+    j["repair"] = {{"holes_filled", r.repair.holes_filled},
+                   {"faces_added", r.repair.faces_added},
+                   {"degenerate_faces_removed", r.repair.degenerate_faces_removed},
+                   {"duplicate_faces_removed", r.repair.duplicate_faces_removed},
+                   {"non_manifold_vertices_split", r.repair.non_manifold_vertices_split},
+                   {"borders_stitched", r.repair.borders_stitched},
+                   {"components_removed", r.repair.components_removed},
+                   {"self_intersecting", r.repair.self_intersecting}};
+  } else if (r.loaded.indices_changed) {
+    j["indices"] = "welded";
+    j["vertex_map"] = r.loaded.vertex_map;
+  } else {
+    j["indices"] = "input";
+  }
+  j["up"] = vec(r.plan.up);
+  if (config.grasps) j["gripper"] = gripperJson(config.gripper);
+  const auto& p = config.planner;
+  j["options"] = {{"load", {{"weld", config.load.weld}, {"weld_tolerance", config.load.weld_tolerance}}},
+                  {"repair", {{"fill_holes", config.repair.fill_holes},
+                              {"fair_holes", config.repair.fair_holes},
+                              {"max_hole_edges", config.repair.max_hole_edges},
+                              {"keep_largest_component_only", config.repair.keep_largest_component_only}}},{"field", {{"method", p.field.method},
+                             {"steiner_points", p.field.steiner_points},
+                             {"ground_tolerance", p.field.ground_tolerance}}},
+                  {"rings", {{"isovalues", p.isovalues},
+                             {"missed_branches", p.missed_branches},
+                             {"merge_tolerance", p.merge_tolerance},
+                             {"early_merge", p.early_merge}}},
+                  {"stretch", {{"angle_tolerance", p.stretch.angle_tolerance},
+                               {"max_rounds", p.stretch.max_rounds},
+                               {"bisection_iterations", p.stretch.bisection_iterations},
+                               {"collapse_length", p.stretch.collapse_length}}},
+                  {"caging", {{"sweep_levels", p.caging.sweep_levels}}}};
+  json comps = json::array();
+  for (size_t i = 0; i < r.plan.components.size(); ++i) {
+    const auto& cp = r.plan.components[i];
+    json c{{"index", i}, {"status", cp.error.empty() ? "ok" : "error"}};
+    if (!cp.error.empty()) {
+      c["error"] = cp.error;
+      comps.push_back(c);
+      continue;
+    }
+    const auto& m = cp.mesh;
+    const auto bb = m.bbox();
+    const auto& pl = cp.plan;
+    c["mesh"] = {{"vertices", m.numVertices()},
+                 {"faces", m.numFaces()},
+                 {"edges", m.numEdges()},
+                 {"euler_characteristic", m.eulerCharacteristic()},
+                 {"genus", m.genus()},
+                 {"components", 1},
+                 {"reoriented", cp.flipped},
+                 {"bbox", {{"min", vec(bb.min)}, {"max", vec(bb.max)}, {"diagonal", bb.diagonal()}}},
+                 {"up", vec(r.plan.up)},
+                 {"ground_height", pl.field.ground_height}};
+    c["field"] = {{"method", pl.field.method},
+                  {"min", 0.0},
+                  {"max", pl.field.max_value},
+                  {"sources", pl.field.sources.size()},
+                  {"graph_nodes", pl.field.graph_nodes}};
+    json crit = json::array();
+    for (const auto& cpnt : pl.flood.points)
+      crit.push_back({{"vertex", cp.component.vertex_ids[cpnt.vertex]},
+                      {"value", cpnt.value},
+                      {"kind", topology::toString(cpnt.kind)},
+                      {"t_critical", cpnt.tCritical()}});
+    c["critical_points"] = crit;
+    const auto& f = pl.flood;
+    c["euler_check"] = {{"mesh", f.mesh_euler},     {"ground", f.ground_euler}, {"ground_faces", f.ground_faces},
+                        {"minima", f.minima},       {"splits", f.splits},       {"merges", f.merges},
+                        {"tails", f.tails},         {"flood", f.flood_euler},   {"final_loops", f.final_loops},
+                        {"holds", f.eulerHolds()}};
+    c["isovalues"] = pl.isovalues.size();
+    c["summary"] = {{"initial_rings", pl.initial_rings},
+                    {"rings", pl.rings.size()},
+                    {"collapsed", pl.collapsed},
+                    {"merged", pl.merged},
+                    {"unconverged", pl.unconverged}};
+    json rs = json::array();
+    for (const auto& ring : pl.rings) rs.push_back(ringJson(ring, cp.component.vertex_ids));
+    c["rings"] = rs;
+    json t = json::object();
+    for (const auto& s : pl.timings.steps) t[s.first] = s.second;
+    t["total"] = pl.timings.total();
+    if (cp.grasps_planned) {
+      json gs = json::array();
+      for (const auto& g : cp.grasps.grasps) gs.push_back(graspJson(g));
+      c["grasps"] = gs;
+      c["grasp_status"] = cp.grasps.status;
+      c["grasps_accepted"] = cp.grasps.accepted;
+      t["grasps"] = cp.grasps.timings.total();
+    }
+    c["timings_ms"] = t;
+    comps.push_back(c);
+  }
+  j["components"] = comps;
+  json t = json::object();
+  for (const auto& s : r.timings.steps) t[s.first] = s.second;
+  j["timings_ms"] = t;
+  return j;
+}
+
+json gripperJson(const grasp::GripperModel& gm) {
+  return {{"name", gm.name},
+                    {"palm", {gm.palm.x, gm.palm.y, gm.palm.z}},
+                    {"finger", {{"length", gm.finger.length},
+                                {"width", gm.finger.width},
+                                {"thickness", gm.finger.thickness},
+                                {"max_opening", gm.finger.max_opening},
+                                {"curl", gm.finger.curl}}},
+                    {"thresholds", {{"tau_g", gm.thresholds.tau_g},
+                                    {"tau_f", gm.thresholds.tau_f},
+                                    {"tau_tip", gm.thresholds.tau_tip},
+                                    {"samples_per_ring", gm.thresholds.samples_per_ring}}}};
+}
+
+}  // namespace ropecage::plan

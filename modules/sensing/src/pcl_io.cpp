@@ -1,0 +1,455 @@
+// PCD / PLY point-cloud files (PCL io), with their checks. The only
+// translation unit of the module that includes PCL's io.
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+
+#include <spdlog/spdlog.h>
+
+#include <pcl/PCLPointCloud2.h>
+#include <pcl/console/print.h>
+#include <pcl/io/pcd_io.h>
+#include <pcl/io/ply_io.h>
+#include <pcl/point_types.h>
+
+#include "ropecage/sensing/pcd.hpp"
+#include "ropecage/sensing/ply_cloud.hpp"
+
+namespace ropecage::sensing {
+
+using core::InputError;
+namespace fs = std::filesystem;
+
+namespace {
+
+/// Silences PCL's console while a reader runs (its errors become our InputError).
+class QuietPcl {
+ public:
+  QuietPcl() : level_(pcl::console::getVerbosityLevel()) { pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS); }
+  ~QuietPcl() { pcl::console::setVerbosityLevel(level_); }
+
+ private:
+  pcl::console::VERBOSITY_LEVEL level_;
+};
+
+bool hasField(const pcl::PCLPointCloud2& blob, const std::string& name) {
+  return std::any_of(blob.fields.begin(), blob.fields.end(), [&](const pcl::PCLPointField& f) { return f.name == name; });
+}
+
+std::string fieldList(const pcl::PCLPointCloud2& blob) {
+  std::string s;
+  for (const auto& f : blob.fields) s += (s.empty() ? "" : " ") + f.name;
+  return s.empty() ? "none" : s;
+}
+
+std::vector<std::string> tokens(const std::string& line) {
+  std::istringstream in(line);
+  return {std::istream_iterator<std::string>(in), std::istream_iterator<std::string>()};
+}
+
+bool parseUnsigned(const std::string& t, unsigned long long& v) {
+  if (t.empty() || t.find_first_not_of("0123456789") != std::string::npos || t.size() > 12) return false;
+  v = std::stoull(t);
+  return true;
+}
+
+bool parseNumber(const std::string& t) {
+  if (t == "nan" || t == "NaN" || t == "NAN" || t == "-nan") return true;
+  const char* begin = t.c_str();
+  char* end = nullptr;
+  std::strtod(begin, &end);
+  return end != begin && *end == '\0';
+}
+
+/// Checks a PCD file's header and data size before PCL reads it: PCL
+/// crashes on some garbage and reads non-numeric ASCII values as 0.
+void checkPcd(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open the file");
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto bad = [&](int line, const std::string& why) {
+    throw InputError(path + ": corrupt PCD file (" + (line > 0 ? "line " + std::to_string(line) + ": " : "") + why + ")");
+  };
+  size_t pos = 0;
+  int line_no = 0;
+  std::vector<std::string> fields, types;
+  std::vector<unsigned long long> sizes, counts;
+  unsigned long long width = 0, height = 1, points = 0;
+  bool have_width = false, have_points = false, have_size = false, have_type = false, have_count = false;
+  std::string data;
+  while (pos < bytes.size() && data.empty()) {
+    size_t end = bytes.find('\n', pos);
+    if (end == std::string::npos) end = bytes.size();
+    std::string line = bytes.substr(pos, end - pos);
+    pos = end + 1;
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    for (unsigned char c : line)
+      if (c < 32 && c != '\t') bad(line_no, "binary bytes in the header: not a PCD file");
+    const auto tok = tokens(line);
+    if (tok.empty() || tok[0][0] == '#') continue;
+    const std::string& key = tok[0];
+    const std::vector<std::string> args(tok.begin() + 1, tok.end());
+    auto count_list = [&](std::vector<unsigned long long>& out) {
+      out.clear();
+      for (const auto& a : args) {
+        unsigned long long v = 0;
+        if (!parseUnsigned(a, v) || v == 0) bad(line_no, key + " value '" + a + "' is not a positive integer");
+        out.push_back(v);
+      }
+    };
+    auto single = [&](unsigned long long& out) {
+      if (args.size() != 1 || !parseUnsigned(args[0], out)) bad(line_no, key + " needs one non-negative integer");
+    };
+    if (key == "VERSION") {
+    } else if (key == "FIELDS") {
+      fields = args;
+    } else if (key == "SIZE") {
+      count_list(sizes);
+      have_size = true;
+      for (auto v : sizes)
+        if (v != 1 && v != 2 && v != 4 && v != 8) bad(line_no, "SIZE " + std::to_string(v) + " (expected 1, 2, 4 or 8)");
+    } else if (key == "TYPE") {
+      types = args;
+      have_type = true;
+      for (const auto& t : types)
+        if (t != "F" && t != "I" && t != "U") bad(line_no, "TYPE '" + t + "' (expected F, I or U)");
+    } else if (key == "COUNT") {
+      count_list(counts);
+      have_count = true;
+    } else if (key == "WIDTH") {
+      single(width);
+      have_width = true;
+    } else if (key == "HEIGHT") {
+      single(height);
+    } else if (key == "POINTS") {
+      single(points);
+      have_points = true;
+    } else if (key == "VIEWPOINT") {
+      if (args.size() != 7 || !std::all_of(args.begin(), args.end(), parseNumber))
+        bad(line_no, "VIEWPOINT needs 7 numbers (tx ty tz qw qx qy qz)");
+    } else if (key == "DATA") {
+      if (args.size() != 1 || (args[0] != "ascii" && args[0] != "binary" && args[0] != "binary_compressed"))
+        bad(line_no, "DATA must be ascii, binary or binary_compressed");
+      data = args[0];
+    } else {
+      bad(line_no, "unknown header line '" + (line.size() > 40 ? line.substr(0, 40) + "..." : line) + "': not a PCD file");
+    }
+  }
+  if (data.empty()) bad(0, "no DATA line: not a PCD file, or the header is truncated");
+  if (fields.empty()) bad(0, "no FIELDS line");
+  if (!have_size || !have_type) bad(0, "no SIZE or TYPE line");
+  if (!have_count) counts.assign(fields.size(), 1);
+  if (sizes.size() != fields.size() || types.size() != fields.size() || counts.size() != fields.size())
+    bad(0, "FIELDS, SIZE, TYPE and COUNT list different numbers of fields");
+  for (size_t i = 0; i < fields.size(); ++i)
+    if (types[i] == "F" && sizes[i] != 4 && sizes[i] != 8) bad(0, "float field '" + fields[i] + "' of SIZE " + std::to_string(sizes[i]));
+  if (!have_width || !have_points) bad(0, "no WIDTH or POINTS line");
+  if (width * height != points)
+    bad(0, "WIDTH x HEIGHT = " + std::to_string(width) + " x " + std::to_string(height) + " but POINTS = " +
+               std::to_string(points));
+  unsigned long long values = 0, step = 0;
+  for (size_t i = 0; i < fields.size(); ++i) {
+    values += counts[i];
+    step += counts[i] * sizes[i];
+  }
+  const size_t remaining = pos <= bytes.size() ? bytes.size() - pos : 0;
+  if (data == "binary") {
+    if (remaining < points * step)
+      bad(0, "binary data holds " + std::to_string(remaining) + " bytes, the header needs " + std::to_string(points * step));
+  } else if (data == "binary_compressed") {
+    if (remaining < 8) bad(0, "binary_compressed data is truncated");
+    std::uint32_t compressed = 0, uncompressed = 0;
+    std::memcpy(&compressed, bytes.data() + pos, 4);
+    std::memcpy(&uncompressed, bytes.data() + pos + 4, 4);
+    if (compressed > remaining - 8) bad(0, "binary_compressed data is truncated");
+    if (uncompressed != points * step) bad(0, "binary_compressed data does not match the header's point count");
+  } else {
+    unsigned long long seen = 0;
+    while (pos < bytes.size() && seen < points) {
+      size_t end = bytes.find('\n', pos);
+      if (end == std::string::npos) end = bytes.size();
+      const std::string line = bytes.substr(pos, end - pos);
+      pos = end + 1;
+      ++line_no;
+      const auto tok = tokens(line);
+      if (tok.empty()) continue;
+      if (tok.size() != values)
+        bad(line_no, std::to_string(tok.size()) + " values, the header declares " + std::to_string(values));
+      for (const auto& t : tok)
+        if (!parseNumber(t)) bad(line_no, "'" + (t.size() > 20 ? t.substr(0, 20) + "..." : t) + "' is not a number");
+      ++seen;
+    }
+    if (seen < points)
+      bad(0, "ASCII data holds " + std::to_string(seen) + " points, the header declares " + std::to_string(points));
+  }
+}
+
+/// Checks an ASCII PLY's values (PCL's PLY reader takes non-numbers as 0) and a
+/// binary PLY's size when every element has fixed-size properties.
+void checkPly(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open the file");
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto bad = [&](const std::string& why) { throw InputError(path + ": corrupt PLY file (" + why + ")"); };
+  if (bytes.compare(0, 4, "ply\n") != 0 && bytes.compare(0, 5, "ply\r\n") != 0) bad("does not start with 'ply'");
+  const size_t header_end = bytes.find("end_header");
+  if (header_end == std::string::npos) bad("no end_header: not a PLY file, or the header is truncated");
+  size_t body = bytes.find('\n', header_end);
+  body = body == std::string::npos ? bytes.size() : body + 1;
+  struct Property {
+    bool list = false;
+    int size = 0;  // bytes of a scalar (or of the list's items)
+  };
+  struct Element {
+    std::string name;
+    unsigned long long count = 0;
+    std::vector<Property> props;
+  };
+  auto type_size = [&](const std::string& t) {
+    if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
+    if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
+    if (t == "int" || t == "uint" || t == "float" || t == "int32" || t == "uint32" || t == "float32") return 4;
+    if (t == "double" || t == "float64") return 8;
+    bad("unknown property type '" + t + "'");
+    return 0;
+  };
+  std::vector<Element> elements;
+  std::string format;
+  std::istringstream header(bytes.substr(0, header_end));
+  std::string line;
+  while (std::getline(header, line)) {
+    for (unsigned char c : line)
+      if (c < 32 && c != '\t' && c != '\r') bad("binary bytes in the header");
+    const auto tok = tokens(line);
+    if (tok.empty() || tok[0] == "ply" || tok[0] == "comment" || tok[0] == "obj_info") continue;
+    if (tok[0] == "format") {
+      if (tok.size() < 2) bad("format line without a format");
+      format = tok[1];
+    } else if (tok[0] == "element") {
+      unsigned long long n = 0;
+      if (tok.size() != 3 || !parseUnsigned(tok[2], n)) bad("bad element line '" + line + "'");
+      elements.push_back({tok[1], n, {}});
+    } else if (tok[0] == "property") {
+      if (elements.empty()) bad("property before any element");
+      Property p;
+      if (tok.size() == 5 && tok[1] == "list") {
+        type_size(tok[2]);
+        p.list = true;
+        p.size = type_size(tok[3]);
+      } else if (tok.size() == 3) {
+        p.size = type_size(tok[1]);
+      } else {
+        bad("bad property line '" + line + "'");
+      }
+      elements.back().props.push_back(p);
+    } else {
+      bad("unknown header line '" + (line.size() > 40 ? line.substr(0, 40) + "..." : line) + "'");
+    }
+  }
+  if (format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian")
+    bad("format must be ascii, binary_little_endian or binary_big_endian");
+  if (format == "ascii") {
+    std::istringstream data(bytes.substr(body));
+    std::string t;
+    auto next = [&](const std::string& element) {
+      if (!(data >> t)) bad("data ends inside element '" + element + "'");
+      if (!parseNumber(t)) bad("'" + (t.size() > 20 ? t.substr(0, 20) + "..." : t) + "' in element '" + element + "' is not a number");
+      return std::strtod(t.c_str(), nullptr);
+    };
+    for (const auto& e : elements)
+      for (unsigned long long i = 0; i < e.count; ++i)
+        for (const auto& p : e.props) {
+          if (!p.list) {
+            next(e.name);
+            continue;
+          }
+          const double n = next(e.name);
+          if (!(n >= 0 && n < 1e6 && n == std::floor(n))) bad("bad list length in element '" + e.name + "'");
+          for (int k = 0; k < static_cast<int>(n); ++k) next(e.name);
+        }
+    return;
+  }
+  unsigned long long need = 0;
+  for (const auto& e : elements) {
+    if (std::any_of(e.props.begin(), e.props.end(), [](const Property& p) { return p.list; })) return;  // variable size
+    unsigned long long step = 0;
+    for (const auto& p : e.props) step += p.size;
+    need += step * e.count;
+  }
+  if (bytes.size() - body < need)
+    bad("binary data holds " + std::to_string(bytes.size() - body) + " bytes, the header needs " + std::to_string(need));
+}
+
+}  // namespace
+
+namespace {
+
+View readCloudFile(const std::string& path, const std::string& expected) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) throw InputError(path + ": no such file");
+  if (fs::file_size(path, ec) == 0) throw InputError(path + ": empty file");
+  std::string ext = fs::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (ext != expected)
+    throw InputError(path + ": expected a " + expected + " file");
+
+  const std::string kind = ext == ".pcd" ? "PCD" : "PLY";
+
+  if (ext == ".pcd") checkPcd(path);
+  else checkPly(path);
+  pcl::PCLPointCloud2 blob;
+  Eigen::Vector4f origin = Eigen::Vector4f::Zero();
+  Eigen::Quaternionf orientation = Eigen::Quaternionf::Identity();
+  int rc = -1;
+  try {
+    QuietPcl quiet;
+    int version = 0;
+    if (ext == ".pcd") {
+      pcl::PCDReader reader;
+      rc = reader.read(path, blob, origin, orientation, version);
+    } else {
+      pcl::PLYReader reader;
+      rc = reader.read(path, blob, origin, orientation, version);
+    }
+  } catch (const std::exception& e) {
+    throw InputError(path + ": corrupt " + kind + " file (" + e.what() + ")");
+  }
+  if (rc < 0) throw InputError(path + ": corrupt " + kind + " file (PCL could not parse its header or data)");
+  if (!hasField(blob, "x") || !hasField(blob, "y") || !hasField(blob, "z"))
+    throw InputError(path + ": " + kind + " file has no x, y, z fields (fields: " + fieldList(blob) + ")");
+  const size_t n = static_cast<size_t>(blob.width) * blob.height;
+  if (n == 0) throw InputError(path + ": " + kind + " file has no points");
+  if (blob.data.size() < n * blob.point_step || blob.row_step < blob.width * blob.point_step)
+    throw InputError(path + ": corrupt " + kind + " file (header says " + std::to_string(n) +
+                     " points, data holds fewer)");
+
+  // Read x, y, z (any numeric type; PCL's fromPCLPointCloud2 only matches
+  // float fields) and the packed colour (rgb / rgba, its 4 raw bytes).
+  auto field = [&](const std::string& name) -> const pcl::PCLPointField* {
+    for (const auto& f : blob.fields)
+      if (f.name == name) return &f;
+    return nullptr;
+  };
+  const pcl::PCLPointField* fx = field("x");
+  const pcl::PCLPointField* fy = field("y");
+  const pcl::PCLPointField* fz = field("z");
+  const pcl::PCLPointField* frgb = field("rgb") ? field("rgb") : field("rgba");
+  auto width_of = [](std::uint8_t t) {
+    switch (t) {
+      case pcl::PCLPointField::INT8: case pcl::PCLPointField::UINT8: return 1;
+      case pcl::PCLPointField::INT16: case pcl::PCLPointField::UINT16: return 2;
+      case pcl::PCLPointField::INT32: case pcl::PCLPointField::UINT32: case pcl::PCLPointField::FLOAT32: return 4;
+      case pcl::PCLPointField::FLOAT64: return 8;
+      default: return 0;
+    }
+  };
+  for (const auto* f : {fx, fy, fz, frgb})
+    if (f && (width_of(f->datatype) == 0 || f->offset + width_of(f->datatype) > blob.point_step))
+      throw InputError(path + ": corrupt " + kind + " file (field '" + f->name + "' has an unusable type or offset)");
+  if (frgb && width_of(frgb->datatype) != 4)
+    throw InputError(path + ": " + kind + " field '" + frgb->name + "' is not 4 bytes (packed 0x00RRGGBB expected)");
+  auto value = [](const std::uint8_t* p, std::uint8_t t) -> float {
+    auto get = [p](auto v) {
+      std::memcpy(&v, p, sizeof v);
+      return v;
+    };
+    switch (t) {
+      case pcl::PCLPointField::INT8: return static_cast<float>(get(std::int8_t{}));
+      case pcl::PCLPointField::UINT8: return static_cast<float>(get(std::uint8_t{}));
+      case pcl::PCLPointField::INT16: return static_cast<float>(get(std::int16_t{}));
+      case pcl::PCLPointField::UINT16: return static_cast<float>(get(std::uint16_t{}));
+      case pcl::PCLPointField::INT32: return static_cast<float>(get(std::int32_t{}));
+      case pcl::PCLPointField::UINT32: return static_cast<float>(get(std::uint32_t{}));
+      case pcl::PCLPointField::FLOAT32: return get(float{});
+      default: return static_cast<float>(get(double{}));
+    }
+  };
+  View c;
+  c.name = path;
+  c.points.reserve(n);
+  for (size_t i = 0; i < n; ++i) {
+    const std::uint8_t* p = blob.data.data() + (i / blob.width) * blob.row_step + (i % blob.width) * blob.point_step;
+    c.points.emplace_back(value(p + fx->offset, fx->datatype), value(p + fy->offset, fy->datatype),
+                          value(p + fz->offset, fz->datatype));
+    if (frgb) {
+      std::uint32_t rgb = 0;
+      std::memcpy(&rgb, p + frgb->offset, 4);
+      c.rgb.push_back(rgb & 0x00FFFFFFu);
+    }
+  }
+  size_t finite = 0;
+  for (size_t i = 0; i < n; ++i) {
+    if (c.points[i].array().isInf().any())
+      throw InputError(path + ": point " + std::to_string(i) + " has an infinite coordinate");
+    finite += c.points[i].allFinite();
+  }
+  if (finite == 0) throw InputError(path + ": every point is NaN (no measurement)");
+  c.width = static_cast<int>(blob.width);
+  c.height = static_cast<int>(blob.height);
+
+  // Sensor pose: PCD VIEWPOINT (PLY: identity).
+  const Vec3 position = origin.head<3>().cast<double>();
+  Eigen::Quaterniond q = orientation.cast<double>();
+  if (!(position.allFinite() && q.coeffs().allFinite() && q.norm() > 1e-6))
+    throw InputError(path + ": VIEWPOINT is not a translation and a quaternion (tx ty tz qw qx qy qz)");
+  // VIEWPOINT is text with a few digits: always normalise; warn when it is
+  // more than rounding away from a unit quaternion.
+  if (std::abs(q.norm() - 1.0) > 1e-4) spdlog::warn("{}: VIEWPOINT quaternion has norm {:.6g}; normalised", path, q.norm());
+  q.normalize();
+  c.sensor_pose.linear() = q.toRotationMatrix();
+  c.sensor_pose.translation() = position;
+  return c;
+}
+
+}  // namespace
+
+View readPcd(const std::string& path) { return readCloudFile(path, ".pcd"); }
+View readPlyCloud(const std::string& path) { return readCloudFile(path, ".ply"); }
+
+void writePcd(const std::string& path, const View& view) {
+
+  view.validate(path);
+  const Vec3 t = view.sensor_pose.translation();
+  const Eigen::Vector4f origin(static_cast<float>(t.x()), static_cast<float>(t.y()), static_cast<float>(t.z()), 0.0f);
+  const Eigen::Quaternionf orientation = Eigen::Quaterniond(view.sensor_pose.rotation()).cast<float>();
+  int rc = 0;
+  auto fill = [&](auto& pts) {
+    pts.width = static_cast<std::uint32_t>(view.width);
+    pts.height = static_cast<std::uint32_t>(view.height);
+    pts.is_dense = view.finitePoints() == view.size();
+    pts.sensor_origin_ = origin;
+    pts.sensor_orientation_ = orientation;
+  };
+  QuietPcl quiet;
+  if (!view.rgb.empty()) {
+    pcl::PointCloud<pcl::PointXYZRGB> pts;
+    pts.resize(view.points.size());
+    for (size_t i = 0; i < view.points.size(); ++i) {
+      pts[i].x = static_cast<float>(view.points[i].x());
+      pts[i].y = static_cast<float>(view.points[i].y());
+      pts[i].z = static_cast<float>(view.points[i].z());
+      pts[i].rgba = view.rgb[i] | 0xFF000000u;
+    }
+    fill(pts);
+    rc = pcl::io::savePCDFileBinary(path, pts);
+  } else {
+    pcl::PointCloud<pcl::PointXYZ> pts;
+    pts.resize(view.points.size());
+    for (size_t i = 0; i < view.points.size(); ++i) {
+      pts[i].x = static_cast<float>(view.points[i].x());
+      pts[i].y = static_cast<float>(view.points[i].y());
+      pts[i].z = static_cast<float>(view.points[i].z());
+    }
+    fill(pts);
+    rc = pcl::io::savePCDFileBinary(path, pts);
+  }
+  if (rc < 0) throw InputError(path + ": cannot write the PCD file");
+}
+
+}  // namespace ropecage::sensing

@@ -1,0 +1,48 @@
+// ropecage/pipeline/stage.hpp — what every LCM stage shares: its transport,
+// channels and name, and the rule that each input ends in exactly one
+// stage_status_t — a result (ok) or an error — whatever goes wrong:
+//   core::InputError            → error status with its message (bad input);
+//   any other std::exception    → error status "internal error: …";
+//   anything else thrown        → error status "internal error: unknown exception".
+// The stage then goes on with the next message.
+#pragma once
+
+#include <functional>
+#include <string>
+
+#include "ropecage/header_t.hpp"
+#include "ropecage/pipeline/config.hpp"
+#include "ropecage/transport/transport.hpp"
+
+namespace ropecage::pipeline {
+
+class StageBase {
+ public:
+  virtual ~StageBase() = default;
+  /// Inputs that got their status so far.
+  int handled() const { return handled_; }
+  /// Called with the input's seq at the start of the work on every input,
+  /// inside the guard: for tests and fault injection (it may throw).
+  void setInputHook(std::function<void(std::int64_t seq)> hook) { hook_ = std::move(hook); }
+
+ protected:
+  StageBase(transport::Transport& t, Channels channels, std::string name)
+      : t_(t), ch_(std::move(channels)), name_(std::move(name)) {}
+  /// Runs `work` for one input; `work` publishes the result and returns the
+  /// status reason of success ("" or a note). Every exception becomes the
+  /// input's error status (see the header comment).
+  void guarded(const ropecage::header_t& input, const std::function<std::string()>& work);
+  /// The one status of one input.
+  void status(const ropecage::header_t& input, bool ok, const std::string& reason, double latency_ms);
+  /// An undecodable message: an error status with input_seq −1.
+  void undecodable(const std::string& reason);
+  transport::Transport& t_;
+  Channels ch_;
+  std::string name_;
+
+ private:
+  int handled_ = 0;
+  std::function<void(std::int64_t)> hook_;
+};
+
+}  // namespace ropecage::pipeline

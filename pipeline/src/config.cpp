@@ -1,0 +1,86 @@
+#include "ropecage/pipeline/config.hpp"
+
+#include <filesystem>
+
+#include <yaml-cpp/yaml.h>
+
+#include "ropecage/core/direction.hpp"
+
+namespace ropecage::pipeline {
+
+using core::InputError;
+
+PipelineConfig loadPipelineConfig(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw InputError("pipeline config: cannot read '" + path + "'");
+  } catch (const YAML::Exception& e) {
+    throw InputError("pipeline config: '" + path + "' is not valid YAML: " + e.what());
+  }
+  PipelineConfig c;
+  c.base_dir = std::filesystem::absolute(path).parent_path().string();
+  auto str = [&](const YAML::Node& n, const std::string& key, std::string& out) {
+    if (!n[key]) return;
+    try {
+      out = n[key].as<std::string>();
+    } catch (const YAML::Exception&) {
+      throw InputError("pipeline config: '" + key + "' must be a string");
+    }
+  };
+  for (const auto& kv : root) {
+    const std::string k = kv.first.as<std::string>();
+    if (k != "lcm_url" && k != "channels" && k != "stages")
+      throw InputError("pipeline config: unknown key '" + k + "' (known: channels, lcm_url, stages)");
+  }
+  str(root, "lcm_url", c.lcm_url);
+  if (const auto ch = root["channels"]) {
+    for (const auto& kv : ch) {
+      const std::string k = kv.first.as<std::string>();
+      std::string* target = k == "cloud"    ? &c.channels.cloud
+                            : k == "depth"  ? &c.channels.depth
+                            : k == "mesh"   ? &c.channels.mesh
+                            : k == "rings"  ? &c.channels.rings
+                            : k == "grasps" ? &c.channels.grasps
+                            : k == "status" ? &c.channels.status
+                                            : nullptr;
+      if (!target)
+        throw InputError("pipeline config: unknown channel 'channels." + k +
+                         "' (known: cloud, depth, grasps, mesh, rings, status)");
+      str(ch, k, *target);
+    }
+  }
+  if (const auto st = root["stages"]) {
+    auto resolve = [&](std::string& path) {
+      if (!path.empty() && std::filesystem::path(path).is_relative())
+        path = (std::filesystem::path(c.base_dir) / path).string();
+    };
+    if (const auto r = st["rc-rings"]) {
+      str(r, "config", c.rings_config);
+      resolve(c.rings_config);
+    }
+    if (const auto rc = st["rc-reconstruct"]) {
+      str(rc, "config", c.reconstruct_config);
+      resolve(c.reconstruct_config);
+      if (rc["views_per_mesh"]) {
+        try {
+          c.views_per_mesh = rc["views_per_mesh"].as<int>();
+        } catch (const YAML::Exception&) {
+          throw InputError("pipeline config: 'stages.rc-reconstruct.views_per_mesh' must be an integer");
+        }
+        if (c.views_per_mesh < 1) throw InputError("pipeline config: 'stages.rc-reconstruct.views_per_mesh' must be >= 1");
+      }
+      std::string up;
+      str(rc, "up", up);
+      if (!up.empty()) c.up = core::parseDirection(up, "stages.rc-reconstruct.up");
+    }
+    if (const auto g = st["rc-grasp"]) {
+      str(g, "gripper", c.gripper);
+      resolve(c.gripper);
+    }
+  }
+  return c;
+}
+
+}  // namespace ropecage::pipeline

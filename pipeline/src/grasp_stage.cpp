@@ -1,0 +1,31 @@
+#include <spdlog/spdlog.h>
+
+#include "ropecage/pipeline/stages.hpp"
+#include "ropecage/plan/plan.hpp"
+#include "ropecage/transport/convert.hpp"
+
+namespace ropecage::pipeline {
+
+GraspStage::GraspStage(transport::Transport& t, Channels channels, plan::PlanConfig config)
+    : StageBase(t, std::move(channels), "rc-grasp"), config_(std::move(config)) {
+  grasp::validateGripper(config_.gripper);
+  grasp::validateOptions(config_.grasp);
+  transport::subscribe<ropecage::ring_set_t>(
+      t_, ch_.rings, [this](const ropecage::ring_set_t& m, const transport::RawMessage&) { onRings(m); },
+      [this](const std::string& e, const transport::RawMessage&) { undecodable(e); });
+}
+
+void GraspStage::onRings(const ropecage::ring_set_t& msg) {
+  guarded(msg.header, [&] {
+    core::Stopwatch sw;
+    core::TriangleSoup soup;
+    plan::MeshPlan plan = transport::meshPlanFromMessage(msg, &soup);
+    plan::planGraspsOnRings(plan, soup, config_);
+    const ropecage::grasp_set_t out = transport::toGraspSetMessage(msg.header, plan);
+    transport::publish(t_, ch_.grasps, out);
+    spdlog::info("seq {}: {} ({} candidates) in {:.1f} ms", msg.header.seq, out.status, out.num_grasps, sw.elapsedMs());
+    return out.status;
+  });
+}
+
+}  // namespace ropecage::pipeline

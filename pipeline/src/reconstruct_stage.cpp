@@ -1,0 +1,55 @@
+#include "ropecage/pipeline/reconstruct_stage.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include "ropecage/depth_frame_t.hpp"
+#include "ropecage/point_cloud_t.hpp"
+#include "ropecage/sensing/backproject.hpp"
+#include "ropecage/transport/convert.hpp"
+#include "ropecage/transport/views.hpp"
+
+namespace ropecage::pipeline {
+
+ReconstructStage::ReconstructStage(transport::Transport& t, Channels channels, reconstruct::ReconstructOptions options,
+                                   int views_per_mesh)
+    : StageBase(t, std::move(channels), "rc-reconstruct"), options_(std::move(options)), views_per_mesh_(views_per_mesh) {
+  reconstruct::validateOptions(options_);
+  if (views_per_mesh_ < 1) throw core::InputError("rc-reconstruct: views_per_mesh must be >= 1");
+  auto err = [this](const std::string& e, const transport::RawMessage&) { undecodable(e); };
+  transport::subscribe<ropecage::point_cloud_t>(
+      t_, ch_.cloud,
+      [this](const ropecage::point_cloud_t& m, const transport::RawMessage&) {
+        guarded(m.header, [&] { onView(m.header, transport::viewFromLcm(m)); return status_note_; });
+      },
+      err);
+  transport::subscribe<ropecage::depth_frame_t>(
+      t_, ch_.depth,
+      [this](const ropecage::depth_frame_t& m, const transport::RawMessage&) {
+        guarded(m.header, [&] {
+          onView(m.header, sensing::backProject(transport::depthFrameFromLcm(m), "seq " + std::to_string(m.header.seq)));
+          return status_note_;
+        });
+      },
+      err);
+}
+
+void ReconstructStage::onView(const ropecage::header_t& header, sensing::View view) {
+  core::Stopwatch sw;
+  buffer_.push_back(std::move(view));
+  if (static_cast<int>(buffer_.size()) < views_per_mesh_) {
+    status_note_ = "view " + std::to_string(buffer_.size()) + " of " + std::to_string(views_per_mesh_) + " buffered";
+    return;
+  }
+  std::vector<sensing::View> views;
+  views.swap(buffer_);
+  const reconstruct::ReconstructionResult r = reconstruct::reconstructFromViews(views, options_);
+  if (!r.ok) throw core::InputError(r.error);
+  const core::SurfaceMesh mesh(r.mesh.points, r.mesh.triangles);
+  transport::publish(t_, ch_.mesh,
+                     transport::toMeshMessage(header, r.mesh, r.up, r.ground_height, true, r.status, mesh.genus()));
+  status_note_ = r.status;
+  spdlog::info("seq {}: {} views -> {} faces, genus {} ({}) in {:.0f} ms", header.seq, views.size(), mesh.numFaces(),
+               mesh.genus(), r.status, sw.elapsedMs());
+}
+
+}  // namespace ropecage::pipeline
