@@ -33,23 +33,23 @@ endif()
 
 set(ROPECAGE_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/datasets")
 
-# ropecage_module(NAME SOURCES ... DEPS ...): one library per concern with
-# include/ropecage/<name>/, src/, test/ (one gtest binary per module).
-function(ropecage_module name)
-  cmake_parse_arguments(M "" "" "SOURCES;DEPS;PRIVATE_DEPS;TESTS;TEST_DEPS" ${ARGN})
-  add_library(ropecage_${name} ${M_SOURCES})
-  add_library(ropecage::${name} ALIAS ropecage_${name})
-  target_include_directories(ropecage_${name} PUBLIC
-    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-  target_link_libraries(ropecage_${name} PUBLIC ${M_DEPS} PRIVATE ${M_PRIVATE_DEPS})
-  target_compile_options(ropecage_${name} PRIVATE -Wall -Wextra)
-  if(ROPECAGE_BUILD_TESTS AND M_TESTS)
-    add_executable(test_${name} ${M_TESTS})
-    target_link_libraries(test_${name} PRIVATE ropecage_${name} ${M_TEST_DEPS} GTest::gtest GTest::gtest_main)
-    target_compile_definitions(test_${name} PRIVATE ROPECAGE_DATA_DIR="${ROPECAGE_DATA_DIR}")
-    gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
-  endif()
-endfunction()
+# Shared libraries and plugins (docs/plugins.md). Every ropecage_<module> is a
+# shared library in build/lib/; the back-end plugins are MODULE libraries in
+# build/lib/ropecage/plugins/, found by the loader relative to
+# libropecage_core.so (in the build tree and after install alike).
+# Executables stay where they were (build/pipeline/rc-plan, ...): in the build
+# tree they find the libraries by their absolute build RPATH, installed ones by
+# $ORIGIN/../lib.
+include(GNUInstallDirs)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+set(ROPECAGE_PLUGIN_OUTPUT_DIR ${PROJECT_BINARY_DIR}/lib/ropecage/plugins)
+set(ROPECAGE_INSTALL_PLUGINDIR ${CMAKE_INSTALL_LIBDIR}/ropecage/plugins)
+set(ROPECAGE_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/ropecage)
+file(RELATIVE_PATH _rc_bin_to_lib ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR} ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR})
+set(CMAKE_INSTALL_RPATH "$ORIGIN/${_rc_bin_to_lib}")  # executables; libraries and plugins set their own
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(ropecageModule)
 
 if(ROPECAGE_BUILD_LCM)
   add_subdirectory(lcm_types)
@@ -75,3 +75,9 @@ endif()
 if(ROPECAGE_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
+if(ROPECAGE_BUILD_TESTS)
+  add_subdirectory(tests/sdk)  # the out-of-tree plugin of examples/plugin built against a staged install (ctest -R sdk)
+endif()
+
+ropecage_executables_need_plugins(${PROJECT_SOURCE_DIR})
+include(ropecageInstall)

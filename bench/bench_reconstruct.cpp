@@ -73,7 +73,7 @@ void stage(benchmark::State& state, const std::string& backend, const std::strin
   const Scene& s = scene(object);
   reconstruct::ReconstructOptions o;
   o.backend = backend;
-  if (depth > 0) o.poisson.depth = depth;
+  if (depth > 0) o.backend_options["depth"] = depth;
   if (leaf >= 0) o.cloud.voxel_leaf = leaf;
   o.wrap.mode = wrap;
   reconstruct::ReconstructionResult r;
@@ -89,11 +89,11 @@ void stage(benchmark::State& state, const std::string& backend, const std::strin
 void poissonOnly(benchmark::State& state, const std::string& backend, const std::string& object, int depth) {
   const Scene& s = scene(object);
   const auto c = cloud::processViews(s.views, {});
-  reconstruct::PoissonOptions o;
-  o.depth = depth;
-  const auto b = reconstruct::reconstructors().create(backend);
+  YAML::Node o;
+  o["depth"] = depth;
+  const auto b = reconstruct::makeReconstructor(backend, o);
   reconstruct::SurfaceResult out;
-  for (auto _ : state) out = b->reconstruct(reconstruct::OrientedPoints{c.points, c.normals}, o);
+  for (auto _ : state) out = b->reconstruct(reconstruct::OrientedPoints{c.points, c.normals});
   state.counters["object_pts"] = static_cast<double>(c.points.size());
   state.counters["raw_faces"] = static_cast<double>(out.mesh.triangles.size());
 }

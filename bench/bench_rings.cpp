@@ -41,7 +41,7 @@ void field(benchmark::State& state, const std::string& method, int steiner) {
   const auto& m = meshFor("elephant", 2);
   topology::FieldOptions o;
   o.method = method;
-  o.steiner_points = std::max(1, steiner);
+  if (method == "steiner") o.solver_options["steiner_points"] = std::max(1, steiner);
   for (auto _ : state) benchmark::DoNotOptimize(topology::computeField(m, core::Vec3::UnitZ(), o));
   state.counters["faces"] = m.numFaces();
 }

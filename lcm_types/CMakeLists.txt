@@ -16,8 +16,13 @@ add_custom_command(
 add_custom_target(ropecage_lcm_cpp DEPENDS ${LCM_CPP_HEADERS})
 add_library(ropecage_lcm_types INTERFACE)
 add_dependencies(ropecage_lcm_types ropecage_lcm_cpp)
-target_include_directories(ropecage_lcm_types INTERFACE ${LCM_CPP_DIR})
+target_include_directories(ropecage_lcm_types INTERFACE $<BUILD_INTERFACE:${LCM_CPP_DIR}>
+                                                     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(ropecage_lcm_types INTERFACE lcm)
+# Installed with the SDK (ropecage::lcm_types: the generated headers, include/ropecage/*_t.hpp).
+set_target_properties(ropecage_lcm_types PROPERTIES EXPORT_NAME lcm_types)
+install(TARGETS ropecage_lcm_types EXPORT ropecageTargets)
+install(DIRECTORY ${LCM_CPP_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 find_package(Java COMPONENTS Development)
 set(LCM_JAR /usr/share/java/lcm.jar)

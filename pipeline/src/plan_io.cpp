@@ -10,6 +10,7 @@
 #include <spdlog/spdlog.h>
 #include <yaml-cpp/yaml.h>
 
+#include "ropecage/core/plugin.hpp"
 #include "ropecage/core/yaml.hpp"
 
 namespace ropecage::pipeline {
@@ -27,6 +28,37 @@ json vec(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
 /// JSON number, or null for inf/NaN (JSON has neither).
 json num(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
 
+/// A YAML scalar, sequence or mapping as JSON (scalars as bool, int, number or string).
+json yamlJson(const YAML::Node& n) {
+  if (n.IsMap()) {
+    json j = json::object();
+    for (const auto& kv : n) j[kv.first.as<std::string>()] = yamlJson(kv.second);
+    return j;
+  }
+  if (n.IsSequence()) {
+    json j = json::array();
+    for (const auto& x : n) j.push_back(yamlJson(x));
+    return j;
+  }
+  if (!n.IsScalar()) return nullptr;
+  bool b;
+  long long i;
+  double d;
+  if (YAML::convert<bool>::decode(n, b)) return b;
+  if (YAML::convert<long long>::decode(n, i)) return i;
+  if (YAML::convert<double>::decode(n, d)) return num(d);
+  return n.as<std::string>();
+}
+
+/// The `field:` options as used: method, the solver's options with its defaults, ground_tolerance.
+json fieldOptionsJson(const topology::FieldOptions& f) {
+  json j{{"method", f.method}};
+  const json solver = yamlJson(topology::makeFieldSolver(f)->options());
+  if (solver.is_object()) j.update(solver);
+  j["ground_tolerance"] = f.ground_tolerance;
+  return j;
+}
+
 }  // namespace
 
 PlanConfig loadPlanConfig(const std::string& path) {
@@ -34,12 +66,13 @@ PlanConfig loadPlanConfig(const std::string& path) {
   PlanConfig c;
   if (!root || root.IsNull()) return c;
   if (!root.IsMap()) throw InputError("config: '" + path + "' must be a mapping of sections");
-  const std::set<std::string> sections{"load", "repair", "field", "rings", "stretch", "caging"};
+  const std::set<std::string> sections{"load", "repair", "field", "rings", "stretch", "caging", "plugins"};
   for (const auto& kv : root) {
     const std::string k = kv.first.as<std::string>();
     if (!sections.count(k))
-      throw InputError("config: unknown section '" + k + "' (known: caging, field, load, repair, rings, stretch)");
+      throw InputError("config: unknown section '" + k + "' (known: caging, field, load, plugins, repair, rings, stretch)");
   }
+  core::addConfigPlugins(root["plugins"], path);  // extra plugin files, relative to the config
   Section load(root, "load");
   load.get("weld", c.load.weld);
   load.get("weld_tolerance", c.load.weld_tolerance);
@@ -51,11 +84,7 @@ PlanConfig loadPlanConfig(const std::string& path) {
   repair.get("keep_largest_component_only", c.repair.keep_largest_component_only);
   repair.finish();
   auto& p = c.planner;
-  Section field(root, "field");
-  field.get("method", p.field.method);
-  field.get("steiner_points", p.field.steiner_points);
-  field.get("ground_tolerance", p.field.ground_tolerance);
-  field.finish();
+  p.field = topology::readFieldOptions(root["field"]);  // method, ground_tolerance, the solver's own keys
   Section rings(root, "rings");
   rings.get("isovalues", p.isovalues);
   rings.get("missed_branches", p.missed_branches);
@@ -74,7 +103,6 @@ PlanConfig loadPlanConfig(const std::string& path) {
   if (!(c.load.weld_tolerance >= 0)) throw InputError("config: 'load.weld_tolerance' must be >= 0");
   if (c.repair.max_hole_edges < 3) throw InputError("config: 'repair.max_hole_edges' must be >= 3");
   rings::validateOptions(p);
-  topology::fieldSolvers().create(p.field.method);  // unknown method: InputError with the known names
   return c;
 }
 
@@ -346,9 +374,7 @@ json toJson(const PlanReport& r, const PlanConfig& config) {
                   {"repair", {{"fill_holes", config.repair.fill_holes},
                               {"fair_holes", config.repair.fair_holes},
                               {"max_hole_edges", config.repair.max_hole_edges},
-                              {"keep_largest_component_only", config.repair.keep_largest_component_only}}},{"field", {{"method", p.field.method},
-                             {"steiner_points", p.field.steiner_points},
-                             {"ground_tolerance", p.field.ground_tolerance}}},
+                              {"keep_largest_component_only", config.repair.keep_largest_component_only}}},{"field", fieldOptionsJson(p.field)},
                   {"rings", {{"isovalues", p.isovalues},
                              {"missed_branches", p.missed_branches},
                              {"merge_tolerance", p.merge_tolerance},

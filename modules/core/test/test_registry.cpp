@@ -2,30 +2,75 @@
 
 #include "ropecage/core/registry.hpp"
 
+using ropecage::core::InputError;
+using ropecage::core::OptionReader;
+using ropecage::core::Registry;
+
 namespace {
 struct Shape {
   virtual ~Shape() = default;
   virtual int corners() const = 0;
 };
-struct Triangle : Shape {
-  int corners() const override { return 3; }
+struct Polygon : Shape {
+  explicit Polygon(int n) : n(n) {}
+  int corners() const override { return n; }
+  int n;
 };
-struct Square : Shape {
-  int corners() const override { return 4; }
-};
+
+std::string message(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no InputError)";
+}
 }  // namespace
 
-TEST(Registry, CreatesByNameAndRejectsUnknownWithKnownList) {
-  ropecage::core::Registry<Shape> r;
-  r.add("triangle", [] { return std::make_unique<Triangle>(); });
-  r.add("square", [] { return std::make_unique<Square>(); });
+TEST(Registry, CreatesByNameAndRejectsUnknownWithKnownListAndOrigins) {
+  Registry<Shape> r("shape", {});
+  r.add("triangle", [](const YAML::Node&) { return std::make_unique<Polygon>(3); });
+  r.add("square", [](const YAML::Node&) { return std::make_unique<Polygon>(4); }, "/opt/square.so");
   EXPECT_EQ(r.create("square")->corners(), 4);
   EXPECT_EQ(r.create("triangle")->corners(), 3);
+  EXPECT_EQ(r.names(), (std::vector<std::string>{"square", "triangle"}));
+  EXPECT_EQ(message([&] { r.create("circle"); }),
+            "shape: unknown back-end 'circle' (known: square (from /opt/square.so), triangle (from built in))");
+  EXPECT_FALSE(r.contains("circle"));
+  EXPECT_TRUE(r.contains("square"));
   try {
-    r.create("circle");
+    r.add("square", [](const YAML::Node&) { return std::make_unique<Polygon>(4); });
     FAIL() << "no throw";
-  } catch (const ropecage::core::InputError& e) {
-    EXPECT_STREQ(e.what(), "unknown back-end 'circle' (known: square, triangle)");
+  } catch (const std::logic_error& e) {
+    EXPECT_STREQ(e.what(), "shape 'square' registered twice (by /opt/square.so and by built in)");
   }
-  EXPECT_THROW(r.add("square", [] { return std::make_unique<Square>(); }), std::logic_error);
+}
+
+TEST(Registry, AFactoryValidatesItsOwnOptionsAndErrorsNameTheBackEndAndTheKey) {
+  Registry<Shape> r("shape", {});
+  r.add("polygon", [](const YAML::Node& options) {
+    int corners = 3;
+    OptionReader o(options);
+    o.get("corners", corners);
+    o.finish();
+    o.check("corners", corners >= 3 && corners <= 1000, "in [3, 1000]", corners);
+    return std::make_unique<Polygon>(corners);
+  });
+  EXPECT_EQ(r.create("polygon")->corners(), 3);  // no options: defaults
+  EXPECT_EQ(r.create("polygon", YAML::Load("{corners: 6}"))->corners(), 6);
+  EXPECT_EQ(message([&] { r.create("polygon", YAML::Load("{corner: 6}")); }),
+            "shape 'polygon': unknown key 'corner' (known: corners)");
+  EXPECT_EQ(message([&] { r.create("polygon", YAML::Load("{corners: many}"), "config: shapes"); }),
+            "config: shapes: shape 'polygon': 'corners' has the wrong type");
+  EXPECT_EQ(message([&] { r.create("polygon", YAML::Load("{corners: 2}")); }),
+            "shape 'polygon': 'corners' must be in [3, 1000] (got 2)");
+  EXPECT_EQ(message([&] { r.create("polygon", YAML::Load("[1, 2]")); }),
+            "shape 'polygon': options must be a mapping of keys");
+}
+
+TEST(OptionReader, ABackEndWithoutOptionsRejectsEveryKey) {
+  OptionReader none(YAML::Load("{steiner_points: 2}"));
+  EXPECT_EQ(message([&] { none.finish(); }), "unknown key 'steiner_points' (this back-end takes no options)");
+  OptionReader empty(YAML::Node{});
+  EXPECT_NO_THROW(empty.finish());
 }

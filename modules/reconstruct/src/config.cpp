@@ -1,8 +1,10 @@
 // ropecage/reconstruct/config.cpp — configs/reconstruct.yaml.
 #include <set>
+#include <tuple>
 
 #include <yaml-cpp/yaml.h>
 
+#include "ropecage/core/plugin.hpp"
 #include "ropecage/core/yaml.hpp"
 
 #include "ropecage/reconstruct/reconstruct.hpp"
@@ -22,8 +24,8 @@ ReconstructOptions loadReconstructOptions(const std::string& path) {
   ReconstructOptions o;
   if (!root || root.IsNull()) return o;
   if (!root.IsMap()) throw InputError("config: '" + path + "' must be a mapping of sections");
-  const std::set<std::string> sections{"cloud", "crop",  "voxel",     "outliers", "plane", "cluster", "target", "normals",
-                                       "poisson", "trim", "component", "repair",   "cut",   "wrap"};
+  const std::set<std::string> sections{"cloud",   "crop", "voxel",     "outliers", "plane", "cluster", "target",  "normals",
+                                       "poisson", "trim", "component", "repair",   "cut",   "wrap",    "plugins"};
   for (const auto& kv : root) {
     const std::string k = kv.first.as<std::string>();
     if (!sections.count(k)) {
@@ -32,6 +34,7 @@ ReconstructOptions loadReconstructOptions(const std::string& path) {
       throw InputError("config: unknown section '" + k + "' (known: " + list + ")");
     }
   }
+  core::addConfigPlugins(root["plugins"], path);  // extra plugin files, before the back-end is looked up
   auto& cl = o.cloud;
   Section s_cloud(root, "cloud");
   s_cloud.getVec("up", cl.up);
@@ -70,14 +73,8 @@ ReconstructOptions loadReconstructOptions(const std::string& path) {
   normals.get("k", cl.normals.k);
   normals.get("threads", cl.normals.threads);
   normals.finish();
-  Section poisson(root, "poisson");
-  poisson.get("backend", o.backend);
-  poisson.get("depth", o.poisson.depth);
-  poisson.get("scale", o.poisson.scale);
-  poisson.get("samples_per_node", o.poisson.samples_per_node);
-  poisson.get("point_weight", o.poisson.point_weight);
-  poisson.get("threads", o.poisson.threads);
-  poisson.finish();
+  // `backend` names the back-end; its factory validates the other keys.
+  std::tie(o.backend, o.backend_options) = readBackendSection(root["poisson"], "poisson");
   Section trim(root, "trim");
   trim.get("density_quantile", o.trim.density_quantile);
   trim.finish();

@@ -1,6 +1,6 @@
-// ropecage/reconstruct/pcl_poisson.cpp — the "pcl_poisson" back-end:
+// ropecage_pcl_poisson.so — the "pcl_poisson" back-end as a plugin:
 // pcl::Poisson (Kazhdan's PoissonRecon). The only translation unit of the
-// module that includes PCL. pcl::Poisson is not thread-safe (its solver
+// module that includes PCL's surface module, so only this plugin loads it. pcl::Poisson is not thread-safe (its solver
 // keeps static state, PCL issue #1845): calls are serialised by a mutex.
 #include <mutex>
 
@@ -10,17 +10,21 @@
 #include <pcl/point_types.h>
 #include <pcl/surface/poisson.h>
 
-#include "backends.hpp"
+#include "poisson_options.hpp"
+#include "ropecage/core/plugin.hpp"
+#include "ropecage/reconstruct/reconstructor.hpp"
 
 namespace ropecage::reconstruct::detail {
 namespace {
 
 class PclPoisson final : public Reconstructor {
  public:
+  explicit PclPoisson(const YAML::Node& options) : o_(readPoissonOptions(options, true)) {}
   std::string name() const override { return "pcl_poisson"; }
   bool providesDensities() const override { return false; }
-  SurfaceResult reconstruct(const OrientedPoints& in, const PoissonOptions& o) const override {
-    checkInput(in, o, "pcl_poisson");
+  SurfaceResult reconstruct(const OrientedPoints& in) const override {
+    checkOrientedPoints(in, "pcl_poisson");
+    const PoissonOptions& o = o_;
     pcl::PointCloud<pcl::PointNormal>::Ptr cloud(new pcl::PointCloud<pcl::PointNormal>);
     cloud->reserve(in.points.size());
     for (std::size_t i = 0; i < in.points.size(); ++i) {
@@ -62,10 +66,16 @@ class PclPoisson final : public Reconstructor {
                                     static_cast<int>(poly.vertices[k])});
     return r;
   }
+
+ private:
+  PoissonOptions o_;
 };
 
 }  // namespace
-
-std::unique_ptr<Reconstructor> makePclPoisson() { return std::make_unique<PclPoisson>(); }
-
 }  // namespace ropecage::reconstruct::detail
+
+ROPECAGE_PLUGIN(registrar) {
+  using namespace ropecage::reconstruct;
+  registrar.add(reconstructors(), "pcl_poisson",
+                [](const YAML::Node& options) { return std::make_unique<detail::PclPoisson>(options); });
+}

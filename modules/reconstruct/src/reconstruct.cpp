@@ -20,14 +20,8 @@ using core::TriangleSoup;
 
 void validateOptions(const ReconstructOptions& o) {
   cloud::validateOptions(o.cloud);
-  reconstructors().create(o.backend);  // unknown: InputError listing the known back-ends
+  makeReconstructor(o.backend, o.backend_options);  // unknown name or bad option: InputError naming it
   auto fail = [](const std::string& what) { throw InputError("reconstruct options: " + what); };
-  const PoissonOptions& p = o.poisson;
-  if (p.depth < 1 || p.depth > 12) fail("poisson.depth must be in [1, 12]");
-  if (!(p.scale >= 1.0) || !std::isfinite(p.scale)) fail("poisson.scale must be >= 1");
-  if (!(p.samples_per_node > 0)) fail("poisson.samples_per_node must be > 0");
-  if (!(p.point_weight >= 0)) fail("poisson.point_weight must be >= 0");
-  if (p.threads < 1) fail("poisson.threads must be >= 1");
   if (!(o.trim.density_quantile >= 0 && o.trim.density_quantile < 1)) fail("trim.density_quantile must be in [0, 1)");
   if (!std::isfinite(o.cut.offset)) fail("cut.offset must be finite");
   if (o.repair.max_hole_edges < 3) fail("repair.max_hole_edges must be >= 3");
@@ -189,7 +183,7 @@ ReconstructionResult reconstructFromCloud(const cloud::CloudResult& c, const Rec
   std::string failure;
   SurfaceResult raw;
   try {
-    raw = reconstructors().create(o.backend)->reconstruct(OrientedPoints{c.points, c.normals}, o.poisson);
+    raw = makeReconstructor(o.backend, o.backend_options)->reconstruct(OrientedPoints{c.points, c.normals});
   } catch (const std::exception& e) {
     failure = "back-end " + o.backend + " failed: " + e.what();
   }

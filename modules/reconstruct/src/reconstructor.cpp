@@ -1,24 +1,43 @@
-// ropecage/reconstruct/reconstructor.cpp — the back-end registry.
-#include <cmath>
-
-#include "backends.hpp"
+// ropecage/reconstruct/reconstructor.cpp — the back-end registry and the
+// checks every back-end shares. The back-ends themselves are plugins
+// (pcl_poisson.cpp, open3d_poisson.cpp).
+#include "ropecage/reconstruct/reconstructor.hpp"
 
 namespace ropecage::reconstruct {
 
 core::Registry<Reconstructor>& reconstructors() {
-  static core::Registry<Reconstructor>* registry = [] {
-    auto* r = new core::Registry<Reconstructor>();
-    r->add("pcl_poisson", [] { return detail::makePclPoisson(); });
-    r->add("open3d_poisson", [] { return detail::makeOpen3dPoisson(); });
-    return r;
-  }();
+  // Never destroyed: plugins' factories live in it until the process ends.
+  static auto* registry = new core::Registry<Reconstructor>(
+      "reconstructor",
+      {{"pcl_poisson", "ropecage_pcl_poisson.so"}, {"open3d_poisson", "ropecage_open3d_poisson.so"}});
   return *registry;
 }
 
-namespace detail {
+std::unique_ptr<Reconstructor> makeReconstructor(const std::string& name, const YAML::Node& options,
+                                                 const std::string& context) {
+  return reconstructors().create(name, options, context);
+}
 
-void checkInput(const OrientedPoints& in, const PoissonOptions& o, const char* backend) {
-  const std::string b = backend;
+std::pair<std::string, YAML::Node> readBackendSection(const YAML::Node& node, const std::string& section) {
+  std::pair<std::string, YAML::Node> r{"pcl_poisson", YAML::Node(YAML::NodeType::Map)};
+  if (!node || node.IsNull()) return r;
+  if (!node.IsMap()) throw core::InputError("config: '" + section + "' must be a mapping");
+  for (const auto& kv : node) {
+    const std::string key = kv.first.as<std::string>();
+    if (key != "backend") {
+      r.second[key] = YAML::Clone(kv.second);
+      continue;
+    }
+    try {
+      r.first = kv.second.as<std::string>();
+    } catch (const YAML::Exception&) {
+      throw core::InputError("config: '" + section + ".backend' has the wrong type");
+    }
+  }
+  return r;
+}
+
+void checkOrientedPoints(const OrientedPoints& in, const std::string& b) {
   if (in.points.size() != in.normals.size())
     throw core::InputError(b + ": " + std::to_string(in.points.size()) + " points but " +
                            std::to_string(in.normals.size()) + " normals");
@@ -27,12 +46,6 @@ void checkInput(const OrientedPoints& in, const PoissonOptions& o, const char* b
   for (std::size_t i = 0; i < in.points.size(); ++i)
     if (!in.points[i].allFinite() || !in.normals[i].allFinite() || !(in.normals[i].norm() > 0))
       throw core::InputError(b + ": point " + std::to_string(i) + " has a non-finite position or a zero normal");
-  if (o.depth < 1 || o.depth > 12) throw core::InputError(b + ": depth must be in [1, 12]");
-  if (!(o.scale >= 1.0) || !std::isfinite(o.scale)) throw core::InputError(b + ": scale must be >= 1");
-  if (!(o.samples_per_node > 0)) throw core::InputError(b + ": samples_per_node must be > 0");
-  if (!(o.point_weight >= 0)) throw core::InputError(b + ": point_weight must be >= 0");
-  if (o.threads < 1) throw core::InputError(b + ": threads must be >= 1");
 }
 
-}  // namespace detail
 }  // namespace ropecage::reconstruct

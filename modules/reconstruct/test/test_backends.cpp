@@ -2,6 +2,7 @@
 
 #include <thread>
 
+#include "ropecage/core/plugin.hpp"
 #include "ropecage/core/repair.hpp"
 #include "ropecage/core/shapes.hpp"
 #include "ropecage/core/validate.hpp"
@@ -33,10 +34,33 @@ std::string message(const std::function<void()>& f) {
 
 }  // namespace
 
-TEST(BackendRegistry, KnowsBothPoissonBackEndsAndRejectsOthers) {
-  EXPECT_EQ(reconstruct::reconstructors().names(), (std::vector<std::string>{"open3d_poisson", "pcl_poisson"}));
+TEST(BackendRegistry, LoadsOnlyThePluginOfTheBackEndAskedFor) {
+  const std::string dir = core::inTreePluginDir();
+  const auto pcl = reconstruct::reconstructors().create("pcl_poisson");
+  for (const auto& p : core::loadedPlugins()) EXPECT_NE(p.path, dir + "/ropecage_open3d_poisson.so");
+  EXPECT_EQ(pcl->name(), "pcl_poisson");
+}
+
+TEST(BackendRegistry, KnowsBothPoissonBackEndsAndRejectsOthersNamingTheirPlugins) {
+  const std::string dir = core::inTreePluginDir();
   EXPECT_EQ(message([] { reconstruct::reconstructors().create("meshlab"); }),
-            "unknown back-end 'meshlab' (known: open3d_poisson, pcl_poisson)");
+            "reconstructor: unknown back-end 'meshlab' (known: open3d_poisson (from " + dir +
+                "/ropecage_open3d_poisson.so), pcl_poisson (from " + dir + "/ropecage_pcl_poisson.so))");
+  EXPECT_EQ(reconstruct::reconstructors().names(), (std::vector<std::string>{"open3d_poisson", "pcl_poisson"}));
+}
+
+TEST(BackendRegistry, EachBackEndValidatesItsOwnOptions) {
+  EXPECT_EQ(message([] { reconstruct::makeReconstructor("pcl_poisson", YAML::Load("{dept: 8}")); }),
+            "poisson: reconstructor 'pcl_poisson': unknown key 'dept' (known: depth, point_weight, samples_per_node, "
+            "scale, threads)");
+  EXPECT_EQ(message([] { reconstruct::makeReconstructor("open3d_poisson", YAML::Load("{samples_per_node: 2}")); }),
+            "poisson: reconstructor 'open3d_poisson': unknown key 'samples_per_node' (known: depth, scale, threads)");
+  EXPECT_EQ(message([] { reconstruct::makeReconstructor("open3d_poisson", YAML::Load("{depth: 0}"), ""); }),
+            "reconstructor 'open3d_poisson': 'depth' must be in [1, 12] (got 0)");
+  EXPECT_EQ(message([] { reconstruct::makeReconstructor("pcl_poisson", YAML::Load("{threads: 1000}"), ""); }),
+            "reconstructor 'pcl_poisson': 'threads' must be in [1, 64] (got 1000)");
+  EXPECT_EQ(message([] { reconstruct::makeReconstructor("pcl_poisson", YAML::Load("{scale: big}"), ""); }),
+            "reconstructor 'pcl_poisson': 'scale' has the wrong type");
 }
 
 class Backend : public ::testing::TestWithParam<std::string> {};
@@ -46,8 +70,7 @@ TEST_P(Backend, ReconstructsASphereFromExactOrientedSamples) {
   EXPECT_EQ(backend->name(), GetParam());
   const Vec3 c(0.1, -0.2, 0.3);
   const auto in = spherePoints(0.05, c, 6000);
-  reconstruct::PoissonOptions o;
-  const auto out = backend->reconstruct(in, o);
+  const auto out = backend->reconstruct(in);
   ASSERT_GT(out.mesh.triangles.size(), 1000u);
   if (backend->providesDensities())
     EXPECT_EQ(out.densities.size(), out.mesh.points.size());
@@ -66,28 +89,22 @@ TEST_P(Backend, RejectsUnusableInput) {
   const auto backend = reconstruct::reconstructors().create(GetParam());
   auto in = spherePoints(0.05, Vec3::Zero(), 100);
   in.normals.pop_back();
-  EXPECT_EQ(message([&] { backend->reconstruct(in, {}); }), GetParam() + ": 100 points but 99 normals");
+  EXPECT_EQ(message([&] { backend->reconstruct(in); }), GetParam() + ": 100 points but 99 normals");
   in = spherePoints(0.05, Vec3::Zero(), 5);
-  EXPECT_EQ(message([&] { backend->reconstruct(in, {}); }), GetParam() + ": too few points (5, need at least 10)");
+  EXPECT_EQ(message([&] { backend->reconstruct(in); }), GetParam() + ": too few points (5, need at least 10)");
   in = spherePoints(0.05, Vec3::Zero(), 100);
   in.normals[7] = Vec3::Zero();
-  EXPECT_EQ(message([&] { backend->reconstruct(in, {}); }),
+  EXPECT_EQ(message([&] { backend->reconstruct(in); }),
             GetParam() + ": point 7 has a non-finite position or a zero normal");
-  in = spherePoints(0.05, Vec3::Zero(), 100);
-  reconstruct::PoissonOptions o;
-  o.depth = 0;
-  EXPECT_EQ(message([&] { backend->reconstruct(in, o); }), GetParam() + ": depth must be in [1, 12]");
 }
 
 TEST_P(Backend, IsDeterministicAndSafeFromSeveralThreads) {
-  const auto backend = reconstruct::reconstructors().create(GetParam());
+  const auto backend = reconstruct::reconstructors().create(GetParam(), YAML::Load("{depth: 6}"));
   const auto a = spherePoints(0.05, Vec3::Zero(), 3000), b = spherePoints(0.04, Vec3(0.1, 0, 0), 3000);
-  reconstruct::PoissonOptions o;
-  o.depth = 6;
-  const auto ra = backend->reconstruct(a, o), rb = backend->reconstruct(b, o);
+  const auto ra = backend->reconstruct(a), rb = backend->reconstruct(b);
   reconstruct::SurfaceResult ta, tb;
-  std::thread t1([&] { ta = backend->reconstruct(a, o); });
-  std::thread t2([&] { tb = backend->reconstruct(b, o); });
+  std::thread t1([&] { ta = backend->reconstruct(a); });
+  std::thread t2([&] { tb = backend->reconstruct(b); });
   t1.join();
   t2.join();
   EXPECT_EQ(ta.mesh.triangles, ra.mesh.triangles);

@@ -213,7 +213,9 @@ TEST(ReconstructBadInput, InvalidOptionsThrowNamingTheOption) {
     reconstruct::reconstructFromViews({}, o);
     FAIL() << "no exception";
   } catch (const core::InputError& e) {
-    EXPECT_STREQ(e.what(), "unknown back-end 'meshlab' (known: open3d_poisson, pcl_poisson)");
+    EXPECT_EQ(std::string(e.what()).rfind("reconstructor: unknown back-end 'meshlab' (known: open3d_poisson (from ", 0),
+              0u)
+        << e.what();
   }
   o = {};
   o.wrap.mode = "sometimes";
@@ -222,7 +224,7 @@ TEST(ReconstructBadInput, InvalidOptionsThrowNamingTheOption) {
   o.trim.density_quantile = 1.0;
   EXPECT_THROW(reconstruct::validateOptions(o), core::InputError);
   o = {};
-  o.poisson.depth = 13;
+  o.backend_options = YAML::Load("{depth: 13}");
   EXPECT_THROW(reconstruct::validateOptions(o), core::InputError);
 }
 
@@ -253,11 +255,14 @@ TEST(ReconstructConfig, TheShippedYamlHoldsTheDefaults) {
   EXPECT_EQ(o.cloud.target_index, d.cloud.target_index);
   EXPECT_EQ(o.cloud.normals.k, d.cloud.normals.k);
   EXPECT_EQ(o.cloud.normals.threads, d.cloud.normals.threads);
-  EXPECT_EQ(o.poisson.depth, d.poisson.depth);
-  EXPECT_EQ(o.poisson.scale, d.poisson.scale);
-  EXPECT_EQ(o.poisson.samples_per_node, d.poisson.samples_per_node);
-  EXPECT_EQ(o.poisson.point_weight, d.poisson.point_weight);
-  EXPECT_EQ(o.poisson.threads, d.poisson.threads);
+  // The back-end's own keys, as the shipped file lists them (the defaults of pcl_poisson).
+  const YAML::Node p = o.backend_options;
+  EXPECT_EQ(p["depth"].as<int>(), 7);
+  EXPECT_EQ(p["scale"].as<double>(), 1.1);
+  EXPECT_EQ(p["samples_per_node"].as<double>(), 5.0);
+  EXPECT_EQ(p["point_weight"].as<double>(), 4.0);
+  EXPECT_EQ(p["threads"].as<int>(), 1);
+  EXPECT_EQ(p.size(), 5u);
   EXPECT_EQ(o.trim.density_quantile, d.trim.density_quantile);
   EXPECT_EQ(o.keep_object_component, d.keep_object_component);
   EXPECT_EQ(o.repair.fill_holes, d.repair.fill_holes);
@@ -285,13 +290,16 @@ TEST(ReconstructConfig, RejectsUnknownKeysWrongTypesAndBadValues) {
     return std::string("(accepted)");
   };
   EXPECT_EQ(load("poisson:\n  dept: 8\n"),
-            "config: unknown key 'poisson.dept' (known: backend, depth, point_weight, samples_per_node, scale, threads)");
-  EXPECT_EQ(load("poisson:\n  depth: deep\n"), "config: 'poisson.depth' has the wrong type");
+            "poisson: reconstructor 'pcl_poisson': unknown key 'dept' (known: depth, point_weight, samples_per_node, "
+            "scale, threads)");
+  EXPECT_EQ(load("poisson:\n  depth: deep\n"), "poisson: reconstructor 'pcl_poisson': 'depth' has the wrong type");
+  EXPECT_EQ(load("poisson:\n  backend: [pcl_poisson]\n"), "config: 'poisson.backend' has the wrong type");
+  EXPECT_EQ(load("plugins: nothing\n"), "config: 'plugins' must be a list of plugin files");
   EXPECT_EQ(load("cloud:\n  up: [0, 1]\n"), "config: 'cloud.up' must have 3 numbers");
   EXPECT_EQ(load("meshing:\n  depth: 8\n"),
             "config: unknown section 'meshing' (known: cloud, cluster, component, crop, cut, normals, outliers, plane, "
-            "poisson, repair, target, trim, voxel, wrap)");
-  EXPECT_EQ(load("poisson:\n  backend: meshlab\n"), "unknown back-end 'meshlab' (known: open3d_poisson, pcl_poisson)");
+            "plugins, poisson, repair, target, trim, voxel, wrap)");
+  EXPECT_EQ(load("poisson:\n  backend: meshlab\n").rfind("reconstructor: unknown back-end 'meshlab' (known: ", 0), 0u);
   EXPECT_EQ(load("wrap:\n  alpha_spacing: 0\n"), "reconstruct options: wrap.alpha_spacing must be > 0");
   EXPECT_EQ(load("target:\n  choice: nearest\n"),
             "cloud options: target.choice must be largest, nearest_to_view_centre or index (got 'nearest')");

@@ -29,8 +29,6 @@ void validateOptions(const PlannerOptions& o) {
     throw InputError("stretch.angle_tolerance must be finite, >= 0 and < pi");
   if (!finiteNonNegative(o.stretch.collapse_length)) throw InputError("stretch.collapse_length must be finite and >= 0");
   if (o.caging.sweep_levels < 1) throw InputError("caging.sweep_levels must be >= 1");
-  if (o.field.method == "steiner" && o.field.steiner_points < 1)
-    throw InputError("field.steiner_points must be >= 1 for method 'steiner'");
   if (!finiteNonNegative(o.field.ground_tolerance)) throw InputError("field.ground_tolerance must be finite and >= 0");
 }
 

@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <limits>
-#include <queue>
 
 namespace ropecage::topology {
 
@@ -10,130 +9,40 @@ using core::InputError;
 using core::SurfaceMesh;
 using core::Vec3;
 
-namespace {
-
-/// Dijkstra over vertices and m Steiner points per edge, with implicit
-/// neighbours. Node ids: vertex v -> v; Steiner point j (0..m-1) of edge e
-/// -> nV + e·m + j, at tail + (j+1)/(m+1)·(head − tail) of edgeHalfedge(e).
-class SteinerGraph {
- public:
-  SteinerGraph(const SurfaceMesh& mesh, int m) : mesh_(mesh), m_(m), nv_(mesh.numVertices()) {}
-
-  int numNodes() const { return nv_ + mesh_.numEdges() * m_; }
-
-  Vec3 position(int node) const {
-    if (node < nv_) return mesh_.position(node);
-    const int e = (node - nv_) / m_;
-    const int j = (node - nv_) % m_;
-    const int h = mesh_.edgeHalfedge(e);
-    const double t = double(j + 1) / double(m_ + 1);
-    return (1 - t) * mesh_.position(mesh_.tail(h)) + t * mesh_.position(mesh_.head(h));
-  }
-
-  /// Steiner point j of edge(h) counted from tail(h).
-  int steinerAlong(int h, int j) const {
-    const int e = mesh_.edge(h);
-    const bool forward = mesh_.edgeHalfedge(e) == h;
-    return nv_ + e * m_ + (forward ? j : m_ - 1 - j);
-  }
-
-  /// Calls visit(node) for every neighbour of `node`.
-  template <class F>
-  void forNeighbours(int node, F&& visit) const {
-    if (node < nv_) {
-      const int h0 = mesh_.vertexHalfedge(node);
-      int h = h0;
-      do {
-        // Along the edge: first Steiner point (or the other vertex).
-        visit(m_ > 0 ? steinerAlong(h, 0) : mesh_.head(h));
-        // Across the face: Steiner points of the opposite edge.
-        const int opp = SurfaceMesh::next(h);
-        for (int j = 0; j < m_; ++j) visit(steinerAlong(opp, j));
-        h = mesh_.rotateCCW(h);
-      } while (h != h0);
-      return;
-    }
-    const int e = (node - nv_) / m_;
-    const int j = (node - nv_) % m_;
-    const int he = mesh_.edgeHalfedge(e);
-    visit(j == 0 ? mesh_.tail(he) : node - 1);
-    visit(j == m_ - 1 ? mesh_.head(he) : node + 1);
-    for (int h : {he, mesh_.twin(he)}) {
-      const int a = SurfaceMesh::next(h);
-      const int b = SurfaceMesh::prev(h);
-      visit(mesh_.head(a));  // opposite vertex
-      for (int k = 0; k < m_; ++k) {
-        visit(steinerAlong(a, k));
-        visit(steinerAlong(b, k));
-      }
-    }
-  }
-
- private:
-  const SurfaceMesh& mesh_;
-  int m_;
-  int nv_;
-};
-
-std::vector<double> dijkstra(const SurfaceMesh& mesh, const std::vector<int>& sources, int m, int* graph_nodes) {
-  const SteinerGraph g(mesh, m);
-  const int n = g.numNodes();
-  if (graph_nodes) *graph_nodes = n;
-  std::vector<double> dist(n, std::numeric_limits<double>::infinity());
-  std::vector<Vec3> pos(n);
-  for (int i = 0; i < n; ++i) pos[i] = g.position(i);
-  using Item = std::pair<double, int>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap;
-  for (int s : sources) {
-    dist[s] = 0;
-    heap.emplace(0.0, s);
-  }
-  while (!heap.empty()) {
-    const auto [d, u] = heap.top();
-    heap.pop();
-    if (d > dist[u]) continue;
-    const Vec3& pu = pos[u];
-    g.forNeighbours(u, [&](int w) {
-      const double nd = d + (pos[w] - pu).norm();
-      if (nd < dist[w]) {
-        dist[w] = nd;
-        heap.emplace(nd, w);
-      }
-    });
-  }
-  dist.resize(mesh.numVertices());
-  return dist;
+core::Registry<FieldSolver>& fieldSolvers() {
+  // Never destroyed: plugins' factories live in it until the process ends.
+  static auto* registry = new core::Registry<FieldSolver>(
+      "field_solver", {{"steiner", "ropecage_field_solvers.so"}, {"edge_graph", "ropecage_field_solvers.so"}});
+  return *registry;
 }
 
-class SteinerSolver final : public FieldSolver {
- public:
-  std::vector<double> distances(const SurfaceMesh& mesh, const std::vector<int>& sources, const FieldOptions& o,
-                                int* graph_nodes) const override {
-    if (o.steiner_points < 1)
-      throw InputError("field.steiner_points must be >= 1 for method 'steiner' (got " +
-                       std::to_string(o.steiner_points) + "); use method 'edge_graph' for none");
-    return dijkstra(mesh, sources, o.steiner_points, graph_nodes);
+std::unique_ptr<FieldSolver> makeFieldSolver(const FieldOptions& options, const std::string& context) {
+  return fieldSolvers().create(options.method, options.solver_options, context);
+}
+
+FieldOptions readFieldOptions(const YAML::Node& field) {
+  FieldOptions o;
+  if (!field || field.IsNull()) return o;
+  if (!field.IsMap()) throw InputError("config: 'field' must be a mapping");
+  YAML::Node solver(YAML::NodeType::Map);
+  for (const auto& kv : field) {
+    const std::string key = kv.first.as<std::string>();
+    try {
+      if (key == "method")
+        o.method = kv.second.as<std::string>();
+      else if (key == "ground_tolerance")
+        o.ground_tolerance = kv.second.as<double>();
+      else
+        solver[key] = YAML::Clone(kv.second);
+    } catch (const YAML::Exception&) {
+      throw InputError("config: 'field." + key + "' has the wrong type");
+    }
   }
-};
-
-class EdgeGraphSolver final : public FieldSolver {
- public:
-  std::vector<double> distances(const SurfaceMesh& mesh, const std::vector<int>& sources, const FieldOptions&,
-                                int* graph_nodes) const override {
-    return dijkstra(mesh, sources, 0, graph_nodes);
-  }
-};
-
-}  // namespace
-
-core::Registry<FieldSolver>& fieldSolvers() {
-  static core::Registry<FieldSolver>* registry = [] {
-    auto* r = new core::Registry<FieldSolver>();
-    r->add("steiner", [] { return std::make_unique<SteinerSolver>(); });
-    r->add("edge_graph", [] { return std::make_unique<EdgeGraphSolver>(); });
-    return r;
-  }();
-  return *registry;
+  o.solver_options = solver;
+  if (!(o.ground_tolerance >= 0) || !std::isfinite(o.ground_tolerance))
+    throw InputError("config: 'field.ground_tolerance' must be >= 0");
+  makeFieldSolver(o, "config: field");  // unknown method or bad solver option: InputError naming it
+  return o;
 }
 
 std::vector<int> groundVertices(const SurfaceMesh& mesh, const Vec3& up, double tolerance_fraction,
@@ -154,11 +63,11 @@ FieldResult computeField(const SurfaceMesh& mesh, const Vec3& up_in, const Field
   if (!(options.ground_tolerance >= 0) || !std::isfinite(options.ground_tolerance))
     throw InputError("field.ground_tolerance must be >= 0");
   const Vec3 up = up_in.normalized();
-  const auto solver = fieldSolvers().create(options.method);
+  const auto solver = makeFieldSolver(options);
   FieldResult r;
   r.method = options.method;
   r.sources = groundVertices(mesh, up, options.ground_tolerance, &r.ground_height);
-  r.values = solver->distances(mesh, r.sources, options, &r.graph_nodes);
+  r.values = solver->distances(mesh, r.sources, &r.graph_nodes);
   for (double v : r.values) {
     if (!std::isfinite(v)) throw InputError("field: a vertex is unreachable from the ground (disconnected mesh)");
     r.max_value = std::max(r.max_value, v);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "ropecage/core/plugin.hpp"
 #include "ropecage/core/shapes.hpp"
 #include "ropecage/topology/field.hpp"
 
@@ -14,7 +15,44 @@ core::SurfaceMesh sphere(int s) {
   auto soup = core::shapes::icosphere(1.0, s);
   return core::SurfaceMesh(soup.points, soup.triangles);
 }
+std::string message(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const core::InputError& e) {
+    return e.what();
+  }
+  return "(no InputError)";
+}
 }  // namespace
+
+TEST(Field, TheSolversComeFromTheirInTreePluginLoadedOnFirstUse) {
+  const auto m = sphere(1);
+  topology::FieldOptions o;
+  o.method = "edge_graph";
+  EXPECT_GT(topology::computeField(m, Vec3::UnitZ(), o).max_value, 0);
+  const std::string plugin = core::inTreePluginDir() + "/ropecage_field_solvers.so";
+  const auto entries = topology::fieldSolvers().entries();
+  ASSERT_EQ(entries.size(), 2u);
+  EXPECT_EQ(entries[0].name, "edge_graph");
+  EXPECT_EQ(entries[0].origin, plugin);
+  EXPECT_EQ(entries[1].name, "steiner");
+  EXPECT_EQ(entries[1].origin, plugin);
+  for (const auto& p : core::loadedPlugins())  // nothing else was needed, so nothing else was opened
+    EXPECT_EQ(p.path, plugin);
+  EXPECT_EQ(topology::makeFieldSolver(topology::FieldOptions{})->options()["steiner_points"].as<int>(), 2);
+}
+
+TEST(Field, ReadsItsConfigSectionAndHandsTheSolverItsOwnKeys) {
+  const auto o = topology::readFieldOptions(YAML::Load("{method: steiner, steiner_points: 3, ground_tolerance: 0.01}"));
+  EXPECT_EQ(o.method, "steiner");
+  EXPECT_EQ(o.ground_tolerance, 0.01);
+  EXPECT_EQ(topology::makeFieldSolver(o)->options()["steiner_points"].as<int>(), 3);
+  EXPECT_FALSE(o.solver_options["method"]);
+  EXPECT_EQ(message([] { topology::readFieldOptions(YAML::Load("{method: steiner, steiner_pts: 3}")); }),
+            "config: field: field_solver 'steiner': unknown key 'steiner_pts' (known: steiner_points)");
+  EXPECT_EQ(message([] { topology::readFieldOptions(YAML::Load("{ground_tolerance: low}")); }),
+            "config: 'field.ground_tolerance' has the wrong type");
+}
 
 TEST(Field, SourcesAreTheLowestVertices) {
   const auto m = sphere(3);
@@ -52,7 +90,7 @@ TEST(Field, SteinerPointsApproachTheGeodesicDistance) {
   double previous = meanRelativeError(m, edge.values);
   EXPECT_GT(previous, 0.04);  // measured: +6.3 %
   for (int k : {1, 2, 3, 5}) {
-    o.steiner_points = k;
+    o.solver_options = YAML::Load("{steiner_points: " + std::to_string(k) + "}");
     const auto st = topology::computeField(m, Vec3::UnitZ(), o);
     const double err = meanRelativeError(m, st.values);
     EXPECT_LT(err, previous) << k << " Steiner points";
@@ -74,11 +112,23 @@ TEST(Field, RejectsBadOptions) {
     topology::computeField(m, Vec3::UnitZ(), o);
     FAIL();
   } catch (const core::InputError& e) {
-    EXPECT_STREQ(e.what(), "unknown back-end 'heat' (known: edge_graph, steiner)");
+    const std::string plugin = core::inTreePluginDir() + "/ropecage_field_solvers.so";
+    EXPECT_EQ(e.what(), "field_solver: unknown back-end 'heat' (known: edge_graph (from " + plugin +
+                            "), steiner (from " + plugin + "))");
   }
   o.method = "steiner";
-  o.steiner_points = 0;
-  EXPECT_THROW(topology::computeField(m, Vec3::UnitZ(), o), core::InputError);
-  o.steiner_points = 2;
+  o.solver_options = YAML::Load("{steiner_points: 0}");
+  EXPECT_EQ(message([&] { topology::computeField(m, Vec3::UnitZ(), o); }),
+            "field: field_solver 'steiner': 'steiner_points' must be in [1, 64] (use method 'edge_graph' for none) "
+            "(got 0)");
+  o.solver_options = YAML::Load("{steiner_point: 3}");
+  EXPECT_EQ(message([&] { topology::computeField(m, Vec3::UnitZ(), o); }),
+            "field: field_solver 'steiner': unknown key 'steiner_point' (known: steiner_points)");
+  o.method = "edge_graph";
+  o.solver_options = YAML::Load("{steiner_points: 2}");
+  EXPECT_EQ(message([&] { topology::computeField(m, Vec3::UnitZ(), o); }),
+            "field: field_solver 'edge_graph': unknown key 'steiner_points' (this back-end takes no options)");
+  o.method = "steiner";
+  o.solver_options = YAML::Node();
   EXPECT_THROW(topology::computeField(m, Vec3::Zero(), o), core::InputError);
 }

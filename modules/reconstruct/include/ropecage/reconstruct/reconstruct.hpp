@@ -67,9 +67,13 @@ struct WrapOptions {
 
 struct ReconstructOptions {
   cloud::CloudOptions cloud;
-  /// Poisson back-end by name: pcl_poisson or open3d_poisson.
+  /// Surface back-end by name (reconstructor.hpp): pcl_poisson,
+  /// open3d_poisson, or one a plugin registers.
   std::string backend = "pcl_poisson";
-  PoissonOptions poisson;
+  /// The back-end's own options, validated by its factory (configs/
+  /// reconstruct.yaml `poisson:` without `backend`); null = its defaults.
+  /// (A YAML::Node copy shares the node: YAML::Clone before changing a copy.)
+  YAML::Node backend_options;
   TrimOptions trim;
   /// Keep only the connected component of the mesh that holds the object
   /// (most cloud points have their nearest mesh vertex on it).
@@ -84,7 +88,9 @@ struct ReconstructOptions {
 void validateOptions(const ReconstructOptions& options);
 
 /// Reads configs/reconstruct.yaml (every key optional; unknown sections,
-/// unknown keys and wrong types are rejected with the key's name).
+/// unknown keys and wrong types are rejected with the key's name). Its
+/// `plugins:` list (files relative to the config) is added to the extra
+/// plugins (core::addConfigPlugins) before the back-end is looked up.
 ReconstructOptions loadReconstructOptions(const std::string& path);
 
 /// What each step did to the surface.

@@ -9,11 +9,17 @@
 // Steiner points it is the plain edge-graph Dijkstra. The graph is never
 // stored: neighbours are generated from the halfedge mesh, so memory is
 // O(#nodes).
+//
+// The solvers are plugins (core::Registry "field_solver", docs/plugins.md):
+// "steiner" and "edge_graph" live in the in-tree plugin
+// ropecage_field_solvers.so, loaded the first time a field is computed.
 #pragma once
 
 #include <memory>
 #include <string>
 #include <vector>
+
+#include <yaml-cpp/yaml.h>
 
 #include "ropecage/core/mesh.hpp"
 #include "ropecage/core/registry.hpp"
@@ -21,12 +27,17 @@
 namespace ropecage::topology {
 
 struct FieldOptions {
-  /// Back-end: "steiner" (Kanai–Suzuki virtual paths) or "edge_graph"
-  /// (Dijkstra on mesh edges only; kept to measure the difference).
+  /// Back-end by name: "steiner" (Kanai–Suzuki virtual paths) or
+  /// "edge_graph" (Dijkstra on mesh edges only; kept to measure the
+  /// difference), or one a plugin registers.
   std::string method = "steiner";
-  /// Steiner points per edge for "steiner" (≥ 1; more = closer to exact
-  /// geodesics, slower). Ignored by "edge_graph".
-  int steiner_points = 2;
+  /// The back-end's own options, validated by its factory (unknown keys
+  /// rejected): the keys of configs/rings.yaml `field:` other than `method`
+  /// and `ground_tolerance`. "steiner": `steiner_points` (Steiner points per
+  /// edge, default 2, in [1, 64]; more = closer to exact geodesics, slower).
+  /// "edge_graph": none. Null = the back-end's defaults. (A YAML::Node copy
+  /// shares the node: use YAML::Clone before changing a copy.)
+  YAML::Node solver_options;
   /// Vertices whose height along `up` is within this fraction of the
   /// bounding-box diagonal of the lowest height are sources ("on the ground").
   double ground_tolerance = 1e-3;
@@ -42,23 +53,37 @@ struct FieldResult {
 };
 
 /// A field back-end: geodesic-like distances from `sources` to every vertex.
+/// Made by its factory from its own options; must be safe to call from
+/// several threads.
 class FieldSolver {
  public:
   virtual ~FieldSolver() = default;
   /// Returns one distance per vertex; `graph_nodes` receives the node count.
   virtual std::vector<double> distances(const core::SurfaceMesh& mesh, const std::vector<int>& sources,
-                                        const FieldOptions& options, int* graph_nodes) const = 0;
+                                        int* graph_nodes) const = 0;
+  /// The options it runs with, defaults filled in (for result files).
+  virtual YAML::Node options() const { return YAML::Node(YAML::NodeType::Map); }
 };
 
-/// Registry of field back-ends ("steiner", "edge_graph").
+/// Registry "field_solver"; in-tree: "steiner", "edge_graph" (ropecage_field_solvers.so).
 core::Registry<FieldSolver>& fieldSolvers();
+
+/// The back-end `options.method` made from `options.solver_options` (loads
+/// its plugin when needed). Throws InputError for an unknown method (listing
+/// the known ones) or a bad option, prefixed with `context` ("config: field").
+std::unique_ptr<FieldSolver> makeFieldSolver(const FieldOptions& options, const std::string& context = "field");
+
+/// Reads a `field:` mapping (configs/rings.yaml: method, ground_tolerance,
+/// and the solver's own keys) into FieldOptions and checks it by making the
+/// solver. Throws InputError naming the key.
+FieldOptions readFieldOptions(const YAML::Node& field);
 
 /// Vertices within options.ground_tolerance·diag of the lowest height along `up`.
 std::vector<int> groundVertices(const core::SurfaceMesh& mesh, const core::Vec3& up, double tolerance_fraction,
                                 double* ground_height = nullptr);
 
 /// One-shot: sources from `up`, then the chosen back-end. Throws InputError on
-/// bad options (unknown method, steiner_points < 1, up of zero length).
+/// bad options (unknown method, bad solver options, up of zero length).
 FieldResult computeField(const core::SurfaceMesh& mesh, const core::Vec3& up, const FieldOptions& options = {});
 
 }  // namespace ropecage::topology
