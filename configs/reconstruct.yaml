@@ -47,13 +47,14 @@ normals:                     # pcl::NormalEstimationOMP, each normal turned towa
   k: 20                      # neighbours of the PCA normal; >= 3
   threads: 0                 # OpenMP threads, 0 = all cores (the result does not depend on it); >= 0
 
-poisson:                     # surface reconstruction back-end
-  backend: pcl_poisson       # pcl_poisson (pcl::Poisson) | open3d_poisson (Open3D CreateFromPointCloudPoisson)
+poisson:                     # surface reconstruction back-end (a reconstructor plugin)
+  backend: pcl_poisson       # pcl_poisson (pcl::Poisson) | open3d_poisson (Open3D CreateFromPointCloudPoisson) | a plugin's
+  # Every other key of this section belongs to the back-end and is checked by it (unknown keys are rejected):
   depth: 7                   # octree depth (2^depth cells across the reconstruction cube); [1, 12]
-  scale: 1.1                 # reconstruction cube / bounding cube of the points; >= 1
-  samples_per_node: 5.0      # pcl_poisson: minimum points per octree node (noisy data: 1.5-5); > 0
-  point_weight: 4.0          # pcl_poisson: screening weight of the points; >= 0
-  threads: 1                 # solver threads; 1 = deterministic (multithreaded Open3D Poisson is reported to crash); >= 1
+  scale: 1.1                 # reconstruction cube / bounding cube of the points; [1, 100]
+  samples_per_node: 5.0      # pcl_poisson only (remove for open3d_poisson): minimum points per octree node (noisy data: 1.5-5); > 0
+  point_weight: 4.0          # pcl_poisson only (remove for open3d_poisson): screening weight of the points; >= 0
+  threads: 1                 # solver threads; 1 = deterministic (multithreaded Open3D Poisson is reported to crash); [1, 64]
 
 trim:                        # density trimming (back-ends that return densities: open3d_poisson)
   density_quantile: 0.02     # remove the vertices below this quantile of the densities (holes are filled by repair); 0 = off; [0, 1)
@@ -75,3 +76,9 @@ wrap:                        # CGAL alpha_wrap_3: watertight, manifold, no self-
   alpha_spacing: 3.0         # alpha = this × the object's mean point spacing; openings narrower than about alpha are closed; > 0
   offset_spacing: 0.3        # offset of the wrap from the surface = this × the spacing; > 0
   on_self_intersection: true # in fallback mode, also wrap when the repaired surface intersects itself
+
+# Extra plugin files (.so) with more back-ends, relative to this file; also
+# found through ROPECAGE_PLUGIN_PATH (colon-separated files or directories).
+# Loaded only when `poisson.backend` is not an in-tree one, e.g.
+# examples/plugin (ball pivoting): plugins: [../examples/plugin/build/ropecage_ball_pivoting.so]
+plugins: []

@@ -16,9 +16,10 @@ repair:                      # used only with --repair (CGAL Polygon Mesh Proces
   keep_largest_component_only: false  # drop every connected component except the largest
 
 field:                       # approximate geodesic distance (AGD) from the ground (paper §III-A)
-  method: steiner            # back-end: steiner (Kanai–Suzuki virtual paths) or edge_graph (Dijkstra on mesh edges only)
-  steiner_points: 2          # Steiner points per edge for steiner (>= 1; more = closer to exact geodesics, slower); edge_graph ignores it
+  method: steiner            # back-end (a field_solver plugin): steiner (Kanai–Suzuki virtual paths) or edge_graph (Dijkstra on mesh edges only)
   ground_tolerance: 0.001    # vertices within this fraction of the bbox diagonal of the lowest height along --up are the ground (sources); >= 0
+  # Every other key of this section belongs to the back-end and is checked by it (unknown keys are rejected):
+  steiner_points: 2          # steiner: Steiner points per edge, [1, 64] (more = closer to exact geodesics, slower); edge_graph takes no keys: remove it
 
 rings:                       # initial rings = isocurves of the field (paper §III-B)
   isovalues: 50              # k: uniform isovalues i/(k+1)·g_max, i = 1..k (the paper uses 50); >= 1
@@ -34,3 +35,8 @@ stretch:                     # stretching rings into closed geodesics (paper §I
 
 caging:                      # separating test and escape margin of each ring
   sweep_levels: 128          # uniform field levels in (0, g_max) for the isocurve-sweep estimate of the escape margin; >= 1
+
+# Extra plugin files (.so) with more back-ends, relative to this file; also
+# found through ROPECAGE_PLUGIN_PATH (colon-separated files or directories).
+# Loaded only when a back-end name is not an in-tree one (docs/plugins.md).
+plugins: []
