@@ -170,3 +170,15 @@ TEST(Plugin, TheInTreePluginDirectoryIsNextToLibropecageCore) {
     core_there = core_there || startsWith(e.path().filename().string(), "libropecage_core.so");
   EXPECT_TRUE(core_there) << dir;
 }
+
+TEST(Plugin, AnInTreeBackEndWhosePluginIsMissingNamesTheFile) {
+  core::Registry<ropecage_test::Shape> r("ghost_family", {{"ghost", "ropecage_ghost.so"}});
+  const std::string file = core::inTreePluginDir() + "/ropecage_ghost.so";
+  const std::string e1 = message([&] { r.create("ghost"); });
+  EXPECT_TRUE(startsWith(e1, "plugin '" + file + "': cannot be opened: ")) << e1;
+  // An unknown name still lists what is known, and says which in-tree plugin could not be loaded.
+  const std::string e2 = message([&] { r.create("wraith"); });
+  EXPECT_TRUE(startsWith(e2, "ghost_family: unknown back-end 'wraith' (known: none); plugin '" + file +
+                                 "': cannot be opened: "))
+      << e2;
+}
