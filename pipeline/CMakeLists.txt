@@ -7,14 +7,15 @@
 # Stage logic lives in libraries (socket-free, unit-tested with the
 # in-memory transport).
 
-# rc-plan's views front end: views (files or an LCM log) -> a closed mesh.
-add_library(ropecage_views_frontend src/views_frontend.cpp)
-target_link_libraries(ropecage_views_frontend PUBLIC ropecage::plan PRIVATE ropecage::reconstruct ropecage::sensing
-                      ropecage::transport spdlog::spdlog)
-target_compile_options(ropecage_views_frontend PRIVATE -Wall -Wextra)
+# rc-plan's views front end (views or an LCM log -> a closed mesh): a plugin,
+# so rc-plan on a mesh never loads PCL, Open3D, OpenCV or LCM.
+if(ROPECAGE_BUILD_LCM)
+  ropecage_in_tree_plugin(ropecage_views_frontend SOURCES src/views_frontend.cpp
+                          LINK ropecage::plan ropecage::reconstruct ropecage::sensing ropecage::transport spdlog::spdlog)
+endif()
 
 add_executable(rc-plan rc_plan.cpp)
-target_link_libraries(rc-plan PRIVATE ropecage::plan ropecage_views_frontend CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(rc-plan PRIVATE ropecage::plan CLI11::CLI11 spdlog::spdlog)
 
 if(ROPECAGE_BUILD_LCM)
   # Every stage: configuration, the one-status-per-input base, the ring and grasp stages, main().
@@ -29,7 +30,6 @@ if(ROPECAGE_BUILD_LCM)
                         PRIVATE spdlog::spdlog)
   target_compile_options(ropecage_reconstruct_stage PRIVATE -Wall -Wextra)
 
-  target_include_directories(rc-plan PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 
   add_executable(rc-rings rc_rings.cpp)
   target_link_libraries(rc-rings PRIVATE ropecage_stages)

@@ -18,8 +18,11 @@ find_package(OpenMP)
 # without processing them (transport).
 add_library(ropecage_sensing_types INTERFACE)
 add_library(ropecage::sensing_types ALIAS ropecage_sensing_types)
-target_include_directories(ropecage_sensing_types INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_include_directories(ropecage_sensing_types INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                                         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(ropecage_sensing_types INTERFACE ropecage::core Eigen3::Eigen)
+set_target_properties(ropecage_sensing_types PROPERTIES EXPORT_NAME sensing_types)
+install(TARGETS ropecage_sensing_types EXPORT ropecageTargets)
 
 ropecage_module(sensing
   SOURCES src/backproject.cpp src/depth_png.cpp src/frame_yaml.cpp src/pcl_io.cpp src/views.cpp src/raycast.cpp

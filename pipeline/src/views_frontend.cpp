@@ -1,8 +1,10 @@
 // The views front end of rc-plan: views (files or an LCM log) → a closed
-// mesh and result.json's reconstruction block. The one place rc-plan touches
-// PCL, Open3D, OpenCV and LCM.
+// mesh and result.json's reconstruction block, as the in-tree plugin
+// ropecage_views_frontend.so: the one place rc-plan touches PCL, Open3D,
+// OpenCV and LCM, loaded only when views are given.
 #include <spdlog/spdlog.h>
 
+#include "ropecage/core/plugin.hpp"
 #include "ropecage/plan/views.hpp"
 #include "ropecage/reconstruct/reconstruct.hpp"
 #include "ropecage/sensing/backproject.hpp"
@@ -41,7 +43,13 @@ json reconstructionJson(const reconstruct::ReconstructionResult& rc) {
 
 }  // namespace
 
-ReconstructedViews reconstructViews(const ViewsInput& in) {
+class Reconstruction final : public ViewsFrontEnd {
+ public:
+  explicit Reconstruction(const YAML::Node& options) { core::OptionReader(options).finish(); }
+  ReconstructedViews reconstruct(const ViewsInput& in) const override;
+};
+
+ReconstructedViews Reconstruction::reconstruct(const ViewsInput& in) const {
   ReconstructedViews out;
   core::Stopwatch sw;
   std::vector<sensing::View> views;
@@ -73,3 +81,8 @@ ReconstructedViews reconstructViews(const ViewsInput& in) {
 }
 
 }  // namespace ropecage::plan
+
+ROPECAGE_PLUGIN(registrar) {
+  registrar.add(ropecage::plan::viewsFrontEnds(), "reconstruct",
+                [](const YAML::Node& o) { return std::make_unique<ropecage::plan::Reconstruction>(o); });
+}

@@ -4,6 +4,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "ropecage/core/plugin.hpp"
 #include "ropecage/core/yaml.hpp"
 
 namespace ropecage::plan {
@@ -16,12 +17,13 @@ PlanConfig loadPlanConfig(const std::string& path) {
   PlanConfig c;
   if (!root || root.IsNull()) return c;
   if (!root.IsMap()) throw InputError("config: '" + path + "' must be a mapping of sections");
-  const std::set<std::string> sections{"load", "repair", "field", "rings", "stretch", "caging"};
+  const std::set<std::string> sections{"load", "repair", "field", "rings", "stretch", "caging", "plugins"};
   for (const auto& kv : root) {
     const std::string k = kv.first.as<std::string>();
     if (!sections.count(k))
-      throw InputError("config: unknown section '" + k + "' (known: caging, field, load, repair, rings, stretch)");
+      throw InputError("config: unknown section '" + k + "' (known: caging, field, load, plugins, repair, rings, stretch)");
   }
+  core::addConfigPlugins(root["plugins"], path);  // extra plugin files, relative to the config
   Section load(root, "load");
   load.get("weld", c.load.weld);
   load.get("weld_tolerance", c.load.weld_tolerance);
@@ -33,11 +35,7 @@ PlanConfig loadPlanConfig(const std::string& path) {
   repair.get("keep_largest_component_only", c.repair.keep_largest_component_only);
   repair.finish();
   auto& p = c.planner;
-  Section field(root, "field");
-  field.get("method", p.field.method);
-  field.get("steiner_points", p.field.steiner_points);
-  field.get("ground_tolerance", p.field.ground_tolerance);
-  field.finish();
+  p.field = topology::readFieldOptions(root["field"]);  // method, ground_tolerance, the solver's own keys
   Section rings(root, "rings");
   rings.get("isovalues", p.isovalues);
   rings.get("missed_branches", p.missed_branches);
@@ -56,7 +54,6 @@ PlanConfig loadPlanConfig(const std::string& path) {
   if (!(c.load.weld_tolerance >= 0)) throw InputError("config: 'load.weld_tolerance' must be >= 0");
   if (c.repair.max_hole_edges < 3) throw InputError("config: 'repair.max_hole_edges' must be >= 3");
   rings::validateOptions(p);
-  topology::fieldSolvers().create(p.field.method);  // unknown method: InputError with the known names
   return c;
 }
 

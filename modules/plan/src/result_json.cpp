@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include <yaml-cpp/yaml.h>
+
 namespace ropecage::plan {
 
 using core::Vec3;
@@ -14,6 +16,41 @@ json vec(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
 }  // namespace
 
 json number(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
+
+namespace {
+
+/// A YAML scalar, sequence or mapping as JSON (scalars as bool, int, number or string).
+json yamlJson(const YAML::Node& n) {
+  if (n.IsMap()) {
+    json j = json::object();
+    for (const auto& kv : n) j[kv.first.as<std::string>()] = yamlJson(kv.second);
+    return j;
+  }
+  if (n.IsSequence()) {
+    json j = json::array();
+    for (const auto& x : n) j.push_back(yamlJson(x));
+    return j;
+  }
+  if (!n.IsScalar()) return nullptr;
+  bool b;
+  long long i;
+  double d;
+  if (YAML::convert<bool>::decode(n, b)) return b;
+  if (YAML::convert<long long>::decode(n, i)) return i;
+  if (YAML::convert<double>::decode(n, d)) return number(d);
+  return n.as<std::string>();
+}
+
+/// The `field:` options as used: method, the solver's options with its defaults, ground_tolerance.
+json fieldOptionsJson(const topology::FieldOptions& f) {
+  json j{{"method", f.method}};
+  const json solver = yamlJson(topology::makeFieldSolver(f)->options());
+  if (solver.is_object()) j.update(solver);
+  j["ground_tolerance"] = f.ground_tolerance;
+  return j;
+}
+
+}  // namespace
 
 json ringJson(const rings::PlannedRing& ring, const std::vector<int>& vertex_ids) {
   auto gid = [&](int v) { return vertex_ids.empty() ? v : vertex_ids[v]; };
@@ -133,9 +170,7 @@ json resultJson(const PlanReport& r, const PlanConfig& config) {
                   {"repair", {{"fill_holes", config.repair.fill_holes},
                               {"fair_holes", config.repair.fair_holes},
                               {"max_hole_edges", config.repair.max_hole_edges},
-                              {"keep_largest_component_only", config.repair.keep_largest_component_only}}},{"field", {{"method", p.field.method},
-                             {"steiner_points", p.field.steiner_points},
-                             {"ground_tolerance", p.field.ground_tolerance}}},
+                              {"keep_largest_component_only", config.repair.keep_largest_component_only}}},{"field", fieldOptionsJson(p.field)},
                   {"rings", {{"isovalues", p.isovalues},
                              {"missed_branches", p.missed_branches},
                              {"merge_tolerance", p.merge_tolerance},

@@ -15,6 +15,7 @@
 
 #include "ropecage/core/log.hpp"
 #include "ropecage/core/mesh.hpp"
+#include "ropecage/core/registry.hpp"
 
 namespace ropecage::plan {
 
@@ -36,8 +37,21 @@ struct ReconstructedViews {
   core::Timings timings;        ///< load, reconstruct (ms)
 };
 
-/// Throws core::InputError naming what failed (a file, an event, the
-/// reconstruction's reason).
+/// The views front end: a plugin family ("views_front_end"), so that the
+/// heavy implementation is loaded only when views are given. The in-tree one,
+/// "reconstruct" (ropecage_views_frontend.so), loads the views with
+/// sensing, fuses them with reconstruct::reconstructFromViews and reads LCM
+/// logs with transport.
+class ViewsFrontEnd {
+ public:
+  virtual ~ViewsFrontEnd() = default;
+  /// Throws core::InputError naming what failed (a file, an event, the
+  /// reconstruction's reason).
+  virtual ReconstructedViews reconstruct(const ViewsInput& input) const = 0;
+};
+core::Registry<ViewsFrontEnd>& viewsFrontEnds();
+
+/// viewsFrontEnds().create("reconstruct")->reconstruct(input).
 ReconstructedViews reconstructViews(const ViewsInput& input);
 
 }  // namespace ropecage::plan
