@@ -61,7 +61,7 @@ int main(int argc, char** argv) {
   }
 
   spdlog::set_default_logger(spdlog::stderr_color_mt("rc-plan"));
-  try {
+  return core::runTool([&] {
     core::setLogLevel(log_level);
     const core::Vec3 up = core::parseDirection(up_text);
     plan::PlanConfig config = config_path.empty() ? plan::PlanConfig{} : plan::loadPlanConfig(config_path);
@@ -127,11 +127,5 @@ int main(int argc, char** argv) {
     if (failed) std::cout << ", " << failed << " component(s) failed (see result)";
     std::cout << '\n';
     return failed == static_cast<int>(mp.components.size()) && failed > 0 ? 2 : 0;
-  } catch (const core::InputError& e) {
-    spdlog::error("{}", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    spdlog::critical("internal error: {}", e.what());
-    return 1;
-  }
+  });
 }

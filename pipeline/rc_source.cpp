@@ -81,7 +81,7 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   spdlog::set_default_logger(spdlog::stderr_color_mt("rc-source"));
-  try {
+  return core::runTool([&] {
     pipeline::PipelineConfig pc;
     if (!config.empty()) pc = pipeline::loadPipelineConfig(config);
     if (url_given) pc.lcm_url = lcm_url;
@@ -155,11 +155,5 @@ int main(int argc, char** argv) {
       }
     }
     return 0;
-  } catch (const core::InputError& e) {
-    spdlog::error("{}", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    spdlog::critical("internal error: {}", e.what());
-    return 1;
-  }
+  });
 }

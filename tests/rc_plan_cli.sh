@@ -20,33 +20,15 @@ WORK=$4
 CONFIG=${5:-}
 MESHES=$DATA/meshes
 
+HARNESS="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)/support/cli.sh"
 rm -rf "$WORK" && mkdir -p "$WORK" && cd "$WORK" || { echo "cannot create $WORK" >&2; exit 1; }
 
 HAVE_PYTHON=0
 if [ -z "${RC_PLAN_NO_PYTHON:-}" ] && command -v python3 >/dev/null 2>&1 && python3 -c 'import json' >/dev/null 2>&1; then HAVE_PYTHON=1; fi
 
-fail() {
-  echo "FAIL [$CASE]: $*" >&2
-  for f in stdout.txt stderr.txt; do
-    [ -f "$f" ] && { echo "---- $f" >&2; cat "$f" >&2; }
-  done
-  exit 1
-}
-
-# check CODE STREAM TEXT -- COMMAND...
-# Runs COMMAND with stdout/stderr captured in stdout.txt/stderr.txt, then
-# asserts the exit code is exactly CODE and STREAM (stdout|stderr) contains
-# TEXT (a fixed string).
-check() {
-  local code=$1 stream=$2 text=$3
-  shift 3
-  [ "$1" = "--" ] && shift
-  echo "+ $* (expect exit $code, $stream contains '$text')"
-  "$@" >stdout.txt 2>stderr.txt
-  local rc=$?
-  [ "$rc" -eq "$code" ] || fail "exit code $rc, expected $code: $*"
-  grep -qF -- "$text" "$stream.txt" || fail "$stream does not contain '$text': $*"
-}
+# fail, check: the shared harness.
+# shellcheck source=tests/support/cli.sh
+source "$HARNESS"
 
 # reject TEXT MESH [ARGS...]: rc-plan must exit 2 naming the problem on
 # stderr, and must not write result.json.

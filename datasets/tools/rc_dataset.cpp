@@ -288,7 +288,7 @@ int main(int argc, char** argv) {
   }
 
   spdlog::set_default_logger(spdlog::stderr_color_mt("rc-dataset"));
-  try {
+  return core::runTool([&] {
     core::setLogLevel(log_level);
     if (sim->parsed()) {
       checkFormat(format);
@@ -445,11 +445,5 @@ int main(int argc, char** argv) {
       return 0;
     }
     return 2;
-  } catch (const InputError& e) {
-    spdlog::error("{}", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    spdlog::critical("internal error: {}", e.what());
-    return 1;
-  }
+  });
 }

@@ -17,27 +17,12 @@ RC=$2
 DATA=$3
 WORK=$4
 
+HARNESS="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)/../../tests/support/cli.sh"
 rm -rf "$WORK" && mkdir -p "$WORK" && cd "$WORK" || { echo "cannot create $WORK" >&2; exit 1; }
 
-fail() {
-  echo "FAIL [$CASE]: $*" >&2
-  for f in stdout.txt stderr.txt; do
-    [ -f "$f" ] && { echo "---- $f" >&2; cat "$f" >&2; }
-  done
-  exit 1
-}
-
-# check CODE STREAM TEXT -- COMMAND...
-check() {
-  local code=$1 stream=$2 text=$3
-  shift 3
-  [ "$1" = "--" ] && shift
-  echo "+ $* (expect exit $code, $stream contains '$text')"
-  "$@" >stdout.txt 2>stderr.txt
-  local rc=$?
-  [ "$rc" -eq "$code" ] || fail "exit code $rc, expected $code: $*"
-  grep -qF -- "$text" "$stream.txt" || fail "$stream does not contain '$text': $*"
-}
+# fail, check: the shared harness.
+# shellcheck source=tests/support/cli.sh
+source "$HARNESS"
 
 # reject TEXT ARGS...: exit 2, TEXT on stderr, no out.lcmlog written.
 reject() {

@@ -8,7 +8,8 @@ ropecage_module(core
   DEPS Eigen3::Eigen spdlog::spdlog yaml-cpp
   PRIVATE_DEPS CGAL::CGAL CGAL::Eigen3_support ${CMAKE_DL_LIBS}
   TESTS test/test_mesh.cpp test/test_io.cpp test/test_validate.cpp test/test_repair.cpp test/test_shapes.cpp
-        test/test_registry.cpp test/test_plugin.cpp)
+        test/test_registry.cpp test/test_plugin.cpp
+  TEST_DEPS ropecage::testing)
 
 if(TARGET test_core)
   # Plugins built for test_plugin.cpp (not installed): a "shape" registry in a

@@ -30,7 +30,7 @@ int stageMain(int argc, char** argv, const std::string& name, const std::string&
     return app.exit(e) == 0 ? 0 : 2;
   }
   spdlog::set_default_logger(spdlog::stderr_color_mt(name));
-  try {
+  return core::runTool([&] {
     core::setLogLevel(log_level);
     PipelineConfig pc;
     if (!pipeline_config.empty()) pc = loadPipelineConfig(pipeline_config);
@@ -44,16 +44,7 @@ int stageMain(int argc, char** argv, const std::string& name, const std::string&
     spdlog::info("stopping after {} inputs", stage->handled());
     spdlog::default_logger()->flush();
     return 0;
-  } catch (const core::InputError& e) {
-    spdlog::error("{}", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    spdlog::critical("internal error: {}", e.what());
-    return 1;
-  } catch (...) {
-    spdlog::critical("internal error: unknown exception");
-    return 1;
-  }
+  });
 }
 
 }  // namespace ropecage::pipeline

@@ -13,6 +13,22 @@ void setLogLevel(const std::string& level) {
   spdlog::set_level(l);
 }
 
+int runTool(const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const InputError& e) {
+    spdlog::error("{}", e.what());
+  } catch (const std::exception& e) {
+    spdlog::critical("internal error: {}", e.what());
+    return 1;
+  } catch (...) {
+    spdlog::critical("internal error: unknown exception");
+    return 1;
+  }
+  spdlog::default_logger()->flush();
+  return 2;
+}
+
 Progress::Progress(std::string task, double total, double interval_s)
     : task_(std::move(task)), total_(total), interval_s_(interval_s) {}
 

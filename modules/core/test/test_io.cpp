@@ -11,6 +11,7 @@
 
 #include "ropecage/core/io.hpp"
 #include "ropecage/core/validate.hpp"
+#include "ropecage/testing/files.hpp"
 
 using namespace ropecage::core;
 namespace fs = std::filesystem;
@@ -19,28 +20,9 @@ namespace {
 
 const std::string kMeshes = std::string(ROPECAGE_DATA_DIR) + "/meshes";
 
-fs::path tempDir() { return fs::temp_directory_path() / ("ropecage_test_io_" + std::to_string(::getpid())); }
-
-std::string tempPath(const std::string& name) {
-  fs::create_directories(tempDir());
-  return (tempDir() / name).string();
-}
-
-/// Removes this process' temporary files after the tests.
-class TempDirCleanup : public ::testing::Environment {
- public:
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(tempDir(), ec);
-  }
-};
-[[maybe_unused]] ::testing::Environment* const kCleanup = ::testing::AddGlobalTestEnvironment(new TempDirCleanup);
-
+using ropecage::test::tempPath;
 std::string writeFile(const std::string& name, const std::string& content) {
-  const std::string path = tempPath(name);
-  std::ofstream out(path, std::ios::binary);
-  out << content;
-  return path;
+  return ropecage::test::writeTemp(name, content);
 }
 
 /// Loads `path`, expecting an InputError whose message contains the path and `phrase`.

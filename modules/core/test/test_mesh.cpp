@@ -4,31 +4,16 @@
 #include <set>
 
 #include "ropecage/core/mesh.hpp"
+#include "ropecage/testing/meshes.hpp"
 
 using namespace ropecage::core;
 
 namespace {
 
-TriangleSoup tetrahedron() {
-  TriangleSoup s;
-  s.points = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)};
-  s.triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
-  return s;
-}
+using ropecage::test::octahedron;
+using ropecage::test::tetrahedron;
 
-TriangleSoup octahedron(const Vec3& c = Vec3::Zero()) {
-  TriangleSoup s;
-  s.points = {c + Vec3(1, 0, 0), c + Vec3(-1, 0, 0), c + Vec3(0, 1, 0),
-              c + Vec3(0, -1, 0), c + Vec3(0, 0, 1), c + Vec3(0, 0, -1)};
-  for (int sx = 0; sx < 2; ++sx)
-    for (int sy = 0; sy < 2; ++sy)
-      for (int sz = 0; sz < 2; ++sz) {
-        int a = sx, b = 2 + sy, cc = 4 + sz;
-        if ((sx + sy + sz) % 2 == 1) std::swap(b, cc);
-        s.triangles.push_back({a, b, cc});
-      }
-  return s;
-}
+
 
 /// Unit cube [0,1]^3, vertex index x + 2y + 4z, two outward triangles per side.
 TriangleSoup cube() {

@@ -10,6 +10,7 @@
 
 #include "ropecage/core/plugin.hpp"
 #include "shapes.hpp"
+#include "ropecage/testing/errors.hpp"
 
 namespace fs = std::filesystem;
 using namespace ropecage;
@@ -17,18 +18,12 @@ using ropecage_test::shapes;
 
 namespace {
 
+const auto message = ropecage::test::inputErrorMessage;
+
 const std::string kDir = ROPECAGE_TEST_PLUGIN_DIR;
 const std::string kGood = fs::canonical(kDir + "/good/test_shapes_plugin.so").string();
 const std::string kBad = kDir + "/bad";
 
-std::string message(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const core::InputError& e) {
-    return e.what();
-  }
-  return "(no InputError)";
-}
 
 bool startsWith(const std::string& s, const std::string& prefix) { return s.rfind(prefix, 0) == 0; }
 

@@ -1,12 +1,15 @@
 #include <gtest/gtest.h>
 
 #include "ropecage/core/registry.hpp"
+#include "ropecage/testing/errors.hpp"
 
 using ropecage::core::InputError;
 using ropecage::core::OptionReader;
 using ropecage::core::Registry;
 
 namespace {
+
+const auto message = ropecage::test::inputErrorMessage;
 struct Shape {
   virtual ~Shape() = default;
   virtual int corners() const = 0;
@@ -17,14 +20,6 @@ struct Polygon : Shape {
   int n;
 };
 
-std::string message(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no InputError)";
-}
 }  // namespace
 
 TEST(Registry, CreatesByNameAndRejectsUnknownWithKnownListAndOrigins) {

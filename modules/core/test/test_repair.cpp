@@ -5,31 +5,18 @@
 #include "ropecage/core/io.hpp"
 #include "ropecage/core/repair.hpp"
 #include "ropecage/core/validate.hpp"
+#include "ropecage/testing/meshes.hpp"
 
 using namespace ropecage::core;
 
 namespace {
 
+using ropecage::test::openTube;
+
 const std::string kMeshes = std::string(ROPECAGE_DATA_DIR) + "/meshes";
 
 TriangleSoup load(const std::string& name) { return loadMesh(kMeshes + "/" + name).soup; }
 
-/// Open tube around z (radius 1, height 0.5 per ring), outward, no caps.
-TriangleSoup openTube(int segments, int rings) {
-  TriangleSoup s;
-  for (int i = 0; i <= rings; ++i)
-    for (int j = 0; j < segments; ++j) {
-      const double a = 2 * M_PI * j / segments;
-      s.points.emplace_back(std::cos(a), std::sin(a), 0.5 * i);
-    }
-  for (int i = 0; i < rings; ++i)
-    for (int j = 0; j < segments; ++j) {
-      const int a = i * segments + j, b = i * segments + (j + 1) % segments;
-      s.triangles.push_back({a, b, b + segments});
-      s.triangles.push_back({a, b + segments, a + segments});
-    }
-  return s;
-}
 
 double volume(const TriangleSoup& s) {
   double v = 0;

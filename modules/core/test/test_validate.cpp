@@ -6,50 +6,20 @@
 
 #include "ropecage/core/io.hpp"
 #include "ropecage/core/validate.hpp"
+#include "ropecage/testing/meshes.hpp"
 
 using namespace ropecage::core;
 
 namespace {
 
+using ropecage::test::octahedron;
+using ropecage::test::tetrahedron;
+using ropecage::test::openTube;
+
 const std::string kMeshes = std::string(ROPECAGE_DATA_DIR) + "/meshes";
 
-TriangleSoup octahedron(const Vec3& c = Vec3::Zero(), double r = 1) {
-  TriangleSoup s;
-  s.points = {c + Vec3(r, 0, 0), c + Vec3(-r, 0, 0), c + Vec3(0, r, 0),
-              c + Vec3(0, -r, 0), c + Vec3(0, 0, r), c + Vec3(0, 0, -r)};
-  for (int sx = 0; sx < 2; ++sx)
-    for (int sy = 0; sy < 2; ++sy)
-      for (int sz = 0; sz < 2; ++sz) {
-        int a = sx, b = 2 + sy, cc = 4 + sz;
-        if ((sx + sy + sz) % 2 == 1) std::swap(b, cc);
-        s.triangles.push_back({a, b, cc});
-      }
-  return s;
-}
 
-TriangleSoup tetrahedron(const Vec3& o) {
-  TriangleSoup s;
-  s.points = {o, o + Vec3(1, 0, 0), o + Vec3(0, 1, 0), o + Vec3(0, 0, 1)};
-  s.triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
-  return s;
-}
 
-/// Open tube around z: `segments` around, `rings` + 1 vertex rings, no caps.
-TriangleSoup openTube(int segments, int rings) {
-  TriangleSoup s;
-  for (int i = 0; i <= rings; ++i)
-    for (int j = 0; j < segments; ++j) {
-      const double a = 2 * M_PI * j / segments;
-      s.points.emplace_back(std::cos(a), std::sin(a), 0.5 * i);
-    }
-  for (int i = 0; i < rings; ++i)
-    for (int j = 0; j < segments; ++j) {
-      const int a = i * segments + j, b = i * segments + (j + 1) % segments;
-      s.triangles.push_back({a, b, b + segments});
-      s.triangles.push_back({a, b + segments, a + segments});
-    }
-  return s;
-}
 
 void append(TriangleSoup& a, const TriangleSoup& b) {
   const int off = static_cast<int>(a.points.size());

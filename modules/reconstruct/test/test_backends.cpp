@@ -8,11 +8,14 @@
 #include "ropecage/core/validate.hpp"
 #include "ropecage/reconstruct/reconstructor.hpp"
 #include "ropecage/reconstruct/surface.hpp"
+#include "ropecage/testing/errors.hpp"
 
 using namespace ropecage;
 using core::Vec3;
 
 namespace {
+
+const auto message = ropecage::test::inputErrorMessage;
 
 /// Exact oriented samples of a sphere of radius r at c.
 reconstruct::OrientedPoints spherePoints(double r, const Vec3& c, int n) {
@@ -23,14 +26,6 @@ reconstruct::OrientedPoints spherePoints(double r, const Vec3& c, int n) {
   return in;
 }
 
-std::string message(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const core::InputError& e) {
-    return e.what();
-  }
-  return "(no InputError)";
-}
 
 }  // namespace
 

@@ -25,6 +25,7 @@
 #include "ropecage/sensing/simulator.hpp"
 #include "ropecage/sensing/views.hpp"
 #include "ropecage/testing/files.hpp"
+#include "ropecage/testing/errors.hpp"
 
 using namespace ropecage;
 using namespace ropecage::sensing;
@@ -48,16 +49,7 @@ Eigen::Isometry3d somePose() {
   return pose;
 }
 
-/// Expects `f` to throw core::InputError whose message contains every one of `texts`.
-template <typename F>
-void expectInputError(F f, std::initializer_list<std::string> texts) {
-  try {
-    f();
-    ADD_FAILURE() << "no InputError";
-  } catch (const core::InputError& e) {
-    for (const auto& t : texts) EXPECT_NE(std::string(e.what()).find(t), std::string::npos) << e.what();
-  }
-}
+using ropecage::test::expectInputError;
 
 const char* kPcdHeader =
     "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 3\nHEIGHT 1\n";

@@ -6,22 +6,17 @@
 #include "ropecage/core/plugin.hpp"
 #include "ropecage/core/shapes.hpp"
 #include "ropecage/topology/field.hpp"
+#include "ropecage/testing/errors.hpp"
 
 using namespace ropecage;
 using core::Vec3;
 
 namespace {
+
+const auto message = ropecage::test::inputErrorMessage;
 core::SurfaceMesh sphere(int s) {
   auto soup = core::shapes::icosphere(1.0, s);
   return core::SurfaceMesh(soup.points, soup.triangles);
-}
-std::string message(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const core::InputError& e) {
-    return e.what();
-  }
-  return "(no InputError)";
 }
 }  // namespace
 

@@ -18,6 +18,7 @@
 #include "ropecage/testing/files.hpp"
 #include "ropecage/transport/log.hpp"
 #include "ropecage/transport/views.hpp"
+#include "ropecage/testing/errors.hpp"
 
 using namespace ropecage;
 using namespace ropecage::sensing;
@@ -37,16 +38,7 @@ void spit(const std::string& path, const std::string& bytes) {
   out << bytes;
 }
 
-/// Expects `f` to throw core::InputError whose message contains `text`.
-template <typename F>
-void expectInputError(F f, const std::string& text) {
-  try {
-    f();
-    ADD_FAILURE() << "no InputError (expected one mentioning '" << text << "')";
-  } catch (const core::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
-  }
-}
+using ropecage::test::expectInputError;
 
 template <typename T>
 bool sameBits(const std::vector<T>& a, const std::vector<T>& b) {
@@ -187,23 +179,23 @@ TEST(Log, DepthOverInt16IsRejected) {
   DepthFrame f;
   f.intrinsics = Intrinsics{2, 1, 1, 1, 0.5, 0};
   f.depth = {1, 40000};
-  expectInputError([&] { toLcm(f); }, "> 32767");
+  expectInputError([&] { toLcm(f); }, {"> 32767"});
   f.depth = {1};
-  expectInputError([&] { toLcm(f); }, "1 depth values for a 2x1 image");
+  expectInputError([&] { toLcm(f); }, {"1 depth values for a 2x1 image"});
   View c = oddView();
   c.width = 5;
-  expectInputError([&] { toLcm(c); }, "does not match 12 points");
+  expectInputError([&] { toLcm(c); }, {"does not match 12 points"});
 }
 
 TEST(Log, CorruptLogsAreInputErrors) {
   const std::string garbage = tempPath("garbage.lcmlog");
   spit(garbage, std::string(1000, 'x'));
-  expectInputError([&] { readLog(garbage); }, garbage);
+  expectInputError([&] { readLog(garbage); }, {garbage});
   const std::string empty = tempPath("empty.lcmlog");
   spit(empty, "");
-  expectInputError([&] { readLog(empty); }, empty);
-  expectInputError([&] { readLog(tempPath("missing.lcmlog")); }, "missing.lcmlog: no such log file");
-  expectInputError([&] { LogWriter w(tempPath("no/such/dir/x.lcmlog")); }, "does not exist");
+  expectInputError([&] { readLog(empty); }, {empty});
+  expectInputError([&] { readLog(tempPath("missing.lcmlog")); }, {"missing.lcmlog: no such log file"});
+  expectInputError([&] { LogWriter w(tempPath("no/such/dir/x.lcmlog")); }, {"does not exist"});
 
   // A log cut in the middle of an event: the complete events before it are read.
   const std::string whole = tempPath("whole.lcmlog");
@@ -218,31 +210,31 @@ TEST(Log, CorruptLogsAreInputErrors) {
   huge[24] = 0x7f;  // data length of event 0 ~ 2^31
   const std::string claim = tempPath("claim.lcmlog");
   spit(claim, huge);
-  expectInputError([&] { readLog(claim); }, "bytes left in the file");
+  expectInputError([&] { readLog(claim); }, {"bytes left in the file"});
   std::string desync = bytes;
   desync[0] = 0;
   spit(claim, desync);
-  expectInputError([&] { readLog(claim); }, "event 0 at byte 0: bad sync word");
+  expectInputError([&] { readLog(claim); }, {"event 0 at byte 0: bad sync word"});
 
   // Payload damage: a wrong type, a truncated payload, an absurd array count.
   auto events = readLog(whole);
-  expectInputError([&] { decodeView(events[0], "whole event 0"); }, "whole event 0: channel ROPECAGE_DEPTH does not carry a point_cloud_t");
+  expectInputError([&] { decodeView(events[0], "whole event 0"); }, {"whole event 0: channel ROPECAGE_DEPTH does not carry a point_cloud_t"});
   LogEvent e = events[0];
   e.data.resize(e.data.size() / 2);
-  expectInputError([&] { decodeDepthFrame(e, "half"); }, "half: truncated or corrupt depth_frame_t");
+  expectInputError([&] { decodeDepthFrame(e, "half"); }, {"half: truncated or corrupt depth_frame_t"});
   e = events[0];
   const size_t name_len = 6;  // "world" + NUL
   const size_t count_at = 8 + 16 + 4 + name_len + 56 + 8 + 40;
   ASSERT_EQ(e.data[count_at + 3] | (e.data[count_at + 2] << 8), 160 * 120);
   e.data[count_at] = 0x7f;  // num_pixels ~ 2e9: must not allocate gigabytes
-  expectInputError([&] { decodeDepthFrame(e, "big"); }, "big: truncated or corrupt");
+  expectInputError([&] { decodeDepthFrame(e, "big"); }, {"big: truncated or corrupt"});
   e.data[count_at] = 0xff;  // negative count
-  expectInputError([&] { decodeDepthFrame(e, "negative"); }, "negative: truncated or corrupt");
+  expectInputError([&] { decodeDepthFrame(e, "negative"); }, {"negative: truncated or corrupt"});
   LogEvent junk;
   junk.channel = "X";
   junk.data = {1, 2, 3};
   EXPECT_EQ(junk.type(), "unknown");
-  expectInputError([&] { decodeDepthFrame(junk); }, "fingerprint mismatch");
+  expectInputError([&] { decodeDepthFrame(junk); }, {"fingerprint mismatch"});
 }
 
 // ------------------------------------------------------------ bundled datasets

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <chrono>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -13,6 +14,12 @@ namespace ropecage::core {
 /// Sets the global log level from a name (trace, debug, info, warn, error, off);
 /// throws InputError on an unknown name.
 void setLogLevel(const std::string& level);
+
+/// Runs the body of a command-line tool with the exit codes every ropecage
+/// executable uses: the body's own return value; 2 for bad input
+/// (core::InputError, logged as an error); 1 for an internal error (any other
+/// exception, logged as critical, "internal error: …").
+int runTool(const std::function<int()>& body);
 
 /// Wall-clock stopwatch in milliseconds.
 class Stopwatch {

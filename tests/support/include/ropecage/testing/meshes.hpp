@@ -1,6 +1,6 @@
 // ropecage/testing/meshes.hpp — tiny meshes built in code for tests, with
-// known answers (closed octahedron: V 6, E 12, F 8, genus 0; an open tube:
-// two border loops).
+// known answers (closed octahedron: V 6, E 12, F 8, genus 0; tetrahedron:
+// V 4, F 4; an open tube: two border loops).
 #pragma once
 
 #include <cmath>
@@ -10,12 +10,12 @@
 
 namespace ropecage::test {
 
-/// Closed, outward-oriented octahedron with unit "radius" centred at c.
-inline core::TriangleSoup octahedron(const core::Vec3& c = core::Vec3::Zero()) {
+/// Closed, outward-oriented octahedron of "radius" r centred at c.
+inline core::TriangleSoup octahedron(const core::Vec3& c = core::Vec3::Zero(), double r = 1) {
   using core::Vec3;
   core::TriangleSoup s;
-  s.points = {c + Vec3(1, 0, 0), c + Vec3(-1, 0, 0), c + Vec3(0, 1, 0),
-              c + Vec3(0, -1, 0), c + Vec3(0, 0, 1), c + Vec3(0, 0, -1)};
+  s.points = {c + Vec3(r, 0, 0), c + Vec3(-r, 0, 0), c + Vec3(0, r, 0),
+              c + Vec3(0, -r, 0), c + Vec3(0, 0, r), c + Vec3(0, 0, -r)};
   for (int sx = 0; sx < 2; ++sx)
     for (int sy = 0; sy < 2; ++sy)
       for (int sz = 0; sz < 2; ++sz) {
@@ -23,6 +23,16 @@ inline core::TriangleSoup octahedron(const core::Vec3& c = core::Vec3::Zero()) {
         if ((sx + sy + sz) % 2 == 1) std::swap(b, cc);
         s.triangles.push_back({a, b, cc});
       }
+  return s;
+}
+
+/// Closed, outward-oriented tetrahedron with its right-angle corner at o
+/// and unit legs along +x, +y, +z.
+inline core::TriangleSoup tetrahedron(const core::Vec3& o = core::Vec3::Zero()) {
+  using core::Vec3;
+  core::TriangleSoup s;
+  s.points = {o, o + Vec3(1, 0, 0), o + Vec3(0, 1, 0), o + Vec3(0, 0, 1)};
+  s.triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
   return s;
 }
 
