@@ -68,6 +68,8 @@ add_subdirectory(modules/grasp)
 if(ROPECAGE_BUILD_LCM)
   add_subdirectory(modules/transport)
 endif()
+# Result pages (HTML with three.js) and their PNGs by headless Chromium.
+add_subdirectory(modules/report)
 add_subdirectory(pipeline)
 if(ROPECAGE_BUILD_TESTS)
   add_subdirectory(tests)
