@@ -6,7 +6,7 @@ target_link_libraries(ropecage_planio PUBLIC ropecage::reconstruct ropecage::clo
 target_compile_options(ropecage_planio PRIVATE -Wall -Wextra)
 
 add_executable(rc-plan rc_plan.cpp)
-target_link_libraries(rc-plan PRIVATE ropecage_planio CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(rc-plan PRIVATE ropecage_planio ropecage::report CLI11::CLI11 spdlog::spdlog)
 
 if(ROPECAGE_BUILD_LCM)
   # Stage logic (socket-free, unit-tested with the in-memory transport) and the stage executables.
@@ -32,7 +32,7 @@ if(ROPECAGE_BUILD_LCM)
   target_link_libraries(rc-source PRIVATE ropecage_stages ropecage::dataset CLI11::CLI11 spdlog::spdlog)
 
   add_executable(rc-collect rc_collect.cpp)
-  target_link_libraries(rc-collect PRIVATE ropecage_stages CLI11::CLI11)
+  target_link_libraries(rc-collect PRIVATE ropecage_stages ropecage::report CLI11::CLI11)
 
   add_executable(rc-launch rc_launch.cpp)
   target_link_libraries(rc-launch PRIVATE CLI11::CLI11 yaml-cpp)

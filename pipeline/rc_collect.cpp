@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <set>
 
 #include <CLI/CLI.hpp>
@@ -18,8 +19,10 @@
 #include "ropecage/mesh_t.hpp"
 #include "ropecage/point_cloud_t.hpp"
 #include "ropecage/pipeline/stages.hpp"
+#include "ropecage/report/page.hpp"
 #include "ropecage/ring_set_t.hpp"
 #include "ropecage/stage_status_t.hpp"
+#include "ropecage/transport/convert.hpp"
 #include "ropecage/transport/transport.hpp"
 
 using namespace ropecage;
@@ -36,17 +39,53 @@ struct Frame {
   double latency_ms = -1;
   bool done = false;
   bool buffered = false;
+  std::optional<transport::MeshInput> mesh;  ///< the ring set's mesh (kept for --html)
 };
+
+// --html: the frames as a result in rc-plan's format, one component (and one
+// mesh) per frame that reached the ring stage or failed, for report::writePage.
+// (Until rc-collect writes rc-plan's JSON itself; then this goes.)
+json asPlanResult(const std::map<std::int64_t, Frame>& frames, std::vector<core::TriangleSoup>& meshes) {
+  json comps = json::array();
+  json up = {0, 0, 1};
+  for (const auto& [seq, f] : frames) {
+    if (f.buffered) continue;
+    json c{{"index", comps.size()}, {"label", "frame " + std::to_string(seq)}};
+    if (f.rings.is_null()) {
+      if (f.errors.empty()) continue;
+      c["status"] = "error";
+      c["error"] = f.errors.back()["stage"].get<std::string>() + ": " + f.errors.back()["reason"].get<std::string>();
+      meshes.emplace_back();
+    } else {
+      c["status"] = "ok";
+      c["rings"] = f.rings["rings"];
+      if (!f.grasps.is_null()) {
+        c["grasps"] = f.grasps["grasps"];
+        c["grasp_status"] = f.grasps["status"];
+      }
+      if (f.mesh) {
+        c["mesh"] = {{"ground_height", f.mesh->ground_height}, {"up", {f.mesh->up.x(), f.mesh->up.y(), f.mesh->up.z()}}};
+        up = c["mesh"]["up"];
+        meshes.push_back(f.mesh->soup);
+      } else {
+        meshes.emplace_back();
+      }
+    }
+    comps.push_back(c);
+  }
+  return {{"input", {{"path", "rc-collect: " + std::to_string(comps.size()) + " frame(s)"}}}, {"up", up}, {"components", comps}};
+}
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"rc-collect: write every ring/grasp set and error status of a running pipeline to JSON"};
-  std::string config, out = "results.json", final_stage = "grasps", input = "cloud", lcm_url;
+  std::string config, out = "results.json", final_stage = "grasps", input = "cloud", lcm_url, html;
   int expect = 0;
   double timeout_s = 60;
   bool url_given = false;
   app.add_option("--config", config, "pipeline YAML (channels, LCM URL)");
   app.add_option("--out", out, "JSON file to write")->capture_default_str();
+  app.add_option("--html", html, "also a self-contained page of every frame's mesh, rings and grasps (three.js)");
   app.add_option("--final", final_stage, "last stage of the pipeline: rings or grasps")
       ->check(CLI::IsMember({"rings", "grasps"}))
       ->capture_default_str();
@@ -122,6 +161,11 @@ int main(int argc, char** argv) {
                              {"points", r.points}});
           auto& f = frames[m.header.seq];
           f.rings = {{"seq", m.header.seq}, {"rings", rings}, {"mesh_triangles", m.mesh.num_triangles}};
+          if (!html.empty()) try {
+              f.mesh = transport::fromMeshMessage(m.mesh);
+            } catch (const core::InputError& e) {
+              std::cerr << "rc-collect: frame " << m.header.seq << ": mesh not drawn: " << e.what() << '\n';
+            }
           f.latency_ms = latency(m.header.seq, raw);
           if (final_stage == "rings") finish(m.header.seq, f);
         },
@@ -178,6 +222,12 @@ int main(int argc, char** argv) {
     std::ofstream o(out);
     o << json{{"frames", j}}.dump(1) << '\n';
     std::cout << "collected " << done << " frame(s) into " << out << std::endl;
+    if (!html.empty()) {
+      std::vector<core::TriangleSoup> meshes;
+      const auto page = report::writePage(html, asPlanResult(frames, meshes), meshes);
+      std::cout << "page: " << html << " (" << page.components << " frame(s), " << page.rings << " rings, " << page.grasps
+                << " grasps)" << std::endl;
+    }
     return expect > 0 && done < expect ? 3 : 0;
   } catch (const core::InputError& e) {
     std::cerr << "rc-collect: " << e.what() << '\n';

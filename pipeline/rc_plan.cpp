@@ -16,11 +16,41 @@
 
 #include "ropecage/core/log.hpp"
 #include "ropecage/pipeline/plan_io.hpp"
+#include "ropecage/report/browser.hpp"
+#include "ropecage/report/page.hpp"
 #ifdef ROPECAGE_HAVE_LCM
 #include "ropecage/pipeline/stages.hpp"
 #endif
 
 using namespace ropecage;
+
+namespace {
+
+// --html and --png: the page of the result (the PNG is taken from it; without
+// --html the page goes to a temporary file next to the PNG).
+void writeReport(const nlohmann::json& j, const pipeline::PlanReport& report, const std::string& html_path,
+                 const std::string& png_path) {
+  const std::vector<core::Vec3> points = report.from_views ? report.reconstruction.cloud.points : std::vector<core::Vec3>{};
+  const std::string page = html_path.empty() ? png_path + ".page.html" : html_path;
+  const auto r = report::writePage(page, j, {report.planned}, points);
+  spdlog::info("page: {} rings, {} grasps, {} of {} triangles drawn, {:.1f} MB in {:.0f} ms", r.rings, r.grasps,
+               r.display_triangles, r.mesh_triangles, r.html.size() / 1e6, r.timings.total());
+  if (!html_path.empty()) std::cout << "html:   " << html_path << '\n';
+  if (png_path.empty()) return;
+  report::BrowserOptions b;
+  if (r.grasps_accepted == 0) b.width = 900;  // one panel (rings) instead of rings | grasps
+  try {
+    const auto shot = report::screenshot(page, png_path, b);
+    spdlog::info("png: {} ms in {}", static_cast<long>(shot.elapsed_ms), shot.executable);
+  } catch (...) {
+    if (html_path.empty()) std::remove(page.c_str());
+    throw;
+  }
+  if (html_path.empty()) std::remove(page.c_str());
+  std::cout << "png:    " << png_path << '\n';
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -29,7 +59,7 @@ int main(int argc, char** argv) {
       "(or repairs it with --repair), plans every connected component and writes result.json."};
   std::vector<std::string> inputs;
   std::string up_text = "z", config_path, out_path, rings_ply, mesh_out, log_level = "info";
-  std::string gripper_path, grasps_ply, views_yaml, reconstruct_config, log_path;
+  std::string gripper_path, grasps_ply, views_yaml, reconstruct_config, log_path, html_path, png_path;
   bool repair = false, no_grasps = false;
   auto* input_opt = app.add_option(
       "INPUT", inputs, "a mesh file (.off .obj .ply .stl), or one or more views (.pcd with VIEWPOINT; .ply/.png with --views)");
@@ -51,6 +81,8 @@ int main(int argc, char** argv) {
                  "gripper YAML (configs/gripper/soft_two_finger.yaml, rope.yaml); default: the built-in soft gripper");
   app.add_flag("--no-grasps", no_grasps, "plan rings only");
   app.add_option("--grasps-ply", grasps_ply, "grasp candidates as PLY lines (green accepted, red rejected)");
+  app.add_option("--html", html_path, "a self-contained page showing the mesh, rings and grasps (three.js, opens offline)");
+  app.add_option("--png", png_path, "a still of the rings and grasps (paper Fig. 6 / 8), rendered by headless Chromium");
   app.add_flag("--repair", repair, "repair a mesh that is not a closed orientable 2-manifold instead of rejecting it");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off")->capture_default_str();
   try {
@@ -76,6 +108,12 @@ int main(int argc, char** argv) {
       if (ext != ".off" && ext != ".ply")
         throw core::InputError("--mesh-out: cannot save with extension '" + ext + "' (supported for writing: .off, .ply)");
     }
+    // --png needs a browser: say so before any work.
+    if (!png_path.empty()) try {
+        report::findBrowser();
+      } catch (const report::BrowserMissing& e) {
+        throw core::InputError(std::string("--png: ") + e.what());
+      }
     if (!reconstruct_config.empty()) config.reconstruct = reconstruct::loadReconstructOptions(reconstruct_config);
     auto ext = [](const std::string& p) {
       const auto d = p.rfind('.');
@@ -117,6 +155,7 @@ int main(int argc, char** argv) {
       core::saveMesh(mesh_out, report.planned);
       std::cout << "mesh:   " << mesh_out << '\n';
     }
+    if (!html_path.empty() || !png_path.empty()) writeReport(j, report, html_path, png_path);
     size_t rings = 0, failed = 0, grasps = 0, accepted = 0;
     for (const auto& c : report.components) {
       rings += c.plan.rings.size();
