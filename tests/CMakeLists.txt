@@ -96,3 +96,25 @@ $<TARGET_FILE:rc-source> 2>&1; echo source_none=$?")
   set_tests_properties(lcm_tools.bad_input PROPERTIES TIMEOUT 60 LABELS "lcm"
     PASS_REGULAR_EXPRESSION "has no executable.*launch=2.*unknown channel 'channels.meshes'.*rings=2.*non-finite coordinate.*source=2.*--mesh, --cloud or --simulate.*source_none=2")
 endif()
+
+# The result page (issue 14) in a real browser: headless Chromium loads every
+# generated page; console errors, blank screenshots and drawn counts that differ
+# from result.json fail (tests/report_check.py). Skipped (77) without Chromium.
+find_program(ROPECAGE_PYTHON3 python3)
+if(ROPECAGE_PYTHON3)
+  set(REPORT_CASES rings_and_grasps waists_no_accepted empty no_grasps views two_components no_browser
+                   checker_counts checker_console checker_blank checker_network)
+  if(ROPECAGE_BUILD_LCM)
+    list(APPEND REPORT_CASES collect)
+  endif()
+  foreach(case IN LISTS REPORT_CASES)
+    add_test(NAME report.${case}
+             COMMAND ${ROPECAGE_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/report_browser.sh ${case} $<TARGET_FILE_DIR:rc-plan>
+                     ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/report/${case})
+    set_tests_properties(report.${case} PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 LABELS "integration;report"
+                         PASS_REGULAR_EXPRESSION "report-browser \\[${case}\\]: OK")
+  endforeach()
+  set_tests_properties(report.collect PROPERTIES RUN_SERIAL TRUE LABELS "integration;report;lcm")
+else()
+  message(WARNING "python3 not found: the browser tests of the result page are not registered")
+endif()
