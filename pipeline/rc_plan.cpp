@@ -9,6 +9,8 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <algorithm>
+#include <tuple>
 
 #include <CLI/CLI.hpp>
 #include <spdlog/sinks/stdout_color_sinks.h>
@@ -28,8 +30,19 @@ namespace {
 
 // --html and --png: the page of the result (the PNG is taken from it; without
 // --html the page goes to a temporary file next to the PNG).
+// --png-size WxH; 0x0 = automatic.
+std::pair<int, int> parsePngSize(const std::string& text) {
+  int w = 0, h = 0;
+  char x = 0, rest = 0;
+  if (text.empty()) return {0, 0};
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &rest) != 3 || x != 'x' || w < 64 || h < 64 || w > 8192 ||
+      h > 8192)
+    throw core::InputError("--png-size: expected WIDTHxHEIGHT in pixels, each in [64, 8192] (got '" + text + "')");
+  return {w, h};
+}
+
 void writeReport(const nlohmann::json& j, const pipeline::PlanReport& report, const std::string& html_path,
-                 const std::string& png_path) {
+                 const std::string& png_path, std::pair<int, int> png_size) {
   const std::vector<core::Vec3> points = report.from_views ? report.reconstruction.cloud.points : std::vector<core::Vec3>{};
   const std::string page = html_path.empty() ? png_path + ".page.html" : html_path;
   const auto r = report::writePage(page, j, {report.planned}, points);
@@ -37,8 +50,9 @@ void writeReport(const nlohmann::json& j, const pipeline::PlanReport& report, co
                r.display_triangles, r.mesh_triangles, r.html.size() / 1e6, r.timings.total());
   if (!html_path.empty()) std::cout << "html:   " << html_path << '\n';
   if (png_path.empty()) return;
-  report::BrowserOptions b;
-  if (r.grasps_accepted == 0) b.width = 900;  // one panel (rings) instead of rings | grasps
+  report::BrowserOptions b;  // 1600x800: rings | grasps
+  if (png_size.first > 0) std::tie(b.width, b.height) = png_size;
+  if (r.grasps_accepted == 0) b.width = std::max(64, b.height * 9 / 8);  // one panel (rings only)
   try {
     const auto shot = report::screenshot(page, png_path, b);
     spdlog::info("png: {} ms in {}", static_cast<long>(shot.elapsed_ms), shot.executable);
@@ -59,7 +73,7 @@ int main(int argc, char** argv) {
       "(or repairs it with --repair), plans every connected component and writes result.json."};
   std::vector<std::string> inputs;
   std::string up_text = "z", config_path, out_path, rings_ply, mesh_out, log_level = "info";
-  std::string gripper_path, grasps_ply, views_yaml, reconstruct_config, log_path, html_path, png_path;
+  std::string gripper_path, grasps_ply, views_yaml, reconstruct_config, log_path, html_path, png_path, png_size_text;
   bool repair = false, no_grasps = false;
   auto* input_opt = app.add_option(
       "INPUT", inputs, "a mesh file (.off .obj .ply .stl), or one or more views (.pcd with VIEWPOINT; .ply/.png with --views)");
@@ -83,6 +97,9 @@ int main(int argc, char** argv) {
   app.add_option("--grasps-ply", grasps_ply, "grasp candidates as PLY lines (green accepted, red rejected)");
   app.add_option("--html", html_path, "a self-contained page showing the mesh, rings and grasps (three.js, opens offline)");
   app.add_option("--png", png_path, "a still of the rings and grasps (paper Fig. 6 / 8), rendered by headless Chromium");
+  app.add_option("--png-size", png_size_text,
+                 "WIDTHxHEIGHT of the --png still with grasps (default 1600x800); without an accepted grasp the width "
+                 "is 9/8 of the height (900)");
   app.add_flag("--repair", repair, "repair a mesh that is not a closed orientable 2-manifold instead of rejecting it");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off")->capture_default_str();
   try {
@@ -108,6 +125,7 @@ int main(int argc, char** argv) {
       if (ext != ".off" && ext != ".ply")
         throw core::InputError("--mesh-out: cannot save with extension '" + ext + "' (supported for writing: .off, .ply)");
     }
+    const auto png_size = parsePngSize(png_size_text);
     // --png needs a browser: say so before any work.
     if (!png_path.empty()) try {
         report::findBrowser();
@@ -155,7 +173,7 @@ int main(int argc, char** argv) {
       core::saveMesh(mesh_out, report.planned);
       std::cout << "mesh:   " << mesh_out << '\n';
     }
-    if (!html_path.empty() || !png_path.empty()) writeReport(j, report, html_path, png_path);
+    if (!html_path.empty() || !png_path.empty()) writeReport(j, report, html_path, png_path, png_size);
     size_t rings = 0, failed = 0, grasps = 0, accepted = 0;
     for (const auto& c : report.components) {
       rings += c.plan.rings.size();

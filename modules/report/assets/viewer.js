@@ -5,7 +5,7 @@
   'use strict';
   var data = JSON.parse(document.getElementById('rc-data').textContent);
   // URL fragment flags, joined by &: still (the figure), rejected (every grasp of every component shown),
-  // bare, grasps=MODE.
+  // bare, grasps=MODE, select=ring:C:I or select=grasp:C:I (as clicking that row), probe (hover ring 0).
   var flags = location.hash.slice(1).split('&');
   var still = flags.indexOf('still') >= 0;
   if (still) document.body.classList.add('still');
@@ -27,6 +27,7 @@
   var $ = function (id) { return document.getElementById(id); };
   var status = $('rc-status');
   function fmt(x, digits) { return x === null || x === undefined ? '—' : Number(x).toFixed(digits === undefined ? 4 : digits); }
+  function plural(n, word) { return n + ' ' + word + (n === 1 ? '' : 's'); }
   function fmtM(x) { return x === null || x === undefined ? '—' : fmt(x, 4) + ' m'; }
 
   function bytes(b64) {
@@ -84,7 +85,8 @@
 
   // ---- meshes -----------------------------------------------------------
   var meshObjects = [], triangles = 0;
-  var meshMaterial = new THREE.MeshPhongMaterial({ color: COLORS.mesh, specular: 0x111111, shininess: 12,
+  // Two-sided: the soup may face either way (and a decimated one both).
+  var meshMaterial = new THREE.MeshPhongMaterial({ color: COLORS.mesh, specular: 0x111111, shininess: 12, side: THREE.DoubleSide,
                                                     polygonOffset: true, polygonOffsetFactor: 1, polygonOffsetUnits: 1 });
   data.meshes.forEach(function (m) {
     if (m.triangles === 0) return;
@@ -260,7 +262,7 @@
     solids.forEach(function (s) { group.add(s); });
     lines.forEach(function (l) { group.add(l); });
     group.add(arrow);
-    var box = new THREE.Box3().setFromPoints([pg, pr, tips[0], tips[1], back.clone().sub(x.clone().multiplyScalar(arrowLength))]);
+    var box = new THREE.Box3().setFromObject(group);
     return { group: group, solids: solids, lines: lines, arrow: arrow, box: box };
   }
   data.components.forEach(function (comp, ci) {
@@ -311,8 +313,8 @@
   rings.forEach(function (r) { counts[r.ring.cage]++; });
   var accepted = grasps.filter(function (g) { return g.grasp.accepted; }).length;
   $('rc-title').textContent = data.title;
-  var summary = rings.length + ' rings (' + counts.linked + ' linked, ' + counts.waist + ' waist, ' + counts.none + ' no cage); ' +
-                grasps.length + ' grasp candidates, ' + accepted + ' accepted';
+  var summary = plural(rings.length, 'ring') + ' (' + counts.linked + ' linked, ' + counts.waist + ' waist, ' + counts.none +
+                ' no cage); ' + plural(grasps.length, 'grasp candidate') + ', ' + accepted + ' accepted';
   data.components.forEach(function (c) {
     if (c.status === 'error') summary += '; component ' + c.index + (c.label ? ' (' + c.label + ')' : '') + ' failed: ' + (c.error || 'error');
   });
@@ -402,7 +404,8 @@
     grasps.forEach(function (g) {
       var sel = selection && selection.kind === 'grasp' && selection.entry === g;
       var shown = g.grasp.accepted ? mode === 'all' || (mode === 'best' && g.bestOfRing) || (mode === 'top' && g.figure) : showRejected;
-      var visible = inComponent(g.component) && (sel || shown);
+      // A selected grasp is shown alone.
+      var visible = inComponent(g.component) && (sel || (shown && !(selection && selection.kind === 'grasp')));
       if (figurePanel === 'rings') visible = false;
       if (figurePanel === 'grasps') visible = g.figure;
       if (visible) ensureBuilt(g);
@@ -415,6 +418,11 @@
     ringBody.querySelectorAll('tr.selected').forEach(function (tr) { tr.classList.remove('selected'); });
     graspBody.querySelectorAll('tr.selected').forEach(function (tr) { tr.classList.remove('selected'); });
     if (selection) selection.entry.row.classList.add('selected');
+    status.setAttribute('data-selected', selection ? selection.kind + ':' + selection.entry.component + ':' + selection.entry.index : '');
+    var hidden = 0;
+    grasps.forEach(function (g) { if (inComponent(g.component) && g.row.style.display === 'none') ++hidden; });
+    $('rc-grasps-note').textContent = !grasps.length ? 'no grasp candidates in this result' :
+      hidden ? plural(hidden, 'rejected candidate') + ' not listed: tick "rejected grasps"' : '';
     status.setAttribute('data-grasps-drawn', String(built));
     status.setAttribute('data-view-component', String(currentComponent()));
   }
@@ -502,19 +510,19 @@
   }
   if (still) {
     var left = document.createElement('div');
-    left.textContent = data.title + ' — ' + rings.length + ' rings: ' + counts.linked + ' linked, ' + counts.waist + ' waist' +
+    left.textContent = data.title + ' — ' + plural(rings.length, 'ring') + ': ' + counts.linked + ' linked, ' + counts.waist + ' waist' +
                        (counts.none ? ', ' + counts.none + ' no cage' : '');
     left.style.left = '0';
     labels.appendChild(left);
     if (twoPanels) {
       var right = document.createElement('div');
       right.textContent = 'the ' + (figureGrasps.length > 1 ? figureGrasps.length + ' best grasps on distinct rings' : 'best grasp') +
-                          ' (' + accepted + ' of ' + grasps.length + ' candidates accepted)';
+                          ' (' + accepted + ' of ' + plural(grasps.length, 'candidate') + ' accepted)';
       right.style.left = '50%';
       labels.appendChild(right);
     } else if (grasps.length) {
       var note = document.createElement('div');
-      note.textContent = 'no grasp accepted (' + grasps.length + ' candidates rejected)';
+      note.textContent = 'no grasp accepted (' + plural(grasps.length, 'candidate') + ' rejected)';
       note.style.top = '30px';
       labels.appendChild(note);
     }
@@ -590,6 +598,22 @@
     for (var row = 0; row < ch; ++row) image.data.set(px.subarray((ch - 1 - row) * cw * 4, (ch - row) * cw * 4), row * cw * 4);
     ctx.putImageData(image, 0, 0);
     renderer.domElement.replaceWith(flat);
+  }
+
+  // #select=…: as if that table row was clicked; #probe: as if the mouse rested on the first ring.
+  flags.forEach(function (f) {
+    var m = /^select=(ring|grasp):(\d+):(\d+)$/.exec(f);
+    if (!m) return;
+    var list = (m[1] === 'ring' ? ringsByComponent : graspsByComponent)[Number(m[2])];
+    var entry = list && list[Number(m[3])];
+    if (!entry) { window.__rcRecord('#' + f + ': no such ' + m[1]); return; }
+    select({ kind: m[1], entry: entry }, true);
+  });
+  if (flags.indexOf('probe') >= 0 && renderer && rings.length) {
+    var first = floats(rings[0].ring.points), onScreen = v3(first, 0).project(camera);
+    mouse.set(onScreen.x, onScreen.y);
+    hover();
+    status.setAttribute('data-hover', tip.hidden ? '' : tip.textContent.split('\n')[0]);
   }
 
   status.setAttribute('data-components', String(data.components.length));
