@@ -17,3 +17,7 @@ target_compile_definitions(bench_grasp PRIVATE ROPECAGE_DATA_DIR="${ROPECAGE_DAT
 # clouds (30k points, 3 views) → repaired mesh, with Chamfer error and step times.
 add_executable(bench_reconstruct bench_reconstruct.cpp)
 target_link_libraries(bench_reconstruct PRIVATE ropecage::reconstruct ropecage::cloud ropecage::core benchmark::benchmark)
+
+# Result page and PNG (issue 14): rc-plan --html / --png on a planned mesh, page and browser timed apart.
+add_executable(rc-bench-report rc_bench_report.cpp)
+target_link_libraries(rc-bench-report PRIVATE ropecage_planio ropecage::report CLI11::CLI11 spdlog::spdlog)

@@ -16,6 +16,6 @@ OUT="$OUT" BUILD_DIR="$BUILD_DIR" "$ROOT/scripts/run-pipeline.sh"
 name="$(basename "${MESH%.*}")"
 "$BUILD_DIR/pipeline/rc-plan" "$MESH" --up "$UP" --config "$ROOT/configs/rings.yaml" \
   --out "$OUT/$name.result.json" --rings-ply "$OUT/$name.rings.ply" --grasps-ply "$OUT/$name.grasps.ply" \
-  --mesh-out "$OUT/$name.mesh.ply"
+  --mesh-out "$OUT/$name.mesh.ply" --html "$OUT/$name.html"
 echo "offline results in $OUT: $name.result.json (docs/output-format.md), $name.rings.ply, $name.grasps.ply"
-echo "  and $name.mesh.ply (open the PLYs together in MeshLab)"
+echo "  and $name.mesh.ply (open the PLYs together in MeshLab); $name.html shows it all in a browser"
