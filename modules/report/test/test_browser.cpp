@@ -4,6 +4,7 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -152,6 +153,30 @@ TEST(Browser, APageThatLogsFailsTheScreenshot) {
     EXPECT_NE(m.find("the page logged 2 console message(s)"), std::string::npos) << m;
     EXPECT_NE(m.find("something is wrong"), std::string::npos) << m;
     EXPECT_NE(m.find("undefinedCall is not defined"), std::string::npos) << m;
+  }
+  fs::remove_all(dir);
+}
+
+TEST(Browser, GraspsWithAHandLoopDrawCleanly) {
+  if (!haveBrowser()) GTEST_SKIP() << "chromium not installed";
+  // One ring around a sphere's equator and one accepted grasp with a hand
+  // loop (issue 11's output); the figure, and the page with it selected.
+  nlohmann::json ring{{"cage", "waist"}, {"length", 2 * M_PI * 0.1}, {"escape_margin", 0.0}, {"points", nlohmann::json::array()}};
+  for (int i = 0; i < 32; ++i)
+    ring["points"].push_back({0.1 * std::cos(2 * M_PI * i / 32), 0.1 * std::sin(2 * M_PI * i / 32), 0.0});
+  const nlohmann::json grasp{{"ring", 0}, {"sample", 0}, {"accepted", true}, {"score", 1.0},
+                             {"position", {0.15, 0, 0}}, {"rotation", {{-1, 0, 0}, {0, -1, 0}, {0, 0, 1}}},
+                             {"fingertips", {{0.05, -0.05, 0}, {0.05, 0.05, 0}}},
+                             {"hand_loop", {{0.15, -0.05, 0}, {0.05, -0.05, 0}, {0.05, 0.05, 0}, {0.15, 0.05, 0}}}};
+  nlohmann::json result{{"up", {0, 0, 1}}, {"components", {{{"rings", {ring}}, {"grasps", {grasp}}}}}};
+  const auto dir = tempDir("loop");
+  report::writePage((dir / "p.html").string(), result, {core::shapes::icosphere(0.1, 3)});
+  report::BrowserOptions o;
+  o.width = 400;
+  o.height = 200;
+  for (const char* fragment : {"still", "select=grasp:0:0", "rejected&probe"}) {
+    o.fragment = fragment;
+    EXPECT_NO_THROW(report::screenshot((dir / "p.html").string(), (dir / "p.png").string(), o)) << fragment;
   }
   fs::remove_all(dir);
 }

@@ -170,6 +170,28 @@ TEST(Page, LargeMeshesAreDecimatedForDisplay) {
   EXPECT_EQ(d["meshes"][0]["component"], -1);  // two meshes, zero components: not per component
 }
 
+TEST(Page, MeshesWithManyVerticesGet32BitIndices) {
+  const auto big = core::shapes::icosphere(1.0, 7);  // 163 842 vertices, 327 680 faces
+  report::PageOptions o;
+  o.max_display_triangles = 400000;
+  const json d = embedded(report::makePage(json{{"components", json::array()}}, {big}, {}, o).html);
+  EXPECT_EQ(d["meshes"][0]["index_bytes"], 4);
+  EXPECT_EQ(d["meshes"][0]["triangles"], 327680);
+  // 4 bytes per index, base64: 4 characters per 3 bytes.
+  EXPECT_EQ(d["meshes"][0]["indices"].get<std::string>().size(), (327680u * 3 * 4 + 2) / 3 * 4);
+}
+
+TEST(Page, HandLoopsAreCarriedWhenTheResultHasThem) {
+  json r = torusResult();
+  r["components"][0]["grasps"][0]["hand_loop"] = {{0.5, 0.005, 0}, {0.55, -0.06, 0}, {0.45, -0.06, 0}};
+  const json d = embedded(report::makePage(r, {}).html);
+  EXPECT_EQ(d["components"][0]["grasps"][0]["hand_loop"].size(), 3u);
+  EXPECT_FALSE(d["components"][0]["grasps"][1].contains("hand_loop"));
+  r["components"][0]["grasps"][0]["hand_loop"][1] = "x";
+  EXPECT_EQ(message([&] { report::makePage(r, {}); }),
+            "result: components[0].grasps[0].hand_loop[1]: expected [x, y, z] of finite numbers");
+}
+
 TEST(Page, InputPointsAreThinnedToTheBudget) {
   std::vector<Vec3> pts;
   for (int i = 0; i < 1000; ++i) pts.emplace_back(i * 1e-3, 0, 0);
