@@ -195,21 +195,25 @@ ScreenshotResult screenshot(const std::string& html_path, const std::string& png
   posix_spawnattr_destroy(&attr);
   if (rc != 0) throw std::runtime_error("cannot start " + r.executable + ": " + std::strerror(rc));
 
-  int wstatus = 0;
+  // Wait for the browser to exit without reaping it (WNOWAIT): while it is a
+  // zombie its pid, and so its process group id, cannot be reused, so the
+  // group kill below reaches only its helpers. Then reap it.
   bool timed_out = false;
   for (;;) {
-    const pid_t w = ::waitpid(pid, &wstatus, WNOHANG);
-    if (w == pid) break;
-    if (w < 0 && errno != EINTR) throw std::runtime_error(std::string("waitpid: ") + std::strerror(errno));
+    siginfo_t info{};
+    const int w = ::waitid(P_PID, static_cast<id_t>(pid), &info, WEXITED | WNOHANG | WNOWAIT);
+    if (w < 0 && errno != EINTR) throw std::runtime_error(std::string("waitid: ") + std::strerror(errno));
+    if (w == 0 && info.si_pid == pid) break;
     if (sw.elapsedMs() > o.timeout_s * 1000) {
       timed_out = true;
-      ::kill(-pid, SIGKILL);
-      ::waitpid(pid, &wstatus, 0);
       break;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
-  ::kill(-pid, SIGKILL);  // helpers left behind by the browser, if any (ESRCH when none)
+  ::kill(-pid, SIGKILL);  // on timeout the browser too; else helpers left behind, if any (ESRCH when none)
+  int wstatus = 0;
+  while (::waitpid(pid, &wstatus, 0) < 0 && errno == EINTR) {
+  }
   r.elapsed_ms = sw.elapsedMs();
 
   std::string log;

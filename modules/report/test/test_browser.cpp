@@ -180,3 +180,19 @@ TEST(Browser, GraspsWithAHandLoopDrawCleanly) {
   }
   fs::remove_all(dir);
 }
+
+TEST(Browser, AHangingPageIsKilledAtTheTimeout) {
+  if (!haveBrowser()) GTEST_SKIP() << "chromium not installed";
+  const auto dir = tempDir("hang");
+  { std::ofstream(dir / "hang.html") << "<html><body><script>for (;;) {}</script></body></html>"; }
+  report::BrowserOptions o;
+  o.timeout_s = 3;
+  try {
+    report::screenshot((dir / "hang.html").string(), (dir / "hang.png").string(), o);
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("did not finish within 3"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(dir / "hang.png"));
+  fs::remove_all(dir);
+}
