@@ -4,12 +4,13 @@
 //   rc-plan MESH --up z --out result.json
 //   rc-plan VIEW1.pcd [VIEW2.pcd ...] --out result.json --mesh-out mesh.ply
 //   rc-plan VIEW1.ply VIEW2.ply --views poses.yaml --out result.json
+//   rc-plan MESH --up z --out result.json --html page.html --png figure.png
 //
 // Exit codes: 0 success, 2 bad input (file, mesh, options), 1 internal error.
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
-#include <algorithm>
 #include <tuple>
 
 #include <CLI/CLI.hpp>
@@ -28,8 +29,6 @@ using namespace ropecage;
 
 namespace {
 
-// --html and --png: the page of the result (the PNG is taken from it; without
-// --html the page goes to a temporary file next to the PNG).
 // --png-size WxH; 0x0 = automatic.
 std::pair<int, int> parsePngSize(const std::string& text) {
   int w = 0, h = 0;
@@ -41,6 +40,8 @@ std::pair<int, int> parsePngSize(const std::string& text) {
   return {w, h};
 }
 
+// --html and --png: the page of the result (the PNG is taken from it; without
+// --html the page goes to a temporary file next to the PNG).
 void writeReport(const nlohmann::json& j, const pipeline::PlanReport& report, const std::string& html_path,
                  const std::string& png_path, std::pair<int, int> png_size) {
   const std::vector<core::Vec3> points = report.from_views ? report.reconstruction.cloud.points : std::vector<core::Vec3>{};

@@ -155,15 +155,24 @@ def pixel_stats(path):
     return {"size": (w, h), "non_background": non_bg / float(w * h), "colours": len(colours), "hues": hue_px}
 
 
-def expected(result):
-    """What the page must report for a result (rc-plan's, or rc-collect's frames)."""
+def comps_of(result):
+    """The components of a result: rc-plan's, or rc-collect's frames as the page sees them."""
     comps = result.get("components")
     if comps is None and "frames" in result:
         comps = []
         for f in result["frames"]:
-            if f.get("buffered") or f.get("rings") is None:
+            if f.get("buffered") or (f.get("rings") is None and not f.get("errors")):
                 continue
-            comps.append({"rings": f["rings"]["rings"], "grasps": (f.get("grasps") or {}).get("grasps", [])})
+            if f.get("rings") is None:
+                comps.append({})
+            else:
+                comps.append({"rings": f["rings"]["rings"], "grasps": (f.get("grasps") or {}).get("grasps", [])})
+    return comps
+
+
+def expected(result):
+    """What the page must report for a result (rc-plan's, or rc-collect's frames)."""
+    comps = comps_of(result)
     e = {"rings": 0, "linked": 0, "waist": 0, "none": 0, "grasps": 0, "drawable": 0, "undrawn": 0, "accepted": 0}
     for c in comps:
         for r in c.get("rings", []):
@@ -237,6 +246,25 @@ def check(page, result_path, png):
     for k, v in want.items():
         if attrs.get(k) != str(v):
             problems.append("data-%s is %r, the result says %r" % (k, attrs.get(k), str(v)))
+
+    # The interaction paths: hovering the first ring, clicking a ring row and a grasp row.
+    probes = []
+    first = next((i for i, c in enumerate(comps_of(result)) if c.get("rings")), None)
+    if first is not None and not one_at_a_time:
+        probes.append(("probe&grasps=none", "hover", "ring 1"))
+        probes.append(("select=ring:%d:0" % first, "selected", "ring:%d:0" % first))
+    last = [(i, len(c.get("grasps", [])) - 1) for i, c in enumerate(comps_of(result)) if c.get("grasps")]
+    if last:
+        probes.append(("select=grasp:%d:%d" % last[-1], "selected", "grasp:%d:%d" % last[-1]))
+    for fragment, key, value in probes:
+        dom, console = run_browser(exe, url + "#" + fragment, ["--virtual-time-budget=5000", "--dump-dom"])
+        problems += ["console (#%s): %s" % (fragment, c) for c in console]
+        m = re.search(r'<div id="rc-status"([^>]*)>', dom)
+        got = dict(re.findall(r'data-([a-z-]+)="([^"]*)"', m.group(1))) if m else {}
+        if got.get("errors") != "0":
+            problems.append("#%s: page errors %s" % (fragment, got.get("errors")))
+        if not got.get(key, "").startswith(value):
+            problems.append("#%s: data-%s is %r, not %r…" % (fragment, key, got.get(key), value))
 
     work = tempfile.mkdtemp(prefix="ropecage-check-shots-")
     try:
