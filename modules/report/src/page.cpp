@@ -441,44 +441,19 @@ std::string script(const char* name, const char* code) {
   return c;
 }
 
-}  // namespace
-
-PageResult makePage(const json& result, const std::vector<core::TriangleSoup>& meshes, const std::vector<Vec3>& points,
-                    const PageOptions& options) {
-  if (options.max_display_triangles < 1000 || options.max_display_triangles > 5'000'000)
+void validateOptions(const PageOptions& o) {
+  if (o.max_display_triangles < 1000 || o.max_display_triangles > 5'000'000)
     throw InputError("page: max_display_triangles must be in [1000, 5000000] (got " +
-                     std::to_string(options.max_display_triangles) + ")");
-  if (options.max_display_points < 0 || options.max_display_points > 10'000'000)
-    throw InputError("page: max_display_points must be in [0, 10000000] (got " +
-                     std::to_string(options.max_display_points) + ")");
-  if (!(options.ring_tolerance >= 0 && options.ring_tolerance <= 0.01))
-    throw InputError("page: ring_tolerance must be in [0, 0.01] (got " + std::to_string(options.ring_tolerance) + ")");
-  if (!result.is_object()) throw InputError("result: expected a JSON object, got " + std::string(result.type_name()));
-  PageResult out;
-  core::Stopwatch sw;
+                     std::to_string(o.max_display_triangles) + ")");
+  if (o.max_display_points < 0 || o.max_display_points > 10'000'000)
+    throw InputError("page: max_display_points must be in [0, 10000000] (got " + std::to_string(o.max_display_points) +
+                     ")");
+  if (!(o.ring_tolerance >= 0 && o.ring_tolerance <= 0.01))
+    throw InputError("page: ring_tolerance must be in [0, 0.01] (got " + std::to_string(o.ring_tolerance) + ")");
+}
 
-  // Scene extent and the rounding quantum, from the meshes (validated by clustering below).
-  Extent box;
-  for (const auto& m : meshes)
-    for (const auto& p : m.points)
-      if (p.allFinite()) box.add(p);
-  std::vector<Vec3> pts;
-  pts.reserve(points.size());
-  for (const auto& p : points)
-    if (p.allFinite()) pts.push_back(p);
-  for (const auto& p : pts) box.add(p);
-  Quantum q;
-  const double diag = box.empty() ? 0.0 : (box.hi - box.lo).norm();
-  q.q = std::pow(10.0, std::floor(std::log10(std::max(diag, 1e-9) * 1e-6)));
-  const double eps = q.q;
-  const double tolerance = diag * options.ring_tolerance;  // 0 without meshes or points: rings as they are
-
-  Gripper gripper;
-  json data;
-  data["gripper"] = readGripper(result, gripper);
-  Counts n;
-  std::vector<double> grounds;
-  data["components"] = readComponents(result, gripper, q, eps, tolerance, box, n, grounds);
+// up, the support plane's height and whether a plane was found.
+void readScene(const json& result, const std::vector<double>& grounds, json& data) {
   Vec3 up = Vec3::UnitZ();
   if (result.contains("up")) up = vec3(result["up"], "up");
   if (!(up.norm() > 0)) bad("up", "zero vector");
@@ -492,25 +467,20 @@ PageResult makePage(const json& result, const std::vector<core::TriangleSoup>& m
     if (rc.contains("plane_found")) data["plane_found"] = boolean(rc["plane_found"], "reconstruction.plane_found");
   }
   if (data["ground"].is_null() && !grounds.empty()) data["ground"] = *std::min_element(grounds.begin(), grounds.end());
-  const std::string title = options.title.empty() ? titleOf(result) : options.title;
-  data["title"] = title;
-  out.components = static_cast<int>(data["components"].size());
-  out.rings = n.rings;
-  out.grasps = n.grasps;
-  out.grasps_drawn = n.drawn;
-  out.grasps_accepted = n.accepted;
-  out.timings.add("read", sw.elapsedMs());
+}
 
-  // Meshes, decimated for display (each its share of the budget).
-  sw.reset();
+// Each mesh gets its share of the display budget (at least min(its
+// triangles, 1000), so a small one next to a large one stays visible).
+std::vector<core::TriangleSoup> decimate(const std::vector<core::TriangleSoup>& meshes, const PageOptions& o,
+                                         PageResult& out) {
   for (const auto& m : meshes) out.mesh_triangles += static_cast<long>(m.triangles.size());
-  json jm = json::array();
   std::vector<core::TriangleSoup> shown;
   for (size_t i = 0; i < meshes.size(); ++i) {
+    const double n = double(meshes[i].triangles.size());
+    const double share = out.mesh_triangles > o.max_display_triangles
+                             ? std::max(double(o.max_display_triangles) * n / out.mesh_triangles, std::min(n, 1000.0))
+                             : n;
     ClusterOptions co;
-    const double share = out.mesh_triangles > options.max_display_triangles
-                             ? double(options.max_display_triangles) * meshes[i].triangles.size() / out.mesh_triangles
-                             : double(meshes[i].triangles.size());
     co.max_triangles = std::max(1, static_cast<int>(std::floor(share)));
     try {
       shown.push_back(clusterVertices(meshes[i], co).mesh);
@@ -522,64 +492,114 @@ PageResult makePage(const json& result, const std::vector<core::TriangleSoup>& m
     }
     out.display_triangles += static_cast<long>(shown.back().triangles.size());
   }
-  out.timings.add("decimate", sw.elapsedMs());
+  return shown;
+}
 
-  sw.reset();
+template <typename Index>
+std::string b64indices(const core::TriangleSoup& s) {
+  std::vector<Index> idx;
+  idx.reserve(3 * s.triangles.size());
+  for (const auto& t : s.triangles)
+    for (int k = 0; k < 3; ++k) idx.push_back(static_cast<Index>(t[k]));
+  return base64(idx.data(), idx.size() * sizeof(Index));
+}
+
+json encodeMeshes(const std::vector<core::TriangleSoup>& shown, const std::vector<core::TriangleSoup>& meshes,
+                  size_t components) {
+  json jm = json::array();
   for (size_t i = 0; i < shown.size(); ++i) {
-    // 16-bit indices when they fit (every WebGL has them; half the bytes).
-    const bool small = shown[i].points.size() <= 65535;
-    std::string indices;
-    if (small) {
-      std::vector<std::uint16_t> idx;
-      idx.reserve(3 * shown[i].triangles.size());
-      for (const auto& t : shown[i].triangles)
-        for (int k = 0; k < 3; ++k) idx.push_back(static_cast<std::uint16_t>(t[k]));
-      indices = base64(idx.data(), idx.size() * sizeof(std::uint16_t));
-    } else {
-      std::vector<std::uint32_t> idx;
-      idx.reserve(3 * shown[i].triangles.size());
-      for (const auto& t : shown[i].triangles)
-        for (int k = 0; k < 3; ++k) idx.push_back(static_cast<std::uint32_t>(t[k]));
-      indices = base64(idx.data(), idx.size() * sizeof(std::uint32_t));
-    }
+    const bool small = shown[i].points.size() <= 65535;  // 16-bit indices when they fit: half the bytes
     jm.push_back({{"positions", b64floats(shown[i].points)},
-                  {"indices", indices},
+                  {"indices", small ? b64indices<std::uint16_t>(shown[i]) : b64indices<std::uint32_t>(shown[i])},
                   {"index_bytes", small ? 2 : 4},
                   {"vertices", shown[i].points.size()},
                   {"triangles", shown[i].triangles.size()},
                   {"source_triangles", meshes[i].triangles.size()},
                   // One mesh per component: the page can show one component at a time.
-                  {"component", meshes.size() > 1 && meshes.size() == data["components"].size() ? json(i) : json(-1)}});
+                  {"component", meshes.size() > 1 && meshes.size() == components ? json(i) : json(-1)}});
   }
-  data["meshes"] = jm;
+  return jm;
+}
+
+// Every k-th point, at most `budget` of them.
+json encodePoints(const std::vector<Vec3>& pts, int budget, PageResult& out) {
   out.points = static_cast<long>(pts.size());
-  if (!pts.empty()) {
-    std::vector<Vec3> keep;
-    const size_t step = options.max_display_points == 0
-                            ? pts.size() + 1
-                            : (pts.size() + options.max_display_points - 1) / options.max_display_points;
-    for (size_t i = 0; i < pts.size() && options.max_display_points > 0; i += std::max<size_t>(step, 1)) keep.push_back(pts[i]);
-    out.display_points = static_cast<long>(keep.size());
-    data["points"] = {{"positions", b64floats(keep)}, {"count", keep.size()}, {"source_count", pts.size()}};
-  } else {
-    data["points"] = nullptr;
+  if (pts.empty()) return nullptr;
+  std::vector<Vec3> keep;
+  if (budget > 0) {
+    const size_t step = std::max<size_t>(1, (pts.size() + budget - 1) / budget);
+    for (size_t i = 0; i < pts.size(); i += step) keep.push_back(pts[i]);
   }
+  out.display_points = static_cast<long>(keep.size());
+  return {{"positions", b64floats(keep)}, {"count", keep.size()}, {"source_count", pts.size()}};
+}
+
+std::string assemble(const std::string& title, const std::string& payload) {
+  return fill(assets::kViewerHtml,
+              {{"@TITLE@", htmlEscape(title)},
+               {"/*@STYLE@*/", assets::kViewerCss},
+               {"/*@THREE@*/", "/* three.js r111, MIT License, https://github.com/mrdoob/three.js (Debian libjs-three) */\n" +
+                                   script("three.min.js", assets::kThreeJs) + "\n" +
+                                   script("OrbitControls.js", assets::kOrbitControlsJs)},
+               {"@DATA@", payload},
+               {"/*@VIEWER@*/", script("viewer.js", assets::kViewerJs)}});
+}
+
+}  // namespace
+
+PageResult makePage(const json& result, const std::vector<core::TriangleSoup>& meshes, const std::vector<Vec3>& points,
+                    const PageOptions& options) {
+  validateOptions(options);
+  if (!result.is_object()) throw InputError("result: expected a JSON object, got " + std::string(result.type_name()));
+  PageResult out;
+  core::Stopwatch sw;
+
+  // The scene's extent (meshes and points; the meshes are validated when
+  // decimated) sets the rounding quantum and the ring tolerance.
+  Extent box;
+  for (const auto& m : meshes)
+    for (const auto& p : m.points)
+      if (p.allFinite()) box.add(p);
+  std::vector<Vec3> pts;
+  pts.reserve(points.size());
+  for (const auto& p : points)
+    if (p.allFinite()) pts.push_back(p);
+  for (const auto& p : pts) box.add(p);
+  Quantum q;
+  const double diag = box.empty() ? 0.0 : (box.hi - box.lo).norm();
+  q.q = std::pow(10.0, std::floor(std::log10(std::max(diag, 1e-9) * 1e-6)));
+  const double tolerance = diag * options.ring_tolerance;  // 0 without meshes or points: rings as they are
+
+  Gripper gripper;
+  json data;
+  data["gripper"] = readGripper(result, gripper);
+  Counts n;
+  std::vector<double> grounds;
+  data["components"] = readComponents(result, gripper, q, q.q, tolerance, box, n, grounds);
+  readScene(result, grounds, data);
+  const std::string title = options.title.empty() ? titleOf(result) : options.title;
+  data["title"] = title;
+  out.components = static_cast<int>(data["components"].size());
+  out.rings = n.rings;
+  out.grasps = n.grasps;
+  out.grasps_drawn = n.drawn;
+  out.grasps_accepted = n.accepted;
+  out.timings.add("read", sw.elapsedMs());
+
+  sw.reset();
+  const auto shown = decimate(meshes, options, out);
+  out.timings.add("decimate", sw.elapsedMs());
+
+  sw.reset();
+  data["meshes"] = encodeMeshes(shown, meshes, data["components"].size());
+  data["points"] = encodePoints(pts, options.max_display_points, out);
   if (box.empty()) box.add(Vec3::Zero());
   data["bbox"] = {{"min", q.vec(box.lo)}, {"max", q.vec(box.hi)}};
   const std::string payload = scriptSafe(data.dump());
   out.timings.add("encode", sw.elapsedMs());
 
   sw.reset();
-  std::string html = fill(assets::kViewerHtml,
-                          {{"@TITLE@", htmlEscape(title)},
-                           {"/*@STYLE@*/", assets::kViewerCss},
-                           {"/*@THREE@*/", "/* three.js r111, MIT License, https://github.com/mrdoob/three.js "
-                                           "(Debian libjs-three) */\n" +
-                                               script("three.min.js", assets::kThreeJs) + "\n" +
-                                               script("OrbitControls.js", assets::kOrbitControlsJs)},
-                           {"@DATA@", payload},
-                           {"/*@VIEWER@*/", script("viewer.js", assets::kViewerJs)}});
-  out.html = std::move(html);
+  out.html = assemble(title, payload);
   out.timings.add("assemble", sw.elapsedMs());
   return out;
 }

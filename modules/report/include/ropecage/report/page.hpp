@@ -63,8 +63,9 @@ struct PageOptions {
   /// `input.path`, or its views' names, or "ropecage result".
   std::string title;
   /// Meshes with more triangles are decimated for display by vertex
-  /// clustering (decimate.hpp) to at most this many, all meshes together
-  /// (each gets its share by its triangle count). In [1000, 5'000'000].
+  /// clustering (decimate.hpp) to about this many, all meshes together
+  /// (each gets its share by its triangle count, but at least min(its
+  /// triangles, 1000)). In [1000, 5'000'000].
   int max_display_triangles = 50000;
   /// More input points than this are thinned to every k-th. In [0, 10'000'000].
   int max_display_points = 100000;
