@@ -68,6 +68,8 @@ if(ROPECAGE_BUILD_LCM)
   add_subdirectory(modules/transport)
   add_subdirectory(datasets/tools)  # rc-dataset: makes the bundled datasets
 endif()
+# Result pages (HTML with three.js) and their PNGs by headless Chromium.
+add_subdirectory(modules/report)
 add_subdirectory(pipeline)
 if(ROPECAGE_BUILD_TESTS)
   add_subdirectory(tests)

@@ -15,7 +15,7 @@ if(ROPECAGE_BUILD_LCM)
 endif()
 
 add_executable(rc-plan rc_plan.cpp)
-target_link_libraries(rc-plan PRIVATE ropecage::plan CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(rc-plan PRIVATE ropecage::plan ropecage::report CLI11::CLI11 spdlog::spdlog)
 
 if(ROPECAGE_BUILD_LCM)
   # Every stage: configuration, the one-status-per-input base, the ring and grasp stages, main().
@@ -44,7 +44,7 @@ if(ROPECAGE_BUILD_LCM)
   target_link_libraries(rc-source PRIVATE ropecage_stages ropecage::sensing CLI11::CLI11 spdlog::spdlog)
 
   add_executable(rc-collect rc_collect.cpp)
-  target_link_libraries(rc-collect PRIVATE ropecage_stages CLI11::CLI11)
+  target_link_libraries(rc-collect PRIVATE ropecage_stages ropecage::report CLI11::CLI11)
 
   add_executable(rc-launch rc_launch.cpp)
   target_link_libraries(rc-launch PRIVATE CLI11::CLI11 yaml-cpp)

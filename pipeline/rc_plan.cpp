@@ -4,11 +4,14 @@
 //   rc-plan MESH --up z --out result.json
 //   rc-plan VIEW1.pcd [VIEW2.pcd ...] --out result.json --mesh-out mesh.ply
 //   rc-plan VIEW1.ply VIEW2.ply --views poses.yaml --out result.json
+//   rc-plan MESH --up z --out result.json --html page.html --png figure.png
 //
 // Exit codes: 0 success, 2 bad input (file, mesh, options), 1 internal error.
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <tuple>
 
 #include <CLI/CLI.hpp>
 #include <spdlog/sinks/stdout_color_sinks.h>
@@ -19,8 +22,49 @@
 #include "ropecage/plan/ply.hpp"
 #include "ropecage/plan/result_json.hpp"
 #include "ropecage/plan/views.hpp"
+#include "ropecage/report/browser.hpp"
+#include "ropecage/report/page.hpp"
 
 using namespace ropecage;
+
+namespace {
+
+// --png-size WxH; 0x0 = automatic.
+std::pair<int, int> parsePngSize(const std::string& text) {
+  int w = 0, h = 0;
+  char x = 0, rest = 0;
+  if (text.empty()) return {0, 0};
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &rest) != 3 || x != 'x' || w < 64 || h < 64 || w > 8192 ||
+      h > 8192)
+    throw core::InputError("--png-size: expected WIDTHxHEIGHT in pixels, each in [64, 8192] (got '" + text + "')");
+  return {w, h};
+}
+
+// --html and --png: the page of the result (the PNG is taken from it; without
+// --html the page goes to a temporary file next to the PNG).
+void writeReport(const nlohmann::json& j, const plan::PlanReport& report, const std::string& html_path,
+                 const std::string& png_path, std::pair<int, int> png_size) {
+  const std::string page = html_path.empty() ? png_path + ".page.html" : html_path;
+  const auto r = report::writePage(page, j, {report.planned}, report.input_points);
+  spdlog::info("page: {} rings, {} grasps, {} of {} triangles drawn, {:.1f} MB in {:.0f} ms", r.rings, r.grasps,
+               r.display_triangles, r.mesh_triangles, r.html.size() / 1e6, r.timings.total());
+  if (!html_path.empty()) std::cout << "html:   " << html_path << '\n';
+  if (png_path.empty()) return;
+  report::BrowserOptions b;  // 1600x800: rings | grasps
+  if (png_size.first > 0) std::tie(b.width, b.height) = png_size;
+  if (r.grasps_accepted == 0) b.width = std::max(64, b.height * 9 / 8);  // one panel (rings only)
+  try {
+    const auto shot = report::screenshot(page, png_path, b);
+    spdlog::info("png: {} ms in {}", static_cast<long>(shot.elapsed_ms), shot.executable);
+  } catch (...) {
+    if (html_path.empty()) std::remove(page.c_str());
+    throw;
+  }
+  if (html_path.empty()) std::remove(page.c_str());
+  std::cout << "png:    " << png_path << '\n';
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -29,7 +73,7 @@ int main(int argc, char** argv) {
       "(or repairs it with --repair), plans every connected component and writes result.json."};
   std::vector<std::string> inputs;
   std::string up_text = "z", config_path, out_path, rings_ply, mesh_out, log_level = "info";
-  std::string gripper_path, grasps_ply, views_yaml, reconstruct_config, log_path;
+  std::string gripper_path, grasps_ply, views_yaml, reconstruct_config, log_path, html_path, png_path, png_size_text;
   bool repair = false, no_grasps = false;
   auto* input_opt = app.add_option(
       "INPUT", inputs, "a mesh file (.off .obj .ply .stl), or one or more views (.pcd with VIEWPOINT; .ply/.png with --views)");
@@ -49,6 +93,11 @@ int main(int argc, char** argv) {
                  "gripper YAML (configs/gripper/soft_two_finger.yaml, rope.yaml); default: the built-in soft gripper");
   app.add_flag("--no-grasps", no_grasps, "plan rings only");
   app.add_option("--grasps-ply", grasps_ply, "grasp candidates as PLY lines (green accepted, red rejected)");
+  app.add_option("--html", html_path, "a self-contained page showing the mesh, rings and grasps (three.js, opens offline)");
+  app.add_option("--png", png_path, "a still of the rings and grasps (paper Fig. 6 / 8), rendered by headless Chromium");
+  app.add_option("--png-size", png_size_text,
+                 "WIDTHxHEIGHT of the --png still with grasps (default 1600x800); without an accepted grasp the width "
+                 "is 9/8 of the height (900)");
   app.add_flag("--repair", repair, "repair a mesh that is not a closed orientable 2-manifold instead of rejecting it");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off")->capture_default_str();
   try {
@@ -74,6 +123,13 @@ int main(int argc, char** argv) {
       if (ext != ".off" && ext != ".ply")
         throw core::InputError("--mesh-out: cannot save with extension '" + ext + "' (supported for writing: .off, .ply)");
     }
+    const auto png_size = parsePngSize(png_size_text);
+    // --png needs a browser: say so before any work.
+    if (!png_path.empty()) try {
+        report::findBrowser();
+      } catch (const report::BrowserMissing& e) {
+        throw core::InputError(std::string("--png: ") + e.what());
+      }
     auto ext = [](const std::string& p) {
       const auto d = p.rfind('.');
       std::string e = d == std::string::npos ? "" : p.substr(d);
@@ -93,6 +149,7 @@ int main(int argc, char** argv) {
       report.loaded.format = "views";
       report.views_input = std::move(scene.input);
       report.reconstruction = std::move(scene.reconstruction);
+      report.input_points = std::move(scene.input_points);
       report.timings = scene.timings;
       plan::planReport(report, scene.up, scene.ground_height, config);
     } else {
@@ -120,6 +177,7 @@ int main(int argc, char** argv) {
       core::saveMesh(mesh_out, report.planned);
       std::cout << "mesh:   " << mesh_out << '\n';
     }
+    if (!html_path.empty() || !png_path.empty()) writeReport(j, report, html_path, png_path, png_size);
     const plan::MeshPlan& mp = report.plan;
     const int failed = mp.failed();
     std::cout << mp.components.size() << " component(s), " << mp.rings() << " ring(s)";

@@ -77,6 +77,7 @@ ReconstructedViews Reconstruction::reconstruct(const ViewsInput& in) const {
   out.ground_height = rc.ground_height;
   out.input = {{"views", names}, {"format", "views"}};
   out.reconstruction = reconstructionJson(rc);
+  out.input_points = rc.cloud.points;
   return out;
 }
 

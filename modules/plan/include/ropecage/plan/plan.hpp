@@ -63,6 +63,8 @@ struct PlanReport {
   /// Set by the views front end (rc-plan on views): result.json's "input"
   /// and "reconstruction" blocks; null for a mesh file.
   nlohmann::json views_input, reconstruction;
+  /// The object's input points in the world frame (views only; for the result page).
+  std::vector<core::Vec3> input_points;
   core::Timings timings;
 };
 

@@ -34,6 +34,7 @@ struct ReconstructedViews {
   double ground_height = 0;     ///< the support plane's height along up
   nlohmann::json input;         ///< result.json's "input" block
   nlohmann::json reconstruction;  ///< result.json's "reconstruction" block
+  std::vector<core::Vec3> input_points;  ///< the object's points (world frame) the mesh was made from
   core::Timings timings;        ///< load, reconstruct (ms)
 };
 
