@@ -47,9 +47,9 @@ void ReconstructStage::onView(const ropecage::header_t& header, sensing::View vi
   const core::SurfaceMesh mesh(r.mesh.points, r.mesh.triangles);
   transport::publish(t_, ch_.mesh,
                      transport::toMeshMessage(header, r.mesh, r.up, r.ground_height, true, r.status, mesh.genus()));
-  status_note_ = r.status;
-  spdlog::info("seq {}: {} views -> {} faces, genus {} ({}) in {:.0f} ms", header.seq, views.size(), mesh.numFaces(),
-               mesh.genus(), r.status, sw.elapsedMs());
+  status_note_ = "backend " + r.backend + ": " + r.status;
+  spdlog::info("seq {}: {} views -> {} faces, genus {}, {} in {:.0f} ms", header.seq, views.size(), mesh.numFaces(),
+               mesh.genus(), status_note_, sw.elapsedMs());
 }
 
 }  // namespace ropecage::pipeline

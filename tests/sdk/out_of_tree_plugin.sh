@@ -77,4 +77,35 @@ printf 'not a plugin\n' >broken.so
 ROPECAGE_PLUGIN_PATH=$WORK/broken.so "$RC_PLAN" "$SRC/datasets/meshes/spool.off" --up x --no-grasps --out mesh.json \
   --log-level warn >run_mesh.txt 2>&1 || fail "rc-plan on a mesh with a broken plugin on ROPECAGE_PLUGIN_PATH failed"
 
+step "selected by config in rc-reconstruct (LCM, in a private network namespace): its status names the back-end"
+if command -v unshare >/dev/null && unshare -n true 2>/dev/null; then
+  cat >pipeline.yaml <<YAML
+lcm_url: "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304"
+stages:
+  rc-reconstruct:
+    config: by_config.yaml
+  rc-rings: {}
+YAML
+  unshare -n bash -c '
+    ip link set lo up; ip link set lo multicast on; ip route add 224.0.0.0/4 dev lo
+    B='"$STAGE"'/bin
+    "$B/rc-reconstruct" --config pipeline.yaml >reconstruct.txt 2>&1 & r=$!
+    "$B/rc-rings" --config pipeline.yaml >rings.txt 2>&1 & g=$!
+    "$B/rc-collect" --config pipeline.yaml --input cloud --final rings --expect 1 --timeout 120 --out lcm.json >collect.txt 2>&1 & c=$!
+    for _ in $(seq 1 100); do grep -q "listening" reconstruct.txt rings.txt collect.txt 2>/dev/null &&       [ "$(cat reconstruct.txt rings.txt collect.txt | grep -c listening)" -ge 3 ] && break; sleep 0.1; done
+    "$B/rc-source" --config pipeline.yaml --cloud '"$VIEW"' >source.txt 2>&1
+    wait $c; rc=$?
+    kill -INT $r $g; wait $r $g
+    exit $rc' || fail "rc-reconstruct with the plugin: rc-collect saw no ring set"
+  grep -q "backend ball_pivoting: ok" reconstruct.txt || fail "rc-reconstruct did not report the plugin back-end"
+  python3 - lcm.json <<'PY' || fail "lcm.json: no rings planned on the plugin's mesh"
+import json, sys
+f = json.load(open(sys.argv[1]))["frames"]
+assert len(f) == 1 and f[0]["done"] and f[0]["rings"] is not None and not f[0]["errors"], f
+print("sdk: rc-reconstruct -> rc-rings: %d rings on the ball_pivoting mesh" % len(f[0]["rings"]["rings"]))
+PY
+else
+  echo "sdk: (no network namespace here: the rc-reconstruct check is skipped)"
+fi
+
 echo "sdk: out-of-tree plugin OK"
