@@ -322,6 +322,112 @@ TriangleSoup implicitSurface(const std::function<double(const Vec3&)>& f, const 
   return s;
 }
 
+TriangleSoup pretzel(int holes, int cells) {
+  if (holes < 1) throw std::invalid_argument("pretzel: holes must be >= 1");
+  if (cells < 8) throw std::invalid_argument("pretzel: cells must be >= 8");
+  const double R = 0.4, r = 0.2, k = 0.05;
+  const double half = 0.4 * (holes - 1);
+  auto torusSdf = [R, r](const Vec3& p, double cx) {
+    const double q = std::hypot(p.x() - cx, p.y()) - R;
+    return std::hypot(q, p.z()) - r;
+  };
+  auto f = [&](const Vec3& p) {
+    double d = torusSdf(p, -half);
+    for (int i = 1; i < holes; ++i) {
+      const double b = torusSdf(p, -half + 0.8 * i);
+      const double hh = std::max(k - std::abs(d - b), 0.0) / k;
+      d = std::min(d, b) - hh * hh * k * 0.25;
+    }
+    return d;
+  };
+  return implicitSurface(f, Vec3(-half - 0.85, -0.75, -0.35), Vec3(half + 0.85, 0.75, 0.35), cells);
+}
+
+TriangleSoup plateWithHole(double a, double t, double r, int segments, int rings, int layers) {
+  if (!(r > 0) || !(a > r) || !(t > 0) || !std::isfinite(a) || !std::isfinite(t))
+    throw std::invalid_argument("plateWithHole: need 0 < r < a and t > 0");
+  if (segments < 8 || segments % 4 != 0)
+    throw std::invalid_argument("plateWithHole: segments must be a multiple of 4, >= 8");
+  if (rings < 1 || layers < 1) throw std::invalid_argument("plateWithHole: rings and layers must be >= 1");
+  const int n = segments, m = rings + 1;  // radial index 0 (hole) .. m (square)
+  TriangleSoup s;
+  // Top (z = t) and bottom (z = 0) annular grids: vertex (i, j), i around, j radial.
+  auto planar = [&](int i, int j) {
+    const double th = 2 * kPi * i / n;
+    const double c = std::cos(th), sn = std::sin(th);
+    const double sq = a / std::max(std::abs(c), std::abs(sn));
+    const double u = static_cast<double>(j) / m;
+    const double rad = (1 - u) * r + u * sq;
+    double x = rad * c, y = rad * sn;
+    if (j == m) {  // exactly on the square (corners exact)
+      if (std::abs(c) >= std::abs(sn)) x = c > 0 ? a : -a;
+      else y = sn > 0 ? a : -a;
+    }
+    return std::pair<double, double>(x, y);
+  };
+  std::vector<int> top((m + 1) * n), bottom((m + 1) * n);
+  for (int j = 0; j <= m; ++j)
+    for (int i = 0; i < n; ++i) {
+      const auto [x, y] = planar(i, j);
+      top[j * n + i] = static_cast<int>(s.points.size());
+      s.points.emplace_back(x, y, t);
+      bottom[j * n + i] = static_cast<int>(s.points.size());
+      s.points.emplace_back(x, y, 0.0);
+    }
+  // Wall vertices between bottom and top (interior layers only).
+  auto wall = [&](int j) {
+    std::vector<int> w((layers + 1) * n);
+    for (int i = 0; i < n; ++i) {
+      w[i] = bottom[j * n + i];
+      w[layers * n + i] = top[j * n + i];
+    }
+    for (int k = 1; k < layers; ++k)
+      for (int i = 0; i < n; ++i) {
+        const auto [x, y] = planar(i, j);
+        w[k * n + i] = static_cast<int>(s.points.size());
+        s.points.emplace_back(x, y, t * k / layers);
+      }
+    return w;
+  };
+  const std::vector<int> inner = wall(0), outer = wall(m);
+  auto quad = [&](int p, int q, int u, int v) {  // p q u v counter-clockwise seen from outside
+    s.triangles.push_back({p, q, u});
+    s.triangles.push_back({p, u, v});
+  };
+  for (int j = 0; j < m; ++j)
+    for (int i = 0; i < n; ++i) {
+      const int i1 = (i + 1) % n;
+      // Top, seen from +z: (j,i) → (j+1,i) → (j+1,i1) → (j,i1) is counter-clockwise.
+      quad(top[j * n + i], top[(j + 1) * n + i], top[(j + 1) * n + i1], top[j * n + i1]);
+      quad(bottom[j * n + i], bottom[j * n + i1], bottom[(j + 1) * n + i1], bottom[(j + 1) * n + i]);
+    }
+  for (int k = 0; k < layers; ++k)
+    for (int i = 0; i < n; ++i) {
+      const int i1 = (i + 1) % n;
+      // Outer wall, normal away from the axis.
+      quad(outer[k * n + i], outer[k * n + i1], outer[(k + 1) * n + i1], outer[(k + 1) * n + i]);
+      // Hole wall, normal toward the axis.
+      quad(inner[k * n + i], inner[(k + 1) * n + i], inner[(k + 1) * n + i1], inner[k * n + i1]);
+    }
+  return s;
+}
+
+TriangleSoup vase(int rings, int segments) {
+  if (rings < 8) throw std::invalid_argument("vase: rings must be >= 8");
+  requireSegments(segments, "vase");
+  const double h = 1.125;
+  auto radius = [](double z) { return 0.3 - 0.12 * std::cos(4 * kPi * z) - 0.05 * z; };
+  std::vector<std::pair<double, double>> profile;
+  const int nc = std::max(1, rings / 8);
+  for (int k = 1; k <= nc; ++k) profile.emplace_back(radius(0) * k / (nc + 1), 0.0);  // bottom cap, pole to rim
+  for (int i = 0; i < rings; ++i) {
+    const double z = h * i / (rings - 1);
+    profile.emplace_back(radius(z), z);
+  }
+  for (int k = nc; k >= 1; --k) profile.emplace_back(radius(h) * k / (nc + 1), h);  // top cap, rim to pole
+  return revolveProfile(profile, 0.0, h, segments);
+}
+
 TriangleSoup genus2(int cells) {
   const double R = 0.4, r = 0.2, k = 0.05;
   auto torusSdf = [R, r](const Vec3& p, double cx) {

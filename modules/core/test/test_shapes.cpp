@@ -260,6 +260,44 @@ TEST(Shapes, Genus2) {
   }
 }
 
+TEST(Shapes, PretzelHasOneHandlePerTorusAndGenus2IsTheTwoHoleCase) {
+  for (int holes : {1, 3, 4}) {
+    const SurfaceMesh m = checkedMesh(shapes::pretzel(holes, 16 * holes + 32));
+    EXPECT_EQ(m.genus(), holes);
+    EXPECT_GT(m.signedVolume(), 0);
+    const Vec3 size = m.bbox().max - m.bbox().min;
+    EXPECT_NEAR(size.x(), 0.8 * (holes - 1) + 1.2, 0.05);
+  }
+  const TriangleSoup a = shapes::pretzel(2, 40), b = shapes::genus2(40);
+  EXPECT_EQ(a.triangles, b.triangles);
+  EXPECT_EQ(a.points, b.points);
+  EXPECT_THROW(shapes::pretzel(0, 40), std::invalid_argument);
+}
+
+TEST(Shapes, PlateWithHoleIsExact) {
+  const double a = 1.0, t = 0.2, r = 0.4;
+  const TriangleSoup soup = shapes::plateWithHole(a, t, r, 64, 6, 3);
+  const SurfaceMesh m = checkedMesh(soup);
+  EXPECT_EQ(m.genus(), 1);
+  // Volume: square minus the inscribed 64-gon of the hole, times t.
+  const double polygon = 0.5 * 64 * r * r * std::sin(2 * kPi / 64);
+  EXPECT_NEAR(m.signedVolume(), (4 * a * a - polygon) * t, 1e-12);
+  const auto bb = m.bbox();
+  EXPECT_EQ(bb.min, Vec3(-a, -a, 0));
+  EXPECT_EQ(bb.max, Vec3(a, a, t));
+  EXPECT_THROW(shapes::plateWithHole(1.0, 0.2, 0.4, 30, 6, 3), std::invalid_argument);
+  EXPECT_THROW(shapes::plateWithHole(1.0, 0.2, 1.2, 64, 6, 3), std::invalid_argument);
+}
+
+TEST(Shapes, VaseHasTwoWaistsOnAFlatBase) {
+  const SurfaceMesh m = checkedMesh(shapes::vase(96, 64));
+  EXPECT_EQ(m.genus(), 0);
+  EXPECT_GT(m.signedVolume(), 0);
+  EXPECT_NEAR(m.bbox().min.z(), 0.0, 1e-15);
+  EXPECT_NEAR(m.bbox().max.z(), 1.125, 1e-12);
+  EXPECT_THROW(shapes::vase(4, 64), std::invalid_argument);
+}
+
 TEST(Shapes, SubdivideMidpointKeepsTopologyAndSurface) {
   for (const TriangleSoup& soup : {shapes::icosphere(1.0, 1), shapes::torus(1.0, 0.3, 12, 6), shapes::genus2(24)}) {
     const SurfaceMesh m0 = checkedMesh(soup);

@@ -62,6 +62,46 @@ TriangleSoup implicitSurface(const std::function<double(const Vec3&)>& f, const 
 /// box [-1.25, 1.25] x [-0.75, 0.75] x [-0.35, 0.35] (`cells` per axis).
 TriangleSoup genus2(int cells);
 
+/// A row of `holes` tori blended into one surface of genus `holes` (a
+/// "pretzel"; holes = 2 is genus2() exactly), lying in the xy-plane, made
+/// with implicitSurface: torus i has major radius 0.4, tube radius 0.2 and
+/// centre x_i = 0.8·(i − (holes − 1)/2), blended with smin (k = 0.05), over
+/// the box [−0.4·(holes − 1) − 0.85, +…] × [−0.75, 0.75] × [−0.35, 0.35]
+/// (`cells` per axis). Known answers: genus `holes`; the loop around the tube
+/// of the outer half of torus 0 or holes−1 is linked with the solid, length
+/// ≈ 2π·0.2 (the tube's meridian; the blend only touches the inner halves).
+/// Throws std::invalid_argument unless holes >= 1 and cells >= 8.
+TriangleSoup pretzel(int holes, int cells);
+
+/// A square plate with a round hole through it: the plate is
+/// [−a, a] × [−a, a] × [0, t] (standing on z = 0), the hole the cylinder of
+/// radius r around the z axis (0 < r < a, t > 0). Built exactly (no
+/// sampling): `segments` (a multiple of 4, >= 8) vertices around the hole
+/// and around the square, the square's corners among them, `rings` rings of
+/// vertices between hole and square on the top and bottom faces, `layers`
+/// rows of faces up each wall. Known answers: genus 1; the circle along the
+/// hole's wall (z = t/2, an inscribed `segments`-gon of radius r) is
+/// non-separating and not linked with the solid (a rope there slides out
+/// along the hole's axis); the loop through the hole around the bridge at
+/// θ = 0, 90°, 180°, 270° (the narrowest places: the rectangle of
+/// cross-section (a − r) × t) is linked, length 2(a − r + t), the shortest
+/// linked loop; the outer wall's loop (z = t/2, length 8a) is non-separating
+/// and not linked.
+TriangleSoup plateWithHole(double a, double t, double r, int segments, int rings, int layers);
+
+/// A vase standing on z = 0, surface of revolution of
+/// r(z) = 0.3 − 0.12·cos(4πz) − 0.05·z, z in [0, 1.125], with flat disk caps
+/// at both ends (concentric rings down to the pole vertices). `rings`
+/// latitude rings uniform in z on the side (rims included), `segments`
+/// around. Known answers: two waists, the body's at z ≈ 0.5 (r ≈ 0.155,
+/// length ≈ 0.974) and the neck at z ≈ 1.0 (r ≈ 0.13, length ≈ 0.817), with
+/// the bulges r ≈ 0.4075 (z ≈ 0.25) and 0.3825 (z ≈ 0.75) between and the lip
+/// r ≈ 0.244 (z = 1.125) above: the neck's escape margin is ≈ 2π(0.244 −
+/// 0.13) ≈ 0.716 (upwards, over the lip), the body waist's ≈ 2π(0.3825 −
+/// 0.155) ≈ 1.43. Both split the surface the same way (one branch).
+/// Throws std::invalid_argument unless rings >= 8 and segments >= 3.
+TriangleSoup vase(int rings, int segments);
+
 /// Surface of revolution around +z of a profile polyline: `profile` holds
 /// (radius, z) pairs in order from the bottom pole to the top pole (all
 /// radii > 0, consecutive points distinct), closed by pole vertices at
