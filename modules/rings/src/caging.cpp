@@ -9,8 +9,9 @@ namespace ropecage::rings {
 
 using core::SurfaceMesh;
 
-CagingAnalyzer::CagingAnalyzer(const SurfaceMesh& mesh, const std::vector<double>& field, const CagingOptions& o)
-    : mesh_(mesh), field_(field) {
+CagingAnalyzer::CagingAnalyzer(const SurfaceMesh& mesh, const std::vector<double>& field, const CagingOptions& o,
+                               std::vector<int> landmarks)
+    : mesh_(mesh), field_(field), landmarks_(std::move(landmarks)) {
   const int s = std::max(1, o.sweep_levels);
   const double gmax = *std::max_element(field.begin(), field.end());
   for (int j = 0; j < s; ++j) levels_.push_back((j + 0.5) / s * gmax);
@@ -111,6 +112,7 @@ CagingAnalysis CagingAnalyzer::analyze(const Sleeve& sleeve, const std::vector<S
     side[v] = c == left ? 0 : (c == right ? 1 : -1);
     if (side[v] >= 0 && field_[v] == 0.0) r.sides[side[v]].touches_ground = true;
   }
+  for (int v : landmarks_) r.landmark_sides.push_back(side[v]);
   for (int f = 0; f < nf; ++f) {
     if (visit[f] >= 0) continue;
     const int c = find(f);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace ropecage::rings {
 
@@ -55,6 +56,171 @@ std::vector<double> ringIsovalues(int k, double g_max, const std::vector<double>
   std::sort(c.begin(), c.end());
   c.erase(std::unique(c.begin(), c.end()), c.end());
   return c;
+}
+
+}  // namespace ropecage::rings
+
+namespace ropecage::rings {
+
+IsoLoopSet extractIsoLoopSet(const SurfaceMesh& mesh, const std::vector<double>& g, const std::vector<double>& c) {
+  IsoLoopSet out;
+  const int nl = static_cast<int>(c.size());
+  const int nh = mesh.numHalfedges();
+  const int nv = mesh.numVertices();
+  if (nl == 0) return out;
+  for (int j = 1; j < nl; ++j)
+    if (!(c[j] > c[j - 1])) throw std::invalid_argument("extractIsoLoopSet: isovalues must be strictly ascending");
+  // Portals of level j: halfedges with G(tail) > c_j >= G(head).
+  std::vector<int> count(nl + 1, 0);
+  auto range = [&](int h, int& j0, int& j1) {
+    const double gt = g[mesh.tail(h)], gh = g[mesh.head(h)];
+    if (!(gt > gh)) {
+      j0 = 0;
+      j1 = -1;
+      return;
+    }
+    j0 = static_cast<int>(std::lower_bound(c.begin(), c.end(), gh) - c.begin());      // first c >= G(head)
+    j1 = static_cast<int>(std::lower_bound(c.begin(), c.end(), gt) - c.begin()) - 1;  // last c < G(tail)
+  };
+  for (int h = 0; h < nh; ++h) {
+    int j0, j1;
+    range(h, j0, j1);
+    for (int j = j0; j <= j1; ++j) ++count[j + 1];
+  }
+  for (int j = 0; j < nl; ++j) count[j + 1] += count[j];
+  std::vector<int> portals(count[nl]);
+  {
+    std::vector<int> fill(count.begin(), count.end() - 1);
+    for (int h = 0; h < nh; ++h) {
+      int j0, j1;
+      range(h, j0, j1);
+      for (int j = j0; j <= j1; ++j) portals[fill[j]++] = h;
+    }
+  }
+  std::vector<int> portal_loop(portals.size(), -1);
+  auto portalIndex = [&](int j, int h) {
+    const auto b = portals.begin() + count[j], e = portals.begin() + count[j + 1];
+    const auto it = std::lower_bound(b, e, h);
+    return it != e && *it == h ? static_cast<int>(it - portals.begin()) : -1;
+  };
+  // Trace the loops level by level (same order and content as extractIsoLoops).
+  std::vector<int> level_first(nl + 1, 0);
+  for (int j = 0; j < nl; ++j) {
+    level_first[j] = static_cast<int>(out.loops.size());
+    const double cj = c[j];
+    auto above = [&](int v) { return g[v] > cj; };
+    for (int k = count[j]; k < count[j + 1]; ++k) {
+      if (portal_loop[k] >= 0) continue;
+      const int id = static_cast<int>(out.loops.size());
+      IsoLoop loop;
+      loop.isovalue = cj;
+      int h = portals[k];
+      int idx = k;
+      do {
+        portal_loop[idx] = id;
+        loop.sleeve.portals.push_back(h);
+        const int a = mesh.tail(h), b = mesh.head(h);
+        const double t = std::clamp((g[a] - cj) / (g[a] - g[b]), 0.0, 1.0);
+        loop.points.push_back(edgePoint(mesh, a, b, t));
+        const int n1 = SurfaceMesh::next(h);
+        const int exit = (!above(mesh.tail(n1)) && above(mesh.head(n1))) ? n1 : SurfaceMesh::prev(h);
+        h = mesh.twin(exit);
+        idx = portalIndex(j, h);
+      } while (idx >= 0 && portal_loop[idx] < 0);
+      loop.length = closedLength(loop.points);
+      out.loops.push_back(std::move(loop));
+    }
+  }
+  level_first[nl] = static_cast<int>(out.loops.size());
+  const int nloops = static_cast<int>(out.loops.size());
+  std::vector<int> parent(nloops);
+  for (int i = 0; i < nloops; ++i) parent[i] = i;
+  auto find = [&](int x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  // Arcs: components of each band c_j < G <= c_{j+1}.
+  std::vector<int> vstamp(nv, -1), lstamp(nloops, -1);
+  std::vector<int> stack, lower_q, uppers;
+  for (int j = 0; j + 1 < nl; ++j) {
+    const double lo = c[j], hi = c[j + 1];
+    for (int a0 = level_first[j]; a0 < level_first[j + 1]; ++a0) {
+      if (lstamp[a0] == j) continue;
+      lstamp[a0] = j;
+      lower_q.assign(1, a0);
+      uppers.clear();
+      stack.clear();
+      auto addUpper = [&](int h) {  // h is a portal of level j+1
+        const int idx = portalIndex(j + 1, h);
+        if (idx < 0) return;
+        const int u = portal_loop[idx];
+        if (lstamp[u] == j) return;
+        lstamp[u] = j;
+        uppers.push_back(u);
+        for (int hp : out.loops[u].sleeve.portals) {
+          const int v = mesh.head(hp);
+          if (g[v] <= lo) {
+            const int li = portal_loop[portalIndex(j, hp)];
+            if (lstamp[li] != j) {
+              lstamp[li] = j;
+              lower_q.push_back(li);
+            }
+          } else if (vstamp[v] != j) {
+            vstamp[v] = j;
+            stack.push_back(v);
+          }
+        }
+      };
+      size_t qi = 0;
+      while (qi < lower_q.size() || !stack.empty()) {
+        if (qi < lower_q.size()) {
+          const int a = lower_q[qi++];
+          for (int h : out.loops[a].sleeve.portals) {
+            const int v = mesh.tail(h);
+            if (g[v] > hi) {
+              addUpper(h);
+            } else if (vstamp[v] != j) {
+              vstamp[v] = j;
+              stack.push_back(v);
+            }
+          }
+          continue;
+        }
+        const int v = stack.back();
+        stack.pop_back();
+        const int h0 = mesh.vertexHalfedge(v);
+        int h = h0;
+        do {
+          const int w = mesh.head(h);
+          if (g[w] > hi) {
+            addUpper(mesh.twin(h));
+          } else if (g[w] <= lo) {
+            const int idx = portalIndex(j, h);
+            if (idx >= 0) {
+              const int li = portal_loop[idx];
+              if (lstamp[li] != j) {
+                lstamp[li] = j;
+                lower_q.push_back(li);
+              }
+            }
+          } else if (vstamp[w] != j) {
+            vstamp[w] = j;
+            stack.push_back(w);
+          }
+          h = mesh.rotateCCW(h);
+        } while (h != h0);
+      }
+      if (lower_q.size() == 1 && uppers.size() == 1) parent[find(uppers[0])] = find(lower_q[0]);
+    }
+  }
+  out.arc.assign(nloops, -1);
+  std::vector<int> id_of_root(nloops, -1);
+  for (int i = 0; i < nloops; ++i) {
+    const int r = find(i);
+    if (id_of_root[r] < 0) id_of_root[r] = out.arcs++;
+    out.arc[i] = id_of_root[r];
+  }
+  return out;
 }
 
 }  // namespace ropecage::rings

@@ -2,7 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
+#include <numeric>
 
+#include "parallel.hpp"
+#include "planner_steps.hpp"
 #include "ropecage/rings/isocurve.hpp"
 
 namespace ropecage::rings {
@@ -20,43 +24,98 @@ std::string toString(CageKind kind) {
 }
 
 void validateOptions(const PlannerOptions& o) {
-  if (o.isovalues < 1) throw InputError("rings.isovalues must be >= 1 (got " + std::to_string(o.isovalues) + ")");
   auto finiteNonNegative = [](double x) { return std::isfinite(x) && x >= 0; };
+  if (o.isovalues < 1) throw InputError("rings.isovalues must be >= 1 (got " + std::to_string(o.isovalues) + ")");
+  if (o.isovalues > 100000)
+    throw InputError("rings.isovalues must be <= 100000 (got " + std::to_string(o.isovalues) + ")");
   if (!finiteNonNegative(o.merge_tolerance)) throw InputError("rings.merge_tolerance must be finite and >= 0");
+  if (o.threads < 0 || o.threads > 256)
+    throw InputError("rings.threads must be between 0 and 256 (got " + std::to_string(o.threads) + ")");
+  if (o.progress_faces < 0) throw InputError("rings.progress_faces must be >= 0");
   if (o.stretch.max_rounds < 0) throw InputError("stretch.max_rounds must be >= 0");
+  if (o.stretch.max_rounds > 10000000) throw InputError("stretch.max_rounds must be <= 10000000");
   if (o.stretch.bisection_iterations < 1) throw InputError("stretch.bisection_iterations must be >= 1");
+  if (o.stretch.bisection_iterations > 10000) throw InputError("stretch.bisection_iterations must be <= 10000");
   if (!finiteNonNegative(o.stretch.angle_tolerance) || o.stretch.angle_tolerance >= M_PI)
     throw InputError("stretch.angle_tolerance must be finite, >= 0 and < pi");
   if (!finiteNonNegative(o.stretch.collapse_length)) throw InputError("stretch.collapse_length must be finite and >= 0");
   if (o.caging.sweep_levels < 1) throw InputError("caging.sweep_levels must be >= 1");
+  if (o.caging.sweep_levels > 100000) throw InputError("caging.sweep_levels must be <= 100000");
+  if (!finiteNonNegative(o.caging.min_escape_margin))
+    throw InputError("caging.min_escape_margin must be finite and >= 0");
   if (o.field.method == "steiner" && o.field.steiner_points < 1)
     throw InputError("field.steiner_points must be >= 1 for method 'steiner'");
+  if (o.field.steiner_points > 64) throw InputError("field.steiner_points must be <= 64");
   if (!finiteNonNegative(o.field.ground_tolerance)) throw InputError("field.ground_tolerance must be finite and >= 0");
+  const auto& h = o.homology;
+  if (h.classes_per_genus < 0 || h.classes_per_genus > 100)
+    throw InputError("homology.classes_per_genus must be between 0 and 100");
+  if (h.loops_per_class < 0 || h.loops_per_class > 100)
+    throw InputError("homology.loops_per_class must be between 0 and 100");
+  if (!(h.push_fraction > 0 && h.push_fraction < 0.5)) throw InputError("homology.push_fraction must be in (0, 0.5)");
+  if (h.max_linking < 1 || h.max_linking > 1000) throw InputError("homology.max_linking must be between 1 and 1000");
+  if (h.roots < 0 || h.roots > 10000) throw InputError("homology.roots must be between 0 and 10000");
+  if (!(h.root_budget >= 0 && h.root_budget <= 1e10)) throw InputError("homology.root_budget must be in [0, 1e10]");
+  if (!(h.root_spacing >= 0 && h.root_spacing <= 10)) throw InputError("homology.root_spacing must be in [0, 10]");
+  const auto& s = o.stability;
+  if (!(s.length_tolerance >= 0 && s.length_tolerance < 1)) throw InputError("stability.length_tolerance must be in [0, 1)");
+  if (s.max_descents < 0 || s.max_descents > 1000) throw InputError("stability.max_descents must be between 0 and 1000");
 }
 
 namespace {
 
-double pointSegment(const Vec3& p, const Vec3& a, const Vec3& b) {
-  const Vec3 d = b - a;
-  const double l2 = d.squaredNorm();
-  const double t = l2 > 0 ? std::clamp((p - a).dot(d) / l2, 0.0, 1.0) : 0.0;
-  return (a + t * d - p).norm();
+/// The lowest vertex along `up` (ties: lowest index): the homology root.
+int lowestVertex(const SurfaceMesh& m, const Vec3& up) {
+  int best = 0;
+  double lo = m.position(0).dot(up);
+  for (int v = 1; v < m.numVertices(); ++v) {
+    const double h = m.position(v).dot(up);
+    if (h < lo) {
+      lo = h;
+      best = v;
+    }
+  }
+  return best;
 }
 
-/// One-sided Hausdorff distance from A's points to B's closed polyline,
-/// stopping early once it exceeds `limit`.
-double directedHausdorff(const std::vector<SurfacePoint>& A, const std::vector<SurfacePoint>& B, double limit,
-                         size_t stride = 1) {
-  double worst = 0;
-  for (size_t i = 0; i < A.size(); i += stride) {
-    const SurfacePoint& p = A[i];
-    double best = std::numeric_limits<double>::infinity();
-    for (size_t j = 0; j < B.size() && best > worst; ++j)
-      best = std::min(best, pointSegment(p.position, B[j].position, B[(j + 1) % B.size()].position));
-    worst = std::max(worst, best);
-    if (worst > limit) return worst;
+/// Initial rings: every isocurve loop (shortest first), then the shortest
+/// loops of the linked classes (shortest first).
+std::vector<detail::InitialRing> initialRings(const SurfaceMesh& mesh, const IsoLoopSet& iso,
+                                              const std::vector<topology::LinkedLoop>& linked) {
+  std::vector<detail::InitialRing> out;
+  std::vector<int> order(iso.loops.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return iso.loops[a].length < iso.loops[b].length; });
+  for (int i : order) {
+    detail::InitialRing r;
+    r.sleeve = iso.loops[i].sleeve;
+    r.length = iso.loops[i].length;
+    r.isovalue = iso.loops[i].isovalue;
+    r.arc = iso.arc[i];
+    out.push_back(std::move(r));
   }
-  return worst;
+  std::vector<detail::InitialRing> hom;
+  for (const auto& l : linked) {
+    detail::InitialRing r;
+    r.sleeve = pushedSleeve(mesh, l.loop.vertices, true);
+    if (r.sleeve.portals.size() < 3) continue;
+    r.length = l.loop.length;
+    r.homology = true;
+    hom.push_back(std::move(r));
+  }
+  std::stable_sort(hom.begin(), hom.end(),
+                   [](const detail::InitialRing& a, const detail::InitialRing& b) { return a.length < b.length; });
+  for (auto& r : hom) out.push_back(std::move(r));
+  return out;
+}
+
+/// A ground vertex first, then every critical vertex: the landmarks whose
+/// sides tell separating rings apart.
+std::vector<int> landmarks(const topology::FieldResult& field, const topology::FloodResult& flood) {
+  std::vector<int> l{field.sources.front()};
+  for (const auto& c : flood.points) l.push_back(c.vertex);
+  return l;
 }
 
 }  // namespace
@@ -65,143 +124,88 @@ PlanResult planRings(const SurfaceMesh& mesh, const Vec3& up, const PlannerOptio
   validateOptions(o);
   PlanResult r;
   const double diag = mesh.bbox().diagonal();
+  const int threads = detail::resolveThreads(o.threads);
+  r.threads = threads;
+  std::unique_ptr<core::Progress> progress;
+  if (o.progress_faces > 0 && mesh.numFaces() >= o.progress_faces)
+    progress = std::make_unique<core::Progress>("rings (" + std::to_string(mesh.numFaces()) + " faces)", 1.0);
+  auto step = [&](const char* name) {
+    if (progress) progress->update(0, name);
+  };
+
   core::Stopwatch sw;
+  step("field");
   r.field = topology::computeField(mesh, up, o.field);
   r.timings.add("field", sw.elapsedMs());
 
   sw.reset();
+  step("flooding");
   r.flood = topology::floodCriticalPoints(mesh, r.field.values, r.field.sources);
   r.timings.add("flooding", sw.elapsedMs());
 
   sw.reset();
+  step("isocurves");
   std::vector<double> crit;
   for (const auto& c : r.flood.points) crit.push_back(c.value);
   r.isovalues = ringIsovalues(o.isovalues, r.field.max_value, crit, o.missed_branches);
-  std::vector<IsoLoop> loops;
-  for (double c : r.isovalues) {
-    auto l = extractIsoLoops(mesh, r.field.values, c);
-    for (auto& x : l) loops.push_back(std::move(x));
-  }
-  r.initial_rings = static_cast<int>(loops.size());
+  const IsoLoopSet iso = extractIsoLoopSet(mesh, r.field.values, r.isovalues);
+  r.initial_rings = static_cast<int>(iso.loops.size());
   r.timings.add("isocurves", sw.elapsedMs());
 
   sw.reset();
-  // Stretch every initial ring. Rings that converge to the same place are
-  // merged (Hausdorff distance and length difference within merge_tolerance
-  // of the diagonal), keeping the one that changed most; with early_merge a
-  // ring is stopped as soon as it is that close to a ring already converged.
-  const double tol = o.merge_tolerance * diag;
-  std::vector<PlannedRing> kept;
-  std::vector<core::BoundingBox> kept_box;
-  auto boxOf = [](const std::vector<SurfacePoint>& pts) {
-    core::BoundingBox b{pts.front().position, pts.front().position};
-    for (const SurfacePoint& q : pts) {
-      b.min = b.min.cwiseMin(q.position);
-      b.max = b.max.cwiseMax(q.position);
-    }
-    return b;
-  };
-  // Hausdorff distance ≤ tol needs each box inside the other grown by tol.
-  auto boxesClose = [&](const core::BoundingBox& a, const core::BoundingBox& b) {
-    return (a.min - b.min).cwiseAbs().maxCoeff() <= tol && (a.max - b.max).cwiseAbs().maxCoeff() <= tol;
-  };
-  double merge_ms = 0;
-  auto sameAs = [&](const std::vector<SurfacePoint>& pts, double len) -> int {
-    core::Stopwatch msw;
-    int found = -1;
-    const core::BoundingBox box = boxOf(pts);
-    for (size_t k = 0; k < kept.size() && found < 0; ++k) {
-      if (std::abs(kept[k].length - len) > tol) continue;
-      if (!boxesClose(box, kept_box[k])) continue;
-      // A few points first: most candidates are rejected there.
-      if (directedHausdorff(pts, kept[k].points, tol, std::max<size_t>(1, pts.size() / 8)) > tol) continue;
-      if (directedHausdorff(pts, kept[k].points, tol) > tol) continue;
-      if (directedHausdorff(kept[k].points, pts, tol) > tol) continue;
-      found = static_cast<int>(k);
-    }
-    merge_ms += msw.elapsedMs();
-    return found;
-  };
-  for (const IsoLoop& loop : loops) {
-    int target = -1;
-    auto stop = [&](const StretchResult& s) {
-      // Every fourth round is often enough: a ring moves little per round.
-      target = o.early_merge && s.rounds % 4 == 0 ? sameAs(s.points, s.length) : -1;
-      return target >= 0;
-    };
-    StretchResult s = stretchRing(mesh, loop.sleeve, diag, o.stretch, stop);
-    if (s.collapsed) {
-      ++r.collapsed;
-      continue;
-    }
-    if (!s.stopped) target = sameAs(s.points, s.length);
-    if (target >= 0) {
-      ++r.merged;
-      PlannedRing& k = kept[target];
-      k.merged_isovalues.push_back(loop.isovalue);
-      if (s.stopped || loop.length - s.length <= k.initial_length - k.length) continue;
-      // The new one changed more: it represents the pair.
-      k.points = std::move(s.points);
-      k.length = s.length;
-      k.initial_length = loop.length;
-      k.isovalue = loop.isovalue;
-      k.converged = s.converged;
-      k.rounds = s.rounds;
-      k.pushes = s.pushes;
-      k.sleeve = std::move(s.sleeve);
-      kept_box[target] = boxOf(k.points);
-      continue;
-    }
-    PlannedRing pr;
-    pr.points = std::move(s.points);
-    pr.length = s.length;
-    pr.initial_length = loop.length;
-    pr.isovalue = loop.isovalue;
-    pr.merged_isovalues = {loop.isovalue};
-    pr.converged = s.converged;
-    pr.rounds = s.rounds;
-    pr.pushes = s.pushes;
-    pr.sleeve = std::move(s.sleeve);
-    kept_box.push_back(boxOf(pr.points));
-    kept.push_back(std::move(pr));
+  step("homology");
+  topology::HomologyOptions ho;
+  ho.push_fraction = o.homology.push_fraction;
+  r.homology = topology::computeHomology(mesh, lowestVertex(mesh, up.normalized()), ho);
+  std::vector<topology::LinkedLoop> linked;
+  if (o.homology.enabled) {
+    topology::LoopSearchOptions lo;
+    lo.max_classes = o.homology.classes_per_genus * r.homology.genus;
+    lo.per_class = o.homology.loops_per_class;
+    lo.max_linking = o.homology.max_linking;
+    lo.cover_radius = o.homology.root_spacing * diag;
+    lo.max_roots = std::min(o.homology.roots,
+                            std::max(2, static_cast<int>(o.homology.root_budget / std::max(1, mesh.numVertices()))));
+    for (const auto& c : r.flood.points)
+      if (c.kind == topology::CriticalKind::Split || c.kind == topology::CriticalKind::Merge) lo.roots.push_back(c.vertex);
+    linked = topology::shortLinkedLoops(mesh, r.homology, lo);
   }
-  r.timings.add("stretching", sw.elapsedMs() - merge_ms);
-  r.timings.add("merging", merge_ms);
-  // The paper's top candidates first: largest change from the initial state.
-  std::sort(kept.begin(), kept.end(), [](const PlannedRing& a, const PlannedRing& b) {
-    return a.initial_length - a.length > b.initial_length - b.length;
-  });
+  const std::vector<detail::InitialRing> initial = initialRings(mesh, iso, linked);
+  r.homology_rings = static_cast<int>(initial.size()) - r.initial_rings;
+  r.timings.add("homology", sw.elapsedMs());
 
   sw.reset();
-  const CagingAnalyzer analyzer(mesh, r.field.values, o.caging);
-  const std::vector<Vec3> vn = mesh.vertexNormals();
-  for (PlannedRing& ring : kept) {
-    std::sort(ring.merged_isovalues.begin(), ring.merged_isovalues.end());
-    ring.caging = analyzer.analyze(ring.sleeve, ring.points);
-    ring.certificate = certify(mesh, ring.points);
-    ring.normals.clear();
-    for (const SurfacePoint& q : ring.points) {
-      const Vec3 n = q.onVertex() ? vn[q.vertex] : Vec3((1 - q.t) * vn[q.a] + q.t * vn[q.b]);
-      ring.normals.push_back(-n.normalized());
-    }
-    if (!ring.converged) ++r.unconverged;
-    // Provisional classification: non-separating counts as linked until
-    // the linking-number test replaces it.
-    if (!ring.caging.simple) {
-      ring.cage = CageKind::None;
-      ring.cage_reason = "not simple: crosses a face twice, sides not computed";
-    } else if (!ring.caging.separating) {
-      ring.cage = CageKind::Linked;
-    } else if (ring.caging.escape_margin > 0) {
-      ring.cage = CageKind::Waist;
-    } else {
-      ring.cage = CageKind::None;
-      ring.cage_reason = "separating with no escape margin";
-    }
-  }
-  for (size_t i = 0; i < kept.size(); ++i) kept[i].rank = static_cast<int>(i);
-  r.rings = std::move(kept);
+  detail::StepStats st;
+  std::unique_ptr<core::Progress> stretch_progress;
+  if (progress)
+    stretch_progress = std::make_unique<core::Progress>("rings: stretching", static_cast<double>(initial.size()));
+  std::vector<detail::Candidate> rings =
+      detail::stretchAll(mesh, initial, o, diag, threads, st, stretch_progress.get());
+  if (stretch_progress) stretch_progress->finish();
+  const double stretch_ms = sw.elapsedMs();
+
+  sw.reset();
+  step("stability");
+  std::vector<int> descents;
+  std::vector<char> stable;
+  const double merge_before = st.merge_ms;
+  rings = detail::settleAll(mesh, std::move(rings), o, diag, threads, st, &descents, &stable);
+  const double stability_ms = sw.elapsedMs() - (st.merge_ms - merge_before);
+  r.timings.add("stretching", stretch_ms - merge_before);
+  r.timings.add("merging", st.merge_ms);
+  r.timings.add("stability", stability_ms);
+  r.collapsed = st.collapsed;
+  r.merged = st.merged;
+  r.stopped_early = st.stopped_early;
+  r.unstable = st.unstable;
+  r.descended = st.descended;
+
+  sw.reset();
+  step("caging");
+  const CagingAnalyzer analyzer(mesh, r.field.values, o.caging, landmarks(r.field, r.flood));
+  r.rings = detail::buildCages({mesh, r.homology, analyzer, o, threads}, std::move(rings), descents, stable, r);
   r.timings.add("caging", sw.elapsedMs());
+  if (progress) progress->finish();
   return r;
 }
 

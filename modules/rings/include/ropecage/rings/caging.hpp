@@ -26,6 +26,9 @@ namespace ropecage::rings {
 
 struct CagingOptions {
   int sweep_levels = 128;  ///< uniform levels in (0, g_max) for the sweep
+  /// A separating ring is a cage (a waist) only when its escape margin is at
+  /// least this fraction of its length; the others are dropped (planner.hpp).
+  double min_escape_margin = 0.01;
 };
 
 struct RingSide {
@@ -43,12 +46,19 @@ struct CagingAnalysis {
   /// slide off; +inf for a non-separating ring.
   double escape_margin = 0;
   std::string method = "isocurve_sweep";
+  /// Side (0 left, 1 right) of every landmark vertex given to the analyzer,
+  /// valid when separating && simple: rings with the same sides (up to
+  /// swapping them) split the surface the same way.
+  std::vector<signed char> landmark_sides;
 };
 
 /// Precomputes the level sets once per mesh and field, then analyses rings.
 class CagingAnalyzer {
  public:
-  CagingAnalyzer(const core::SurfaceMesh& mesh, const std::vector<double>& field, const CagingOptions& options = {});
+  /// `landmarks`: vertices whose side every separating ring reports (the
+  /// planner passes a ground vertex and the critical points).
+  CagingAnalyzer(const core::SurfaceMesh& mesh, const std::vector<double>& field, const CagingOptions& options = {},
+                 std::vector<int> landmarks = {});
   CagingAnalysis analyze(const Sleeve& sleeve, const std::vector<SurfacePoint>& ring) const;
 
  private:
@@ -61,6 +71,7 @@ class CagingAnalyzer {
   const std::vector<double>& field_;
   std::vector<double> levels_;
   std::vector<Entry> entries_;
+  std::vector<int> landmarks_;
 };
 
 }  // namespace ropecage::rings

@@ -23,6 +23,22 @@ struct IsoLoop {
 /// All loops of the isocurve G = c. `field` has one value per vertex.
 std::vector<IsoLoop> extractIsoLoops(const core::SurfaceMesh& mesh, const std::vector<double>& field, double c);
 
+/// Every loop of every isovalue, with the branch (arc of the Reeb graph)
+/// each lies on. One pass over the halfedges buckets the crossed edges by
+/// level, so the cost is O(#halfedges + total loop length), not O(levels ·
+/// #halfedges). Loops of consecutive isovalues c_j < c_{j+1} are on the same
+/// arc when they bound the same component of the band c_j < G ≤ c_{j+1}
+/// and that component has exactly one loop on each side (an annulus, no
+/// critical point inside); arcs are the classes of that relation.
+struct IsoLoopSet {
+  std::vector<IsoLoop> loops;  ///< level by level (ascending isovalue), in the order extractIsoLoops gives
+  std::vector<int> arc;        ///< arc id of each loop, 0..arcs−1 in order of first appearance
+  int arcs = 0;
+};
+/// `isovalues` must be sorted ascending without repeats (ringIsovalues gives that).
+IsoLoopSet extractIsoLoopSet(const core::SurfaceMesh& mesh, const std::vector<double>& field,
+                             const std::vector<double>& isovalues);
+
 /// Uniform isovalues c_i = i/(k+1)·g_max, i = 1..k, plus (c_j + c_{j+1})/2
 /// for every pair of consecutive critical values that no uniform isovalue
 /// separates (⌈τ c_j⌉ = ⌈τ c_{j+1}⌉, τ = (k+1)/g_max), sorted.

@@ -39,4 +39,20 @@ bool isValidSleeve(const core::SurfaceMesh& mesh, const Sleeve& sleeve);
 /// Length of a closed polyline.
 double closedLength(const std::vector<SurfacePoint>& points);
 
+/// Length-weighted centre of a closed polyline (the mean of its segment
+/// midpoints weighted by segment length; the first point when it has length 0).
+Vec3 closedCentroid(const std::vector<SurfacePoint>& points);
+
+/// The closed walk of vertices on the left (tails of the portals) or the
+/// right (heads) of a sleeve, consecutive repeats removed. Consecutive
+/// vertices are adjacent; the walk is homotopic to any curve in the sleeve.
+std::vector<int> leftChain(const core::SurfaceMesh& mesh, const Sleeve& sleeve);
+std::vector<int> rightChain(const core::SurfaceMesh& mesh, const Sleeve& sleeve);
+
+/// The sleeve of the closed vertex walk `loop` pushed off its vertices to
+/// its left (`left`) or right: the strip of faces around each vertex on that
+/// side. Back-and-forth steps (a, b, a) are cancelled first. Returns an empty
+/// sleeve when the walk is not closed through edges or cancels to nothing.
+Sleeve pushedSleeve(const core::SurfaceMesh& mesh, std::vector<int> loop, bool left);
+
 }  // namespace ropecage::rings

@@ -1,0 +1,72 @@
+// Private: the steps of planRings (planner.hpp), one function each.
+#pragma once
+
+#include <vector>
+
+#include "ropecage/rings/planner.hpp"
+
+namespace ropecage::rings::detail {
+
+/// An initial ring.
+struct InitialRing {
+  Sleeve sleeve;
+  double length = 0;
+  double isovalue = 0;
+  int arc = -1;           ///< branch of an isocurve ring; −1 for homology rings (no sweep sharing)
+  bool homology = false;  ///< from a shortest loop of a linked class
+};
+
+/// A ring on its way to the output.
+struct Candidate {
+  StretchResult ring;
+  double initial_length = 0;
+  double isovalue = 0;
+  bool homology = false;
+  std::vector<double> merged_isovalues;
+  core::BoundingBox box;
+};
+
+/// Counts and timings the steps add to.
+struct StepStats {
+  int collapsed = 0, merged = 0, stopped_early = 0, unstable = 0, descended = 0, unconverged = 0;
+  double merge_ms = 0;
+};
+
+/// Rings closer than `tolerance` (Hausdorff distance of the polylines, and
+/// difference of length) are the same ring.
+class RingMatcher {
+ public:
+  explicit RingMatcher(double tolerance) : tol_(tolerance) {}
+  static core::BoundingBox boxOf(const std::vector<SurfacePoint>& pts);
+  /// Index in `rings` of the first ring that is the same as (pts, length), or −1.
+  int find(const std::vector<SurfacePoint>& pts, double length, const std::vector<Candidate>& rings, size_t count) const;
+  double tolerance() const { return tol_; }
+
+ private:
+  double tol_;
+};
+
+/// Step 5: stretches every initial ring (in waves, on `threads` threads),
+/// returns the distinct converged rings in order of first convergence.
+std::vector<Candidate> stretchAll(const core::SurfaceMesh& mesh, const std::vector<InitialRing>& initial,
+                                  const PlannerOptions& options, double diagonal, int threads, StepStats& stats,
+                                  core::Progress* progress);
+
+/// Step 6 and 7: stability test of every ring, then merging of rings that
+/// became the same.
+std::vector<Candidate> settleAll(const core::SurfaceMesh& mesh, std::vector<Candidate> rings,
+                                 const PlannerOptions& options, double diagonal, int threads, StepStats& stats,
+                                 std::vector<int>* descents, std::vector<char>* stable);
+
+/// Steps 8 and 9: classification, cages, alternates, ranks.
+struct CageInput {
+  const core::SurfaceMesh& mesh;
+  const topology::HomologyBasis& homology;
+  const CagingAnalyzer& analyzer;
+  const PlannerOptions& options;
+  int threads;
+};
+std::vector<PlannedRing> buildCages(const CageInput& in, std::vector<Candidate> rings, const std::vector<int>& descents,
+                                    const std::vector<char>& stable, PlanResult& result);
+
+}  // namespace ropecage::rings::detail

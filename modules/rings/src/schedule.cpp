@@ -1,0 +1,283 @@
+// Step 5 of planRings: stretching every initial ring, with early stops.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+#include "parallel.hpp"
+#include "planner_steps.hpp"
+
+namespace ropecage::rings::detail {
+
+using core::SurfaceMesh;
+
+namespace {
+
+double pointSegment(const Vec3& p, const Vec3& a, const Vec3& b) {
+  const Vec3 d = b - a;
+  const double l2 = d.squaredNorm();
+  const double t = l2 > 0 ? std::clamp((p - a).dot(d) / l2, 0.0, 1.0) : 0.0;
+  return (a + t * d - p).norm();
+}
+
+/// One-sided Hausdorff distance from A's points to B's closed polyline,
+/// stopping early once it exceeds `limit`.
+double directedHausdorff(const std::vector<SurfacePoint>& A, const std::vector<SurfacePoint>& B, double limit,
+                         size_t stride = 1) {
+  double worst = 0;
+  for (size_t i = 0; i < A.size(); i += stride) {
+    const SurfacePoint& p = A[i];
+    double best = std::numeric_limits<double>::infinity();
+    for (size_t j = 0; j < B.size() && best > worst; ++j)
+      best = std::min(best, pointSegment(p.position, B[j].position, B[(j + 1) % B.size()].position));
+    worst = std::max(worst, best);
+    if (worst > limit) return worst;
+  }
+  return worst;
+}
+
+/// Wave size: rings of one wave are stretched in parallel and see only the
+/// rings of earlier waves (fixed, so the result does not depend on threads).
+constexpr int kWave = 8;
+
+/// Per face, the branches (arcs) whose rings swept it and how they ended.
+struct Mark {
+  int arc = -1;
+  int result = -1;
+};
+
+enum class Stop { None, Sweep, Near };
+
+struct WaveResult {
+  StretchResult s;
+  Stop stop = Stop::None;
+  int hit = -1;  ///< result id (Sweep) or kept index (Near)
+  std::vector<int> swept;
+};
+
+}  // namespace
+
+core::BoundingBox RingMatcher::boxOf(const std::vector<SurfacePoint>& pts) {
+  core::BoundingBox b{pts.front().position, pts.front().position};
+  for (const SurfacePoint& q : pts) {
+    b.min = b.min.cwiseMin(q.position);
+    b.max = b.max.cwiseMax(q.position);
+  }
+  return b;
+}
+
+int RingMatcher::find(const std::vector<SurfacePoint>& pts, double len, const std::vector<Candidate>& rings,
+                      size_t count) const {
+  if (pts.empty()) return -1;
+  const core::BoundingBox box = boxOf(pts);
+  for (size_t k = 0; k < count; ++k) {
+    const Candidate& c = rings[k];
+    if (std::abs(c.ring.length - len) > tol_) continue;
+    // Hausdorff distance ≤ tol needs each box inside the other grown by tol.
+    if ((box.min - c.box.min).cwiseAbs().maxCoeff() > tol_ || (box.max - c.box.max).cwiseAbs().maxCoeff() > tol_)
+      continue;
+    // A few points first: most candidates are rejected there.
+    if (directedHausdorff(pts, c.ring.points, tol_, std::max<size_t>(1, pts.size() / 8)) > tol_) continue;
+    if (directedHausdorff(pts, c.ring.points, tol_) > tol_) continue;
+    if (directedHausdorff(c.ring.points, pts, tol_) > tol_) continue;
+    return static_cast<int>(k);
+  }
+  return -1;
+}
+
+std::vector<Candidate> stretchAll(const SurfaceMesh& mesh, const std::vector<InitialRing>& initial,
+                                  const PlannerOptions& o, double diag, int threads, StepStats& st,
+                                  core::Progress* progress) {
+  const int n = static_cast<int>(initial.size());
+  const RingMatcher matcher(o.merge_tolerance * diag);
+  std::vector<Candidate> kept;
+  std::vector<int> kept_result;   // kept index -> its result id
+  std::vector<int> result_kept;   // result id -> kept index, −1 = collapsed
+  std::vector<std::array<Mark, 2>> marks(mesh.numFaces());
+  std::vector<std::vector<int>> stamps(std::max(1, threads));
+  for (auto& s : stamps) s.assign(mesh.numFaces(), -1);
+
+  auto markFaces = [&](const std::vector<int>& faces, int arc, int result) {
+    if (arc < 0) return;
+    for (int f : faces) {
+      auto& m = marks[f];
+      if (m[0].arc == arc || m[1].arc == arc) continue;
+      Mark& slot = m[0].arc < 0 ? m[0] : m[1];
+      if (slot.arc >= 0) continue;  // two branches already: ignore the third
+      slot = {arc, result};
+    }
+  };
+  auto sweepHit = [&](int f, int arc) {
+    const auto& m = marks[f];
+    if (m[0].arc == arc) return m[0].result;
+    if (m[1].arc == arc) return m[1].result;
+    return -1;
+  };
+
+  for (int w0 = 0; w0 < n; w0 += kWave) {
+    const int w1 = std::min(n, w0 + kWave);
+    const size_t committed = kept.size();
+    std::vector<WaveResult> res(w1 - w0);
+    parallelFor(w1 - w0, threads, [&](int i, int worker) {
+      const InitialRing& ir = initial[w0 + i];
+      WaveResult& out = res[i];
+      std::vector<int>& stamp = stamps[worker];
+      const int token = w0 + i;
+      // Records the strip's faces as swept; returns the result of an earlier
+      // ring of this branch whose sweep holds at least half of the strip.
+      std::vector<std::pair<int, int>> hits;  // (result, faces)
+      auto record = [&](const Sleeve& s) {
+        hits.clear();
+        for (int h : s.portals) {
+          const int f = SurfaceMesh::faceOf(h);
+          if (stamp[f] != token) {
+            stamp[f] = token;
+            out.swept.push_back(f);
+          }
+          if (!o.early_sweep || ir.arc < 0) continue;
+          const int r = sweepHit(f, ir.arc);
+          if (r < 0) continue;
+          auto it = std::find_if(hits.begin(), hits.end(), [r](const auto& x) { return x.first == r; });
+          if (it == hits.end())
+            hits.emplace_back(r, 1);
+          else
+            ++it->second;
+        }
+        int best = -1, count = 0;
+        for (const auto& [r, c] : hits)
+          if (c > count || (c == count && r < best)) {
+            best = r;
+            count = c;
+          }
+        return 2 * count >= static_cast<int>(s.portals.size()) ? best : -1;
+      };
+      auto stop = [&](const StretchResult& s) {
+        const int hit = record(s.sleeve);
+        if (hit >= 0) {
+          out.stop = Stop::Sweep;
+          out.hit = hit;
+          return true;
+        }
+        if (o.early_merge && s.rounds % 4 == 0) {
+          const int k = matcher.find(s.points, s.length, kept, committed);
+          if (k >= 0) {
+            out.stop = Stop::Near;
+            out.hit = k;
+            return true;
+          }
+        }
+        return false;
+      };
+      out.s = stretchRing(mesh, ir.sleeve, diag, o.stretch, stop);
+      if (out.stop == Stop::None) record(out.s.sleeve);  // the last strip is swept too
+    });
+    // Commit in order.
+    core::Stopwatch msw;
+    for (int i = 0; i < w1 - w0; ++i) {
+      const InitialRing& ir = initial[w0 + i];
+      WaveResult& wr = res[i];
+      int result = -1;
+      if (wr.stop == Stop::Sweep) {
+        result = wr.hit;
+        ++st.stopped_early;
+        const int k = result_kept[result];
+        if (k < 0) {
+          ++st.collapsed;
+        } else {
+          ++st.merged;
+          if (!ir.homology) kept[k].merged_isovalues.push_back(ir.isovalue);
+        }
+      } else if (wr.s.collapsed) {
+        ++st.collapsed;
+        result = static_cast<int>(result_kept.size());
+        result_kept.push_back(-1);
+      } else {
+        int k = wr.stop == Stop::Near ? wr.hit : matcher.find(wr.s.points, wr.s.length, kept, kept.size());
+        if (k >= 0) {
+          ++st.merged;
+          if (wr.stop == Stop::Near) ++st.stopped_early;
+          Candidate& c = kept[k];
+          if (!ir.homology) c.merged_isovalues.push_back(ir.isovalue);
+          if (wr.stop == Stop::None && wr.s.length < c.ring.length) {  // keep the shortest of the pair
+            c.ring = std::move(wr.s);
+            c.initial_length = ir.length;
+            c.isovalue = ir.isovalue;
+            c.homology = ir.homology;
+            c.box = RingMatcher::boxOf(c.ring.points);
+          }
+          result = kept_result[k];
+        } else {
+          Candidate c;
+          c.initial_length = ir.length;
+          c.isovalue = ir.isovalue;
+          c.homology = ir.homology;
+          if (!ir.homology) c.merged_isovalues.push_back(ir.isovalue);
+          c.box = RingMatcher::boxOf(wr.s.points);
+          c.ring = std::move(wr.s);
+          result = static_cast<int>(result_kept.size());
+          result_kept.push_back(static_cast<int>(kept.size()));
+          kept_result.push_back(result);
+          kept.push_back(std::move(c));
+        }
+      }
+      markFaces(wr.swept, ir.arc, result);
+    }
+    st.merge_ms += msw.elapsedMs();
+    if (progress) progress->update(w1, "stretching rings");
+  }
+  return kept;
+}
+
+std::vector<Candidate> settleAll(const SurfaceMesh& mesh, std::vector<Candidate> rings, const PlannerOptions& o,
+                                 double diag, int threads, StepStats& st, std::vector<int>* descents,
+                                 std::vector<char>* stable) {
+  const int n = static_cast<int>(rings.size());
+  std::vector<StabilityResult> res(n);
+  parallelFor(n, threads, [&](int i, int) {
+    if (rings[i].ring.converged)
+      res[i] = settleRing(mesh, rings[i].ring, diag, o.stretch, o.stability);
+    else
+      res[i].stable = false;  // unconverged: not tested, kept as it is
+  });
+  const RingMatcher matcher(o.merge_tolerance * diag);
+  std::vector<Candidate> out;
+  descents->clear();
+  stable->clear();
+  core::Stopwatch msw;
+  for (int i = 0; i < n; ++i) {
+    if (res[i].collapsed) {
+      ++st.unstable;
+      continue;
+    }
+    Candidate c = std::move(rings[i]);
+    if (res[i].descents > 0) {
+      ++st.descended;
+      c.ring = std::move(res[i].ring);
+      c.box = RingMatcher::boxOf(c.ring.points);
+    }
+    const int k = matcher.find(c.ring.points, c.ring.length, out, out.size());
+    if (k >= 0) {
+      ++st.merged;
+      Candidate& t = out[k];
+      t.merged_isovalues.insert(t.merged_isovalues.end(), c.merged_isovalues.begin(), c.merged_isovalues.end());
+      if (c.ring.length < t.ring.length) {
+        std::swap(t.ring, c.ring);
+        t.box = c.box;
+        t.initial_length = c.initial_length;
+        t.isovalue = c.isovalue;
+        t.homology = c.homology;
+        (*descents)[k] = res[i].descents;
+        (*stable)[k] = res[i].stable;
+      }
+      continue;
+    }
+    descents->push_back(res[i].descents);
+    stable->push_back(res[i].stable);
+    out.push_back(std::move(c));
+  }
+  st.merge_ms += msw.elapsedMs();
+  return out;
+}
+
+}  // namespace ropecage::rings::detail

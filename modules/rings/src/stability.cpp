@@ -1,0 +1,50 @@
+#include "ropecage/rings/stability.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace ropecage::rings {
+
+StabilityResult settleRing(const core::SurfaceMesh& mesh, const StretchResult& ring, double diagonal,
+                           const StretchOptions& stretch, const StabilityOptions& o) {
+  StabilityResult r;
+  r.ring = ring;
+  if (!o.enabled) {
+    r.stable = true;
+    return r;
+  }
+  for (;;) {
+    const double len = r.ring.length;
+    StretchResult best;
+    bool have_shorter = false;
+    for (int side = 0; side < 2; ++side) {
+      r.displaced_length[side] = std::numeric_limits<double>::quiet_NaN();
+      const std::vector<int> chain = side == 0 ? leftChain(mesh, r.ring.sleeve) : rightChain(mesh, r.ring.sleeve);
+      const Sleeve displaced = pushedSleeve(mesh, chain, side == 0);
+      if (displaced.portals.size() < 3) continue;
+      StretchResult s = stretchRing(mesh, displaced, diagonal, stretch);
+      if (s.collapsed) {
+        r.collapsed = true;
+        r.stable = false;
+        return r;
+      }
+      r.displaced_length[side] = s.length;
+      if (s.length < len * (1 - o.length_tolerance) && (!have_shorter || s.length < best.length)) {
+        best = std::move(s);
+        have_shorter = true;
+      }
+    }
+    if (!have_shorter) {
+      r.stable = true;
+      return r;
+    }
+    if (r.descents >= o.max_descents) {
+      r.stable = false;
+      return r;
+    }
+    ++r.descents;
+    r.ring = std::move(best);
+  }
+}
+
+}  // namespace ropecage::rings
