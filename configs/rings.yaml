@@ -17,20 +17,39 @@ repair:                      # used only with --repair (CGAL Polygon Mesh Proces
 
 field:                       # approximate geodesic distance (AGD) from the ground (paper §III-A)
   method: steiner            # back-end: steiner (Kanai–Suzuki virtual paths) or edge_graph (Dijkstra on mesh edges only)
-  steiner_points: 2          # Steiner points per edge for steiner (>= 1; more = closer to exact geodesics, slower); edge_graph ignores it
+  steiner_points: 2          # Steiner points per edge for steiner (1..64; more = closer to exact geodesics, slower); edge_graph ignores it
   ground_tolerance: 0.001    # vertices within this fraction of the bbox diagonal of the lowest height along --up are the ground (sources); >= 0
 
-rings:                       # initial rings = isocurves of the field (paper §III-B)
-  isovalues: 50              # k: uniform isovalues i/(k+1)·g_max, i = 1..k (the paper uses 50); >= 1
-  missed_branches: true      # add a ring between consecutive critical values that no uniform isovalue separates
+rings:                       # initial rings = isocurves of the field (paper §III-B), and how they are stretched
+  isovalues: 50              # k: uniform isovalues i/(k+1)·g_max, i = 1..k (the paper uses 50); 1..100000
+  missed_branches: true      # add a ring on every branch (arc of the Reeb graph) that no uniform isovalue crosses
   merge_tolerance: 0.01      # merge rings closer than this fraction of the bbox diagonal (Hausdorff distance and length difference); >= 0
   early_merge: true          # stop stretching a ring as soon as it is within merge_tolerance of an already converged ring (it would merge anyway)
+  early_sweep: true          # stop stretching a ring once half its strip lies in faces an earlier ring of its branch swept (it ends the same way)
+  threads: 0                 # threads for stretching, stability and caging; 0 = all hardware threads; 0..256; the result does not depend on it
+  progress_faces: 100000     # log progress (step, %, elapsed, ETA) at info level for meshes with at least this many faces; 0 = never; >= 0
+
+homology:                    # the solid's cycles, linking numbers, and rings started from the shortest loops of every linked class
+  enabled: true              # also stretch the shortest loops of every linked class (finds cages no isocurve crosses, e.g. through a bolt hole)
+  classes_per_genus: 2       # at most this many linked classes (times the genus), a greedy basis of them first; 0..100
+  loops_per_class: 2         # initial rings per linked class; 0..100
+  max_linking: 1             # only classes whose linking numbers are all within ±this; 1..1000
+  roots: 16                  # shortest-path trees from up to this many split/merge critical points (besides the lowest vertex); 0..10000
+  root_budget: 2.0e6         # cap on those trees' work in vertices visited: roots = min(roots, max(2, root_budget / #vertices)); 0..1e10
+  root_spacing: 0.05         # roots closer than this fraction of the bbox diagonal to an earlier root are skipped; 0..10
+  push_fraction: 0.001       # the solid's cycles are pushed inside by this fraction of the local edge length; in (0, 0.5)
 
 stretch:                     # stretching rings into closed geodesics (paper §III-C)
-  angle_tolerance: 1.0e-7    # push the ring across a vertex when its outer-side angle is below π minus this (radians); >= 0
-  max_rounds: 5000           # cap on push rounds (each round pushes every qualifying vertex); a ring hitting it is unconverged; >= 0
-  bisection_iterations: 50   # bisection steps for where the ring crosses its first edge; >= 1
+  angle_tolerance: 1.0e-7    # push the ring across a vertex when its outer-side angle is below π minus this (radians); in [0, π)
+  max_rounds: 5000           # cap on push rounds (each round pushes every qualifying vertex); a ring hitting it is unconverged; 0..10000000
+  bisection_iterations: 50   # bisection steps for where the ring crosses its first edge; 1..10000
   collapse_length: 1.0e-6    # a ring shorter than this fraction of the bbox diagonal has collapsed to a point and is removed; >= 0
 
-caging:                      # separating test and escape margin of each ring
-  sweep_levels: 128          # uniform field levels in (0, g_max) for the isocurve-sweep estimate of the escape margin; >= 1
+stability:                   # only strict local minima are rings
+  enabled: true              # displace every ring to each side and stretch it again: collapses = dropped, comes back shorter = replaced
+  length_tolerance: 1.0e-6   # "comes back" = no shorter than (1 - this) · its length; in [0, 1)
+  max_descents: 16           # at most this many replacements by a shorter displaced copy; 0..1000
+
+caging:                      # separating test, escape margin and cage kind of each ring
+  sweep_levels: 128          # uniform field levels in (0, g_max) for the isocurve-sweep estimate of the escape margin; 1..100000
+  min_escape_margin: 0.01    # a separating ring is a waist only if its escape margin is at least this fraction of its length, else dropped; >= 0

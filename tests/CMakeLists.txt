@@ -40,6 +40,7 @@ rc_plan_test(config_wrong_type config_wrong_type)           # (o)
 rc_plan_test(config_unknown_method config_unknown_method)   # (o)
 rc_plan_test(config_empty_section config_empty_section)
 rc_plan_test(config_defaults config_defaults ${PROJECT_SOURCE_DIR}/configs/rings.yaml)  # configs/rings.yaml
+rc_plan_test(rings_cages rings_cages)                       # issue 12: linked / waist / none, ranks, alternates
 rc_plan_test(help help)                                     # (p)
 rc_plan_test(mesh_out mesh_out)                             # (q)
 

@@ -104,13 +104,15 @@ rings = [r for c in json.load(open(sys.argv[1]))["components"] for r in c["rings
 assert rings, "no rings"
 for r in rings:
     assert isinstance(r["length"], float) and r["length"] > 0, r["length"]
-    assert r["cage"] in ("topological", "length", "unknown"), r["cage"]
+    assert r["cage"] in ("linked", "waist", "none"), r["cage"]
     assert len(r["points"]) == len(r["on"]) == len(r["normals"]) > 0
+    assert isinstance(r["rank"], int) and isinstance(r["linking"], list), r
+    assert r["alternates"]["count"] == len(r["alternates"]["rings"]), r["alternates"]
 ' "$1" || fail "rings of $1 are wrong"
   else
     has "$1" '"rings": \['
     has "$1" '"length": [0-9]'
-    has "$1" '"cage": "(topological|length|unknown)"'
+    has "$1" '"cage": "(linked|waist|none)"'
   fi
 }
 
@@ -289,6 +291,38 @@ case "$CASE" in
     for key in $(sed -n 's/^   *"\([a-z_]*\)": [^{].*/\1/p' options_default.txt); do
       grep -Eq "^ +$key:" "$CONFIG" || fail "option '$key' is missing from $CONFIG"
     done
+    ;;
+  rings_cages)  # issue 12: linked cages first, one ring per cage, unlinked rings with a reason
+    plan "$MESHES/couplingdown.off" --up z --no-grasps --rings-ply rings.ply
+    rings_have_length result.json
+    ply_polylines rings.ply
+    if [ "$HAVE_PYTHON" = 1 ]; then
+      python3 -c '
+import json, sys
+c = json.load(open(sys.argv[1]))["components"][0]
+h = c["homology"]
+assert h["genus"] == 9 and len(h["solid_cycles"]) == 9, h["genus"]
+rings = c["rings"]
+kinds = [r["cage"] for r in rings]
+assert kinds.index("linked") == 0 and "none" in kinds, kinds
+ranked = [r["rank"] for r in rings if r["cage"] != "none"]
+assert ranked == list(range(len(ranked))), ranked
+for r in rings:
+    assert len(r["linking"]) == 9
+    linked = any(x != 0 for x in r["linking"])
+    assert linked == (r["cage"] == "linked"), r["cage"]
+    if r["cage"] == "none":
+        assert r["rank"] == -1 and "not linked" in r["cage_reason"], r
+    for a in r["alternates"]["rings"]:
+        assert a["cage"] == r["cage"] and a["length"] >= r["length"] and a["rank"] == -1
+        assert "alternates" not in a
+s = c["summary"]
+assert s["homology_rings"] > 0 and s["stopped_early"] > 0, s
+' result.json || fail "cages of result.json are wrong"
+    else
+      has result.json '"cage": "linked"'
+      has result.json '"cage_reason": "not linked'
+    fi
     ;;
   help)  # (p)
     check 0 stdout "--repair" -- "$RC_PLAN" --help

@@ -34,11 +34,13 @@ PlanConfig loadPlanConfig(const std::string& path) {
   PlanConfig c;
   if (!root || root.IsNull()) return c;
   if (!root.IsMap()) throw InputError("config: '" + path + "' must be a mapping of sections");
-  const std::set<std::string> sections{"load", "repair", "field", "rings", "stretch", "caging"};
+  const std::set<std::string> sections{"load",    "repair", "field",    "rings",
+                                       "stretch", "caging", "homology", "stability"};
   for (const auto& kv : root) {
     const std::string k = kv.first.as<std::string>();
     if (!sections.count(k))
-      throw InputError("config: unknown section '" + k + "' (known: caging, field, load, repair, rings, stretch)");
+      throw InputError("config: unknown section '" + k +
+                       "' (known: caging, field, homology, load, repair, rings, stability, stretch)");
   }
   Section load(root, "load");
   load.get("weld", c.load.weld);
@@ -61,7 +63,25 @@ PlanConfig loadPlanConfig(const std::string& path) {
   rings.get("missed_branches", p.missed_branches);
   rings.get("merge_tolerance", p.merge_tolerance);
   rings.get("early_merge", p.early_merge);
+  rings.get("early_sweep", p.early_sweep);
+  rings.get("threads", p.threads);
+  rings.get("progress_faces", p.progress_faces);
   rings.finish();
+  Section homology(root, "homology");
+  homology.get("enabled", p.homology.enabled);
+  homology.get("classes_per_genus", p.homology.classes_per_genus);
+  homology.get("loops_per_class", p.homology.loops_per_class);
+  homology.get("max_linking", p.homology.max_linking);
+  homology.get("roots", p.homology.roots);
+  homology.get("root_budget", p.homology.root_budget);
+  homology.get("root_spacing", p.homology.root_spacing);
+  homology.get("push_fraction", p.homology.push_fraction);
+  homology.finish();
+  Section stability(root, "stability");
+  stability.get("enabled", p.stability.enabled);
+  stability.get("length_tolerance", p.stability.length_tolerance);
+  stability.get("max_descents", p.stability.max_descents);
+  stability.finish();
   Section stretch(root, "stretch");
   stretch.get("angle_tolerance", p.stretch.angle_tolerance);
   stretch.get("max_rounds", p.stretch.max_rounds);
@@ -70,6 +90,7 @@ PlanConfig loadPlanConfig(const std::string& path) {
   stretch.finish();
   Section caging(root, "caging");
   caging.get("sweep_levels", p.caging.sweep_levels);
+  caging.get("min_escape_margin", p.caging.min_escape_margin);
   caging.finish();
   if (!(c.load.weld_tolerance >= 0)) throw InputError("config: 'load.weld_tolerance' must be >= 0");
   if (c.repair.max_hole_edges < 3) throw InputError("config: 'repair.max_hole_edges' must be >= 3");
@@ -196,7 +217,9 @@ void planComponents(PlanReport& r, const PlanConfig& config) {
 
 namespace {
 
-json ringJson(const ComponentPlan& cp, const rings::PlannedRing& ring) {
+/// One ring of result.json (docs/output-format.md, "rings"); its alternates
+/// are written the same way, nested under it.
+json ringJson(const ComponentPlan& cp, const rings::PlannedRing& ring, bool top = true) {
   const auto& gid = cp.component.vertex_ids;  // local -> planned-mesh index
   json pts = json::array(), on = json::array(), normals = json::array();
   for (size_t i = 0; i < ring.points.size(); ++i) {
@@ -213,12 +236,20 @@ json ringJson(const ComponentPlan& cp, const rings::PlannedRing& ring) {
          {"on", on},
          {"normals", normals},
          {"length", ring.length},
+         {"centroid", vec(ring.centroid)},
          {"initial_length", ring.initial_length},
+         {"source", ring.source},
          {"isovalue", ring.isovalue},
          {"merged_isovalues", ring.merged_isovalues},
+         {"cage", rings::toString(ring.cage)},
+         {"rank", ring.rank},
+         {"linking", ring.linking},
+         {"homology", ring.homology},
          {"separating", c.simple ? json(c.separating) : json(nullptr)},
          {"simple", c.simple},
          {"converged", ring.converged},
+         {"stable", ring.stable},
+         {"descents", ring.descents},
          {"residual",
           {{"max", num(ring.certificate.residual())},
            {"edge", ring.certificate.edge_residual},
@@ -227,20 +258,29 @@ json ringJson(const ComponentPlan& cp, const rings::PlannedRing& ring) {
            {"vertex_points", ring.certificate.vertex_points}}},
          {"rounds", ring.rounds},
          {"pushes", ring.pushes}};
-  if (!c.simple) {
-    j["escape_margin"] = nullptr;
-    j["cage"] = "unknown";
-  } else if (!c.separating) {
-    j["escape_margin"] = nullptr;
-    j["cage"] = "topological";
-  } else {
-    j["cage"] = "length";
+  if (ring.cage == rings::CageKind::None) j["cage_reason"] = ring.cage_reason;
+  if (c.simple && c.separating) {
     j["escape_margin"] = num(c.escape_margin);
     j["margin_method"] = c.method;
     json sides = json::array();
     for (const auto& s : c.sides)
       sides.push_back({{"toward_ground", s.touches_ground}, {"faces", s.faces}, {"width", s.width}, {"margin", s.margin}});
     j["sides"] = sides;
+  } else {
+    j["escape_margin"] = nullptr;
+  }
+  if (top) {
+    json alt = json::array();
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (const auto& a : ring.alternates) {
+      alt.push_back(ringJson(cp, a, false));
+      lo = std::min(lo, a.length);
+      hi = std::max(hi, a.length);
+    }
+    j["alternates"] = {{"count", ring.alternates.size()},
+                       {"length_min", num(lo)},
+                       {"length_max", num(hi)},
+                       {"rings", alt}};
   }
   return j;
 }
@@ -352,12 +392,27 @@ json toJson(const PlanReport& r, const PlanConfig& config) {
                   {"rings", {{"isovalues", p.isovalues},
                              {"missed_branches", p.missed_branches},
                              {"merge_tolerance", p.merge_tolerance},
-                             {"early_merge", p.early_merge}}},
+                             {"early_merge", p.early_merge},
+                             {"early_sweep", p.early_sweep},
+                             {"threads", p.threads},
+                             {"progress_faces", p.progress_faces}}},
+                  {"homology", {{"enabled", p.homology.enabled},
+                                {"classes_per_genus", p.homology.classes_per_genus},
+                                {"loops_per_class", p.homology.loops_per_class},
+                                {"max_linking", p.homology.max_linking},
+                                {"roots", p.homology.roots},
+                                {"root_budget", p.homology.root_budget},
+                                {"root_spacing", p.homology.root_spacing},
+                                {"push_fraction", p.homology.push_fraction}}},
+                  {"stability", {{"enabled", p.stability.enabled},
+                                 {"length_tolerance", p.stability.length_tolerance},
+                                 {"max_descents", p.stability.max_descents}}},
                   {"stretch", {{"angle_tolerance", p.stretch.angle_tolerance},
                                {"max_rounds", p.stretch.max_rounds},
                                {"bisection_iterations", p.stretch.bisection_iterations},
                                {"collapse_length", p.stretch.collapse_length}}},
-                  {"caging", {{"sweep_levels", p.caging.sweep_levels}}}};
+                  {"caging", {{"sweep_levels", p.caging.sweep_levels},
+                              {"min_escape_margin", p.caging.min_escape_margin}}}};
   json comps = json::array();
   for (size_t i = 0; i < r.components.size(); ++i) {
     const auto& cp = r.components[i];
@@ -399,10 +454,28 @@ json toJson(const PlanReport& r, const PlanConfig& config) {
                         {"holds", f.eulerHolds()}};
     c["isovalues"] = pl.isovalues.size();
     c["summary"] = {{"initial_rings", pl.initial_rings},
+                    {"homology_rings", pl.homology_rings},
                     {"rings", pl.rings.size()},
                     {"collapsed", pl.collapsed},
                     {"merged", pl.merged},
+                    {"stopped_early", pl.stopped_early},
+                    {"unstable", pl.unstable},
+                    {"descended", pl.descended},
+                    {"low_margin", pl.low_margin},
+                    {"alternates", pl.alternates},
                     {"unconverged", pl.unconverged}};
+    {
+      json cycles = json::array();
+      for (const auto& cyc : pl.homology.solidCycles()) {
+        json poly = json::array();
+        for (const auto& q : cyc) poly.push_back(vec(q));
+        cycles.push_back(poly);
+      }
+      c["homology"] = {{"genus", pl.homology.genus},
+                       {"basis_size", 2 * pl.homology.genus},
+                       {"root", pl.homology.root < 0 ? -1 : cp.component.vertex_ids[pl.homology.root]},
+                       {"solid_cycles", cycles}};
+    }
     json rs = json::array();
     for (const auto& ring : pl.rings) rs.push_back(ringJson(cp, ring));
     c["rings"] = rs;
@@ -428,37 +501,43 @@ json toJson(const PlanReport& r, const PlanConfig& config) {
 }
 
 void writeRingsPly(const std::string& path, const PlanReport& r) {
-  size_t nv = 0, ne = 0;
+  // Every ring, then its alternates (paler), in output order.
+  struct Item {
+    const rings::PlannedRing* ring;
+    bool alternate;
+  };
+  std::vector<Item> items;
   for (const auto& cp : r.components)
     for (const auto& ring : cp.plan.rings) {
-      nv += ring.points.size();
-      ne += ring.points.size();
+      items.push_back({&ring, false});
+      for (const auto& a : ring.alternates) items.push_back({&a, true});
     }
+  size_t nv = 0;
+  for (const auto& it : items) nv += it.ring->points.size();
   std::ofstream out(path);
   if (!out) throw InputError(path + ": cannot open the file for writing");
-  out << "ply\nformat ascii 1.0\ncomment ropecage rings: green = non-separating (topological cage), orange = "
-         "separating, grey = not simple\nelement vertex "
+  out << "ply\nformat ascii 1.0\ncomment ropecage rings: green = linked with the solid, orange = waist, grey = "
+         "no cage; paler = an alternate of the ring before it\nelement vertex "
       << nv << "\nproperty double x\nproperty double y\nproperty double z\nproperty uchar red\nproperty uchar "
                "green\nproperty uchar blue\nproperty int ring\nelement edge "
-      << ne << "\nproperty int vertex1\nproperty int vertex2\nend_header\n";
+      << nv << "\nproperty int vertex1\nproperty int vertex2\nend_header\n";
   out.precision(17);
   int ring_id = 0;
-  for (const auto& cp : r.components)
-    for (const auto& ring : cp.plan.rings) {
-      const bool simple = ring.caging.simple;
-      const bool topo = simple && !ring.caging.separating;
-      for (const auto& p : ring.points)
-        out << p.position.x() << ' ' << p.position.y() << ' ' << p.position.z() << ' ' << (!simple ? "128 128 128" : topo ? "40 200 60" : "255 140 0")
-            << ' ' << ring_id << '\n';
-      ++ring_id;
-    }
+  for (const auto& it : items) {
+    const char* colour = it.ring->cage == rings::CageKind::Linked ? (it.alternate ? "150 230 160" : "40 200 60")
+                         : it.ring->cage == rings::CageKind::Waist ? (it.alternate ? "255 200 140" : "255 140 0")
+                                                                   : (it.alternate ? "200 200 200" : "128 128 128");
+    for (const auto& p : it.ring->points)
+      out << p.position.x() << ' ' << p.position.y() << ' ' << p.position.z() << ' ' << colour << ' ' << ring_id
+          << '\n';
+    ++ring_id;
+  }
   size_t base = 0;
-  for (const auto& cp : r.components)
-    for (const auto& ring : cp.plan.rings) {
-      const size_t n = ring.points.size();
-      for (size_t i = 0; i < n; ++i) out << base + i << ' ' << base + (i + 1) % n << '\n';
-      base += n;
-    }
+  for (const auto& it : items) {
+    const size_t n = it.ring->points.size();
+    for (size_t i = 0; i < n; ++i) out << base + i << ' ' << base + (i + 1) % n << '\n';
+    base += n;
+  }
   if (!out) throw InputError(path + ": write failed");
 }
 

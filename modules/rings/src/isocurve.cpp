@@ -116,18 +116,24 @@ IsoLoopSet extractIsoLoopSet(const SurfaceMesh& mesh, const std::vector<double>&
       loop.isovalue = cj;
       int h = portals[k];
       int idx = k;
+      Vec3 first = Vec3::Zero(), prev = Vec3::Zero();
+      bool started = false;
       do {
         portal_loop[idx] = id;
         loop.sleeve.portals.push_back(h);
         const int a = mesh.tail(h), b = mesh.head(h);
         const double t = std::clamp((g[a] - cj) / (g[a] - g[b]), 0.0, 1.0);
-        loop.points.push_back(edgePoint(mesh, a, b, t));
+        const Vec3 p = (1 - t) * mesh.position(a) + t * mesh.position(b);
+        if (started) loop.length += (p - prev).norm();
+        else first = p;
+        started = true;
+        prev = p;
         const int n1 = SurfaceMesh::next(h);
         const int exit = (!above(mesh.tail(n1)) && above(mesh.head(n1))) ? n1 : SurfaceMesh::prev(h);
         h = mesh.twin(exit);
         idx = portalIndex(j, h);
       } while (idx >= 0 && portal_loop[idx] < 0);
-      loop.length = closedLength(loop.points);
+      loop.length += (first - prev).norm();
       out.loops.push_back(std::move(loop));
     }
   }

@@ -81,10 +81,12 @@ int lowestVertex(const SurfaceMesh& m, const Vec3& up) {
 /// Initial rings: every isocurve loop (shortest first), then the shortest
 /// loops of the linked classes (shortest first).
 std::vector<detail::InitialRing> initialRings(const SurfaceMesh& mesh, const IsoLoopSet& iso,
+                                              const std::vector<char>& keep,
                                               const std::vector<topology::LinkedLoop>& linked) {
   std::vector<detail::InitialRing> out;
-  std::vector<int> order(iso.loops.size());
-  std::iota(order.begin(), order.end(), 0);
+  std::vector<int> order;
+  for (int i = 0; i < static_cast<int>(iso.loops.size()); ++i)
+    if (keep[i]) order.push_back(i);
   std::stable_sort(order.begin(), order.end(),
                    [&](int a, int b) { return iso.loops[a].length < iso.loops[b].length; });
   for (int i : order) {
@@ -108,6 +110,34 @@ std::vector<detail::InitialRing> initialRings(const SurfaceMesh& mesh, const Iso
                    [](const detail::InitialRing& a, const detail::InitialRing& b) { return a.length < b.length; });
   for (auto& r : hom) out.push_back(std::move(r));
   return out;
+}
+
+/// The isocurve loops to stretch: every loop of a uniform isovalue, and of
+/// the isovalues added for missed branches only those on a branch no uniform
+/// isovalue crosses (the shortest one per branch) — the others would start
+/// on a branch that already has rings.
+std::vector<char> loopsToStretch(const IsoLoopSet& iso, int k, double g_max) {
+  const int n = static_cast<int>(iso.loops.size());
+  auto uniform = [&](double c) {
+    const double i = c / g_max * (k + 1);
+    return std::abs(i - std::round(i)) < 1e-9 && std::round(i) >= 1 && std::round(i) <= k &&
+           c == std::round(i) / double(k + 1) * g_max;
+  };
+  std::vector<char> keep(n, 0), arc_uniform(iso.arcs, 0);
+  std::vector<int> best(iso.arcs, -1);
+  for (int i = 0; i < n; ++i)
+    if (uniform(iso.loops[i].isovalue)) {
+      keep[i] = 1;
+      arc_uniform[iso.arc[i]] = 1;
+    }
+  for (int i = 0; i < n; ++i) {
+    const int a = iso.arc[i];
+    if (keep[i] || arc_uniform[a]) continue;
+    if (best[a] < 0 || iso.loops[i].length < iso.loops[best[a]].length) best[a] = i;
+  }
+  for (int a = 0; a < iso.arcs; ++a)
+    if (best[a] >= 0) keep[best[a]] = 1;
+  return keep;
 }
 
 /// A ground vertex first, then every critical vertex: the landmarks whose
@@ -149,7 +179,8 @@ PlanResult planRings(const SurfaceMesh& mesh, const Vec3& up, const PlannerOptio
   for (const auto& c : r.flood.points) crit.push_back(c.value);
   r.isovalues = ringIsovalues(o.isovalues, r.field.max_value, crit, o.missed_branches);
   const IsoLoopSet iso = extractIsoLoopSet(mesh, r.field.values, r.isovalues);
-  r.initial_rings = static_cast<int>(iso.loops.size());
+  const std::vector<char> keep = loopsToStretch(iso, o.isovalues, r.field.max_value);
+  r.initial_rings = static_cast<int>(std::count(keep.begin(), keep.end(), 1));
   r.timings.add("isocurves", sw.elapsedMs());
 
   sw.reset();
@@ -170,7 +201,7 @@ PlanResult planRings(const SurfaceMesh& mesh, const Vec3& up, const PlannerOptio
       if (c.kind == topology::CriticalKind::Split || c.kind == topology::CriticalKind::Merge) lo.roots.push_back(c.vertex);
     linked = topology::shortLinkedLoops(mesh, r.homology, lo);
   }
-  const std::vector<detail::InitialRing> initial = initialRings(mesh, iso, linked);
+  const std::vector<detail::InitialRing> initial = initialRings(mesh, iso, keep, linked);
   r.homology_rings = static_cast<int>(initial.size()) - r.initial_rings;
   r.timings.add("homology", sw.elapsedMs());
 

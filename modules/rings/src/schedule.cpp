@@ -2,8 +2,11 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <numeric>
+#include <unordered_map>
 
 #include "parallel.hpp"
 #include "planner_steps.hpp"
@@ -38,7 +41,8 @@ double directedHausdorff(const std::vector<SurfacePoint>& A, const std::vector<S
 }
 
 /// Wave size: rings of one wave are stretched in parallel and see only the
-/// rings of earlier waves (fixed, so the result does not depend on threads).
+/// rings of earlier waves (fixed, so the result does not depend on threads);
+/// a wave holds at most one ring per branch.
 constexpr int kWave = 8;
 
 /// Per face, the branches (arcs) whose rings swept it and how they ended.
@@ -94,7 +98,9 @@ std::vector<Candidate> stretchAll(const SurfaceMesh& mesh, const std::vector<Ini
   std::vector<Candidate> kept;
   std::vector<int> kept_result;   // kept index -> its result id
   std::vector<int> result_kept;   // result id -> kept index, −1 = collapsed
+  // Sweep marks: two inline per face, more in an overflow map.
   std::vector<std::array<Mark, 2>> marks(mesh.numFaces());
+  std::unordered_map<int, std::vector<Mark>> overflow;
   std::vector<std::vector<int>> stamps(std::max(1, threads));
   for (auto& s : stamps) s.assign(mesh.numFaces(), -1);
 
@@ -103,20 +109,40 @@ std::vector<Candidate> stretchAll(const SurfaceMesh& mesh, const std::vector<Ini
     for (int f : faces) {
       auto& m = marks[f];
       if (m[0].arc == arc || m[1].arc == arc) continue;
-      Mark& slot = m[0].arc < 0 ? m[0] : m[1];
-      if (slot.arc >= 0) continue;  // two branches already: ignore the third
-      slot = {arc, result};
+      if (m[0].arc < 0) {
+        m[0] = {arc, result};
+      } else if (m[1].arc < 0) {
+        m[1] = {arc, result};
+      } else {
+        auto& more = overflow[f];
+        if (std::none_of(more.begin(), more.end(), [arc](const Mark& x) { return x.arc == arc; }))
+          more.push_back({arc, result});
+      }
     }
   };
   auto sweepHit = [&](int f, int arc) {
     const auto& m = marks[f];
     if (m[0].arc == arc) return m[0].result;
     if (m[1].arc == arc) return m[1].result;
+    if (m[1].arc < 0) return -1;
+    const auto it = overflow.find(f);
+    if (it == overflow.end()) return -1;
+    for (const Mark& x : it->second)
+      if (x.arc == arc) return x.result;
     return -1;
   };
 
-  for (int w0 = 0; w0 < n; w0 += kWave) {
-    const int w1 = std::min(n, w0 + kWave);
+  for (int w0 = 0, w1 = 0; w0 < n; w0 = w1) {
+    // A wave ends after kWave rings, or before a second ring of a branch
+    // already in it: rings of one branch then see each other's sweeps.
+    w1 = w0 + 1;
+    while (w1 < n && w1 - w0 < kWave) {
+      const int arc = initial[w1].arc;
+      bool repeated = false;
+      for (int k = w0; k < w1 && !repeated; ++k) repeated = arc >= 0 && initial[k].arc == arc;
+      if (repeated) break;
+      ++w1;
+    }
     const size_t committed = kept.size();
     std::vector<WaveResult> res(w1 - w0);
     parallelFor(w1 - w0, threads, [&](int i, int worker) {
@@ -169,7 +195,12 @@ std::vector<Candidate> stretchAll(const SurfaceMesh& mesh, const std::vector<Ini
         }
         return false;
       };
+      core::Stopwatch ring_clock;
       out.s = stretchRing(mesh, ir.sleeve, diag, o.stretch, stop);
+      if (std::getenv("ROPECAGE_DEBUG_RINGS"))
+        std::fprintf(stderr, "ring %d arc %d len0 %.4f -> %.4f rounds %d portals %zu stop %d collapsed %d %.2f ms\n",
+                     w0 + i, ir.arc, ir.length, out.s.length, out.s.rounds, out.s.sleeve.portals.size(),
+                     static_cast<int>(out.stop), out.s.collapsed, ring_clock.elapsedMs());
       if (out.stop == Stop::None) record(out.s.sleeve);  // the last strip is swept too
     });
     // Commit in order.

@@ -414,28 +414,31 @@ bool otherSide(const SurfaceMesh& m, const std::vector<int>& p, int first, int l
 bool applyPushes(const SurfaceMesh& m, const std::vector<int>& p, const std::vector<Run>& chosen,
                  std::vector<int>& next_p) {
   const int n = static_cast<int>(p.size());
+  // run_at[i]: the chosen run starting at portal i; inside[i]: i is in a run.
+  thread_local std::vector<int> run_at;
+  thread_local std::vector<char> inside;
+  run_at.assign(n, -1);
+  inside.assign(n, 0);
+  for (size_t k = 0; k < chosen.size(); ++k) {
+    const Run& run = chosen[k];
+    run_at[run.first] = static_cast<int>(k);
+    const int len = (run.last - run.first + n) % n + 1;
+    for (int j = 0; j < len; ++j) inside[(run.first + j) % n] = 1;
+  }
   // Start at a portal outside every chosen run.
   int origin = 0;
-  for (int i = 0; i < n; ++i) {
-    bool inside = false;
-    for (const Run& run : chosen) {
-      const int off = (i - run.first + n) % n;
-      if (off <= (run.last - run.first + n) % n) inside = true;
-    }
-    if (!inside) {
+  for (int i = 0; i < n; ++i)
+    if (!inside[i]) {
       origin = i;
       break;
     }
-  }
   next_p.clear();
   next_p.reserve(n + 16);
   std::vector<int> repl;
   int i = 0;
   while (i < n) {
     const int idx = (origin + i) % n;
-    const Run* run = nullptr;
-    for (const Run& c : chosen)
-      if (c.first == idx) run = &c;
+    const Run* run = run_at[idx] >= 0 ? &chosen[run_at[idx]] : nullptr;
     if (!run) {
       next_p.push_back(p[idx]);
       ++i;
@@ -448,11 +451,23 @@ bool applyPushes(const SurfaceMesh& m, const std::vector<int>& p, const std::vec
   return true;
 }
 
-bool crossesAFaceTwice(const std::vector<int>& p) {
-  std::vector<int> f(p.size());
-  for (size_t i = 0; i < p.size(); ++i) f[i] = SurfaceMesh::faceOf(p[i]);
-  std::sort(f.begin(), f.end());
-  return std::adjacent_find(f.begin(), f.end()) != f.end();
+bool crossesAFaceTwice(const SurfaceMesh& m, const std::vector<int>& p) {
+  thread_local std::vector<unsigned> stamp;
+  thread_local unsigned token = 0;
+  if (stamp.size() < static_cast<size_t>(m.numFaces())) {
+    stamp.assign(m.numFaces(), 0);
+    token = 0;
+  }
+  if (++token == 0) {
+    std::fill(stamp.begin(), stamp.end(), 0);
+    token = 1;
+  }
+  for (int h : p) {
+    unsigned& s = stamp[SurfaceMesh::faceOf(h)];
+    if (s == token) return true;
+    s = token;
+  }
+  return false;
 }
 
 }  // namespace
@@ -463,8 +478,14 @@ StretchResult stretchRing(const SurfaceMesh& m, const Sleeve& initial, double di
   StretchResult r;
   std::vector<int> p = initial.portals;
   const double collapse = o.collapse_length * diagonal;
-  std::vector<int> blocked;
-  double previous_length = std::numeric_limits<double>::infinity();
+  // Vertices a push of this round blocks (itself and its neighbours), by round token.
+  thread_local std::vector<unsigned> blocked;
+  thread_local unsigned block_token = 0;
+  if (blocked.size() < static_cast<size_t>(m.numVertices())) {
+    blocked.assign(m.numVertices(), 0);
+    block_token = 0;
+  }
+  double best_length = std::numeric_limits<double>::infinity();
   int last_portal0 = -1;
   double last_t = -1;
   int stalls = 0;
@@ -578,16 +599,16 @@ StretchResult stretchRing(const SurfaceMesh& m, const Sleeve& initial, double di
       break;
     }
     // Pushes that no longer shorten the ring beyond rounding (a vertex whose
-    // angles are both within a hair of π): converged to machine precision.
-    if (previous_length - r.length <= 1e-13 * r.length) {
-      if (++stalls >= 3) {
-        r.converged = push.front().outer > M_PI - 1e-5;
-        break;
-      }
-    } else {
+    // angles are both within a hair of π), or that swap it between strips of
+    // the same length: converged to machine precision. Measured against the
+    // shortest length so far, so that an oscillation cannot reset it.
+    if (r.length < best_length * (1 - 1e-13)) {
+      best_length = r.length;
       stalls = 0;
+    } else if (++stalls >= 3) {
+      r.converged = push.front().outer > M_PI - 1e-5;
+      break;
     }
-    previous_length = r.length;
     if (r.rounds >= o.max_rounds) break;
     // Push the worst first; skip runs that touch one already chosen.
     std::sort(push.begin(), push.end(), [](const Run& a, const Run& b) { return a.outer < b.outer; });
@@ -595,21 +616,24 @@ StretchResult stretchRing(const SurfaceMesh& m, const Sleeve& initial, double di
     // non-adjacent (their outer fans share no face) and their runs are apart.
     std::vector<char> taken(n, 0);
     std::vector<Run> chosen;
-    blocked.clear();
+    if (++block_token == 0) {
+      std::fill(blocked.begin(), blocked.end(), 0);
+      block_token = 1;
+    }
     for (const Run& run : push) {
       const int len = (run.last - run.first + n) % n + 1;
       if (len + 2 > n) continue;
-      if (std::find(blocked.begin(), blocked.end(), run.vertex) != blocked.end()) continue;
+      if (blocked[run.vertex] == block_token) continue;
       bool free = true;
       for (int k = -1; k <= len && free; ++k) free = !taken[(run.first + k + n) % n];
       if (!free) continue;
       for (int k = -1; k <= len; ++k) taken[(run.first + k + n) % n] = 1;
       chosen.push_back(run);
-      blocked.push_back(run.vertex);
+      blocked[run.vertex] = block_token;
       const int h0 = m.vertexHalfedge(run.vertex);
       int h = h0;
       do {
-        blocked.push_back(m.head(h));
+        blocked[m.head(h)] = block_token;
         h = m.rotateCCW(h);
       } while (h != h0);
     }
@@ -622,7 +646,7 @@ StretchResult stretchRing(const SurfaceMesh& m, const Sleeve& initial, double di
       if (attempt == 1) chosen.resize(1);
       failed = !applyPushes(m, p, chosen, next_p);
       if (!failed) cancelUturns(m, next_p);
-      if (failed || chosen.size() == 1 || !crossesAFaceTwice(next_p) || crossesAFaceTwice(p)) break;
+      if (failed || chosen.size() == 1 || !crossesAFaceTwice(m, next_p) || crossesAFaceTwice(m, p)) break;
     }
     if (failed) break;
     r.pushes += static_cast<int>(chosen.size());

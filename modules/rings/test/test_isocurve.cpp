@@ -58,7 +58,8 @@ TEST(Isocurve, LoopSetMatchesTheLoopsLevelByLevel) {
       ASSERT_LT(k, set.loops.size());
       EXPECT_EQ(set.loops[k].isovalue, c);
       EXPECT_EQ(set.loops[k].sleeve.portals, l.sleeve.portals);
-      EXPECT_EQ(set.loops[k].length, l.length);
+      EXPECT_NEAR(set.loops[k].length, l.length, 1e-12 * l.length);
+      EXPECT_TRUE(set.loops[k].points.empty());
       ++k;
     }
   }

@@ -134,11 +134,33 @@ class Flood {
   Delta insert(int f) {
     Delta d;
     int shared = 0;
-    std::array<int, 3> sec_before{};
+    std::array<char, 3> across{};
     for (int k = 0; k < 3; ++k) {
-      shared += inF(SurfaceMesh::faceOf(m_.twin(3 * f + k)));
-      sec_before[k] = sectors(m_.face(f)[k]);
+      across[k] = inF(SurfaceMesh::faceOf(m_.twin(3 * f + k)));
+      shared += across[k];
     }
+    // Fast paths (most insertions): the face is glued along one edge to F
+    // and its third vertex is new, or along two edges around a vertex whose
+    // only gap it fills. Neither changes χ(F) nor the number of loops.
+    if (shared == 1) {
+      int k = 0;
+      while (!across[k]) ++k;
+      const int c = m_.tail(SurfaceMesh::prev(3 * f + k));  // vertex opposite the shared edge
+      if (sectors(c) == 0) {
+        in_[f] = 1;
+        return d;
+      }
+    } else if (shared == 2) {
+      int k = 0;
+      while (across[k]) ++k;  // the edge not shared
+      const int c = m_.tail(SurfaceMesh::prev(3 * f + k));
+      if (sectors(c) == 1) {
+        in_[f] = 1;
+        return d;
+      }
+    }
+    std::array<int, 3> sec_before{};
+    for (int k = 0; k < 3; ++k) sec_before[k] = sectors(m_.face(f)[k]);
     cornerBoundary(f, starts_);
     const int before = countLoops(starts_);
     in_[f] = 1;

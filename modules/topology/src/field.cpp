@@ -75,6 +75,66 @@ class SteinerGraph {
   int nv_;
 };
 
+/// Indexed 4-ary min-heap with decrease-key (no stale entries); keys are the
+/// caller's distances.
+class IndexedHeap {
+ public:
+  IndexedHeap(int n, const std::vector<double>& key) : pos_(n, -1), key_(key) { heap_.reserve(1024); }
+  bool empty() const { return heap_.empty(); }
+  /// Inserts v or moves it up after its key decreased.
+  void push(int v) {
+    int i = pos_[v];
+    if (i < 0) {
+      i = static_cast<int>(heap_.size());
+      heap_.push_back(v);
+    }
+    up(i, v);
+  }
+  int pop() {
+    const int top = heap_.front();
+    pos_[top] = -2;  // settled
+    const int last = heap_.back();
+    heap_.pop_back();
+    if (!heap_.empty()) down(0, last);
+    return top;
+  }
+  bool settled(int v) const { return pos_[v] == -2; }
+
+ private:
+  bool less(int a, int b) const { return key_[a] < key_[b] || (key_[a] == key_[b] && a < b); }
+  void up(int i, int v) {
+    while (i > 0) {
+      const int p = (i - 1) / 4;
+      if (!less(v, heap_[p])) break;
+      heap_[i] = heap_[p];
+      pos_[heap_[i]] = i;
+      i = p;
+    }
+    heap_[i] = v;
+    pos_[v] = i;
+  }
+  void down(int i, int v) {
+    const int n = static_cast<int>(heap_.size());
+    for (;;) {
+      const int c0 = 4 * i + 1;
+      if (c0 >= n) break;
+      int best = c0;
+      const int c1 = std::min(c0 + 4, n);
+      for (int c = c0 + 1; c < c1; ++c)
+        if (less(heap_[c], heap_[best])) best = c;
+      if (!less(heap_[best], v)) break;
+      heap_[i] = heap_[best];
+      pos_[heap_[i]] = i;
+      i = best;
+    }
+    heap_[i] = v;
+    pos_[v] = i;
+  }
+  std::vector<int> heap_;
+  std::vector<int> pos_;  // index in heap_, −1 never pushed, −2 settled
+  const std::vector<double>& key_;
+};
+
 std::vector<double> dijkstra(const SurfaceMesh& mesh, const std::vector<int>& sources, int m, int* graph_nodes) {
   const SteinerGraph g(mesh, m);
   const int n = g.numNodes();
@@ -82,22 +142,21 @@ std::vector<double> dijkstra(const SurfaceMesh& mesh, const std::vector<int>& so
   std::vector<double> dist(n, std::numeric_limits<double>::infinity());
   std::vector<Vec3> pos(n);
   for (int i = 0; i < n; ++i) pos[i] = g.position(i);
-  using Item = std::pair<double, int>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap;
+  IndexedHeap heap(n, dist);
   for (int s : sources) {
     dist[s] = 0;
-    heap.emplace(0.0, s);
+    heap.push(s);
   }
   while (!heap.empty()) {
-    const auto [d, u] = heap.top();
-    heap.pop();
-    if (d > dist[u]) continue;
+    const int u = heap.pop();
+    const double d = dist[u];
     const Vec3& pu = pos[u];
     g.forNeighbours(u, [&](int w) {
+      if (heap.settled(w)) return;
       const double nd = d + (pos[w] - pu).norm();
       if (nd < dist[w]) {
         dist[w] = nd;
-        heap.emplace(nd, w);
+        heap.push(w);
       }
     });
   }

@@ -31,7 +31,9 @@ std::vector<IsoLoop> extractIsoLoops(const core::SurfaceMesh& mesh, const std::v
 /// and that component has exactly one loop on each side (an annulus, no
 /// critical point inside); arcs are the classes of that relation.
 struct IsoLoopSet {
-  std::vector<IsoLoop> loops;  ///< level by level (ascending isovalue), in the order extractIsoLoops gives
+  /// Level by level (ascending isovalue), in the order extractIsoLoops gives;
+  /// `points` are left empty (to save memory: sleeves and lengths only).
+  std::vector<IsoLoop> loops;
   std::vector<int> arc;        ///< arc id of each loop, 0..arcs−1 in order of first appearance
   int arcs = 0;
 };
