@@ -35,6 +35,9 @@ int main(int argc, char** argv) {
   app.add_flag("--no-early-merge", no_merge, "rings.early_merge: false");
   app.add_flag("--no-stability", no_stability, "stability.enabled: false");
   app.add_flag("--no-homology-rings", no_homology, "homology.enabled: false");
+  int coarse_above = -1, coarse_faces = -1;
+  app.add_option("--coarse-above", coarse_above, "coarse.above_faces (0 = never simplify)");
+  app.add_option("--coarse-faces", coarse_faces, "coarse.faces");
   CLI11_PARSE(app, argc, argv);
   try {
     core::Stopwatch total;
@@ -73,6 +76,8 @@ int main(int argc, char** argv) {
     o.early_merge = !no_merge;
     o.stability.enabled = !no_stability;
     o.homology.enabled = !no_homology;
+    if (coarse_above >= 0) o.coarse.above_faces = coarse_above;
+    if (coarse_faces >= 0) o.coarse.faces = coarse_faces;
     const auto r = rings::planRings(m, u, o);
     int linked = 0, waists = 0, none = 0, alternates = 0;
     for (const auto& ring : r.rings) {

@@ -1,4 +1,5 @@
-// ropecage/core/io.cpp — mesh loading through CGAL's polygon-soup readers.
+// ropecage/core/io.cpp — mesh loading: dedicated OFF and PLY readers, CGAL's
+// polygon-soup readers for OBJ and STL.
 //
 // CGAL's readers are not safe on every bad input (checked by experiment with
 // CGAL 5.5): the OFF reader resizes its arrays to the header counts and each
@@ -6,10 +7,13 @@
 // reader does the same with list counts, the OBJ reader accepts index 0 and
 // one-past-the-end indices, the STL reader returns "success" with 0 faces on
 // text that is not STL, and every reader fails without saying why on "nan" or
-// "inf" text. So each file is first scanned by a small format checker here,
-// which never allocates from a count read in the file and reports the first
-// problem with its position; only then does CGAL read it, and the result is
-// checked again (finite coordinates, indices in range, ≥ 3 corners).
+// "inf" text. So each OBJ/STL file is first scanned by a small format checker
+// here, which never allocates from a count read in the file and reports the
+// first problem with its position; only then does CGAL read it, and the
+// result is checked again (finite coordinates, indices in range, ≥ 3
+// corners). OFF and PLY files are read by the checker itself (parseOFF,
+// parsePLY): one pass without copies, 4-5× faster than CGAL's readers on
+// large files, with the same messages.
 #include "ropecage/core/io.hpp"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -17,6 +21,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
@@ -138,14 +143,114 @@ std::string tooFewCorners(long long face, long long corners) {
 }
 const char* const kNoFaces = "the file has no faces";
 
+// ------------------------------------------------------- fast tokens ----
+
+/// A token of the text (no copy).
+struct Tok {
+  const char* b = nullptr;
+  const char* e = nullptr;
+  std::string str() const { return std::string(b, e); }
+  bool operator==(const char* s) const {
+    const std::size_t n = std::strlen(s);
+    return static_cast<std::size_t>(e - b) == n && std::memcmp(b, s, n) == 0;
+  }
+};
+
+inline bool isBlank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
+
+/// The lines of a text as tokens without copying: '#' comments stripped
+/// (optionally), blank lines skipped — the same lines and tokens as
+/// LineReader, an order of magnitude faster.
+class FastLines {
+ public:
+  FastLines(const char* begin, const char* end, bool strip_comments = true)
+      : p_(begin), end_(end), strip_(strip_comments) {}
+  bool next(std::vector<Tok>& tokens) {
+    while (p_ < end_) {
+      ++line_no_;
+      tokens.clear();
+      const char* q = p_;
+      bool comment = false;
+      while (q < end_ && *q != '\n') {
+        if (strip_ && *q == '#') comment = true;
+        if (comment || isBlank(*q)) {
+          ++q;
+          continue;
+        }
+        Tok t;
+        t.b = q;
+        while (q < end_ && *q != '\n' && !isBlank(*q) && !(strip_ && *q == '#')) ++q;
+        t.e = q;
+        tokens.push_back(t);
+      }
+      p_ = q < end_ ? q + 1 : end_;
+      if (!tokens.empty()) return true;
+    }
+    return false;
+  }
+  int lineNumber() const { return line_no_; }
+  const char* position() const { return p_; }
+
+ private:
+  const char* p_;
+  const char* end_;
+  bool strip_;
+  int line_no_ = 0;
+};
+
+/// strtod semantics on a token (the whole token must be a number; overflow
+/// gives ±inf), with std::from_chars for the common case.
+bool parseDouble(const Tok& t, double& x) {
+  if (t.b == t.e) return false;
+  const char* b = t.b;
+  if (*b == '+' && t.e - b > 1 && *(b + 1) != '-' && *(b + 1) != '+') ++b;
+  const auto r = std::from_chars(b, t.e, x);
+  if (r.ec == std::errc() && r.ptr == t.e) return true;
+  // Hex floats, out-of-range values and the like: exactly what strtod does.
+  return parseDouble(t.str(), x);
+}
+
+/// strtoll(…, 10) semantics on a token: the whole token, no overflow.
+bool parseInt(const Tok& t, long long& v) {
+  const char* b = t.b;
+  if (b == t.e) return false;
+  bool neg = false;
+  if (*b == '+' || *b == '-') {
+    neg = *b == '-';
+    ++b;
+  }
+  if (b == t.e) return false;
+  unsigned long long acc = 0;
+  for (const char* q = b; q < t.e; ++q) {
+    if (*q < '0' || *q > '9') return false;
+    acc = acc * 10 + static_cast<unsigned>(*q - '0');
+    if (acc > 9223372036854775808ull) return false;  // out of range
+  }
+  if (!neg && acc > 9223372036854775807ull) return false;
+  v = neg ? static_cast<long long>(0 - acc) : static_cast<long long>(acc);
+  return true;
+}
+
+std::string quoteTok(const Tok& t) { return quote(t.str()); }
+
+/// Polygons as loaded: polygon p has indices index[start[p] .. start[p+1]).
+struct Polygons {
+  std::vector<std::size_t> start{0};
+  std::vector<std::size_t> index;
+  std::size_t size() const { return start.size() - 1; }
+};
+
 // ---------------------------------------------------------------- OFF ----
 
-void checkOFF(const std::string& path, const std::string& text) {
-  LineReader lines(text);
-  std::vector<std::string> tok;
+/// Reads an ASCII OFF file, checking every value on the way (never
+/// allocating from a count read in the file before the data is there), and
+/// reports the first problem with its position.
+void parseOFF(const std::string& path, const std::string& text, std::vector<Vec3>& points, Polygons& polys) {
+  FastLines lines(text.data(), text.data() + text.size());
+  std::vector<Tok> tok;
   if (!lines.next(tok)) fail(path, "not an OFF file: no header (only blanks or comments)");
   std::size_t k = 0;
-  const std::string& kw = tok[0];
+  const std::string kw = tok[0].str();
   long long dummy;
   if (kw.size() >= 3 && kw.compare(kw.size() - 3, 3, "OFF") == 0) {
     const std::string prefix = kw.substr(0, kw.size() - 3);
@@ -156,17 +261,19 @@ void checkOFF(const std::string& path, const std::string& text) {
     k = 1;
     if (k < tok.size() && tok[k] == "BINARY")
       fail(path, "binary OFF is not supported (save it as ASCII OFF or as PLY)");
-  } else if (!parseInt(kw, dummy)) {
+  } else if (!parseInt(tok[0], dummy)) {
     fail(path, "not an OFF file: expected an 'OFF' header, found " + quote(kw));
   }
-  std::vector<std::string> counts(tok.begin() + static_cast<std::ptrdiff_t>(k), tok.end());
+  std::vector<Tok> counts(tok.begin() + static_cast<std::ptrdiff_t>(k), tok.end());
   if (counts.empty()) {
     if (!lines.next(tok)) fail(path, "OFF header has no vertex/face counts");
     counts = tok;
   }
   long long nv = -1, nf = -1;
   if (counts.size() < 2 || !parseInt(counts[0], nv) || !parseInt(counts[1], nf) || nv < 0 || nf < 0)
-    fail(path, "invalid OFF header: expected vertex, face and edge counts, found " + quote(counts[0]));
+    fail(path, "invalid OFF header: expected vertex, face and edge counts, found " + quoteTok(counts[0]));
+  // Reserve only what the file can hold (at least 6 bytes per vertex line, 8 per face line).
+  points.reserve(static_cast<std::size_t>(std::min<long long>(nv, static_cast<long long>(text.size() / 6))));
   for (long long i = 0; i < nv; ++i) {
     if (!lines.next(tok))
       fail(path, "file ends after " + std::to_string(i) + " of the " + std::to_string(nv) +
@@ -174,10 +281,15 @@ void checkOFF(const std::string& path, const std::string& text) {
     double x[3];
     if (tok.size() < 3 || !parseDouble(tok[0], x[0]) || !parseDouble(tok[1], x[1]) || !parseDouble(tok[2], x[2]))
       fail(path, "vertex " + std::to_string(i) + " (line " + std::to_string(lines.lineNumber()) +
-                     "): cannot parse 3 coordinates from " + quote(tok[0] + (tok.size() > 1 ? " " + tok[1] : "")));
+                     "): cannot parse 3 coordinates from " +
+                     quote(tok[0].str() + (tok.size() > 1 ? " " + tok[1].str() : "")));
     if (!std::isfinite(x[0]) || !std::isfinite(x[1]) || !std::isfinite(x[2])) fail(path, nonFinite(i));
+    points.emplace_back(x[0], x[1], x[2]);
   }
   if (nf == 0) fail(path, kNoFaces);
+  const std::size_t room = text.size() / 8;
+  polys.start.reserve(static_cast<std::size_t>(std::min<long long>(nf, static_cast<long long>(room))) + 1);
+  polys.index.reserve(3 * static_cast<std::size_t>(std::min<long long>(nf, static_cast<long long>(room))));
   for (long long f = 0; f < nf; ++f) {
     if (!lines.next(tok))
       fail(path, "file ends after " + std::to_string(f) + " of the " + std::to_string(nf) +
@@ -185,7 +297,7 @@ void checkOFF(const std::string& path, const std::string& text) {
     long long n;
     if (!parseInt(tok[0], n))
       fail(path, "face " + std::to_string(f) + " (line " + std::to_string(lines.lineNumber()) +
-                     "): cannot parse the corner count " + quote(tok[0]));
+                     "): cannot parse the corner count " + quoteTok(tok[0]));
     if (n < 3) fail(path, tooFewCorners(f, n));
     if (static_cast<long long>(tok.size()) - 1 < n)
       fail(path, "face " + std::to_string(f) + " (line " + std::to_string(lines.lineNumber()) + "): expected " +
@@ -194,9 +306,11 @@ void checkOFF(const std::string& path, const std::string& text) {
       long long v;
       if (!parseInt(tok[c], v))
         fail(path, "face " + std::to_string(f) + " (line " + std::to_string(lines.lineNumber()) +
-                       "): cannot parse vertex index " + quote(tok[c]));
+                       "): cannot parse vertex index " + quoteTok(tok[c]));
       if (v < 0 || v >= nv) fail(path, outOfRange(f, v, nv));
+      polys.index.push_back(static_cast<std::size_t>(v));
     }
+    polys.start.push_back(polys.index.size());
   }
 }
 
@@ -259,7 +373,23 @@ struct PlyProperty {
   bool list = false;
   std::string count_type;  // for lists
   std::string type;        // scalar type, or list item type
+  int type_code = 0, count_code = 0;  // resolved plyTypeCode of type / count_type
+  int role = -1;                      // 0, 1, 2: x, y, z of a vertex; 3: face indices; -1 other
 };
+
+/// Type names to codes 1..8 (char, uchar, short, ushort, int, uint, float, double); 0 unknown.
+int plyTypeCode(const std::string& t) {
+  if (t == "char" || t == "int8") return 1;
+  if (t == "uchar" || t == "uint8") return 2;
+  if (t == "short" || t == "int16") return 3;
+  if (t == "ushort" || t == "uint16") return 4;
+  if (t == "int" || t == "int32") return 5;
+  if (t == "uint" || t == "uint32") return 6;
+  if (t == "float" || t == "float32") return 7;
+  if (t == "double" || t == "float64") return 8;
+  return 0;
+}
+constexpr int kPlySize[9] = {0, 1, 1, 2, 2, 4, 4, 4, 8};
 struct PlyElement {
   std::string name;
   long long count = 0;
@@ -280,21 +410,23 @@ class BinaryReader {
   BinaryReader(const std::string& data, std::size_t pos, bool big_endian)
       : data_(data), pos_(pos), big_(big_endian) {}
   std::size_t remaining() const { return data_.size() - pos_; }
-  bool read(const std::string& type, double& out) {
-    const int size = plyTypeSize(type);
+  bool read(int code, double& out) {
+    const int size = kPlySize[code];
     if (size == 0 || remaining() < static_cast<std::size_t>(size)) return false;
     unsigned char b[8];
     std::memcpy(b, data_.data() + pos_, size);
     pos_ += size;
-    if (big_ != hostBig()) std::reverse(b, b + size);
-    if (type == "char" || type == "int8") out = static_cast<std::int8_t>(b[0]);
-    else if (type == "uchar" || type == "uint8") out = b[0];
-    else if (type == "short" || type == "int16") out = get<std::int16_t>(b);
-    else if (type == "ushort" || type == "uint16") out = get<std::uint16_t>(b);
-    else if (type == "int" || type == "int32") out = get<std::int32_t>(b);
-    else if (type == "uint" || type == "uint32") out = get<std::uint32_t>(b);
-    else if (type == "float" || type == "float32") out = get<float>(b);
-    else out = get<double>(b);
+    if (big_ != host_big_) std::reverse(b, b + size);
+    switch (code) {
+      case 1: out = static_cast<std::int8_t>(b[0]); break;
+      case 2: out = b[0]; break;
+      case 3: out = get<std::int16_t>(b); break;
+      case 4: out = get<std::uint16_t>(b); break;
+      case 5: out = get<std::int32_t>(b); break;
+      case 6: out = get<std::uint32_t>(b); break;
+      case 7: out = get<float>(b); break;
+      default: out = get<double>(b); break;
+    }
     return true;
   }
   bool skip(std::size_t bytes) {
@@ -319,9 +451,13 @@ class BinaryReader {
   const std::string& data_;
   std::size_t pos_;
   bool big_;
+  bool host_big_ = hostBig();
 };
 
-void checkPLY(const std::string& path, const std::string& data) {
+/// Reads a PLY file (ASCII or binary), checking every value on the way;
+/// collects the vertex element's x, y, z and the face element's
+/// vertex_indices (or vertex_index) lists.
+void parsePLY(const std::string& path, const std::string& data, std::vector<Vec3>& points, Polygons& polys) {
   // Header: text lines up to end_header.
   std::size_t pos = 0;
   auto nextHeaderLine = [&](std::string& line) {
@@ -399,23 +535,45 @@ void checkPLY(const std::string& path, const std::string& data) {
   }
   if (!has_faces) fail(path, kNoFaces);
 
+  for (auto& e : elements)
+    for (auto& p : e.props) {
+      p.type_code = plyTypeCode(p.type);
+      p.count_code = p.list ? plyTypeCode(p.count_type) : 0;
+      if (e.name == "vertex" && !p.list && (p.name == "x" || p.name == "y" || p.name == "z")) p.role = p.name[0] - 'x';
+      if (e.name == "face" && p.list && (p.name == "vertex_indices" || p.name == "vertex_index")) p.role = 3;
+    }
   const bool ascii = format == "ascii";
-  std::vector<std::string> tokens;
-  std::size_t ti = 0;
-  if (ascii) tokens = splitTokens(data.substr(std::min(pos, data.size())));
-  BinaryReader bin(data, std::min(pos, data.size()), format == "binary_big_endian");
-  auto readValue = [&](const std::string& type, double& v, bool& parsed) {
-    parsed = true;
-    if (!ascii) return bin.read(type, v);
-    if (ti >= tokens.size()) return false;
-    parsed = parseDouble(tokens[ti++], v);
+  // ASCII body: whitespace-separated tokens, read one at a time.
+  const char* cur = data.data() + std::min(pos, data.size());
+  const char* const end = data.data() + data.size();
+  Tok last;
+  auto nextToken = [&](Tok& t) {
+    while (cur < end && std::isspace(static_cast<unsigned char>(*cur))) ++cur;
+    if (cur >= end) return false;
+    t.b = cur;
+    while (cur < end && !std::isspace(static_cast<unsigned char>(*cur))) ++cur;
+    t.e = cur;
     return true;
   };
+  BinaryReader bin(data, std::min(pos, data.size()), format == "binary_big_endian");
+  auto readValue = [&](int code, double& v, bool& parsed) {
+    parsed = true;
+    if (!ascii) return bin.read(code, v);
+    if (!nextToken(last)) return false;
+    parsed = parseDouble(last, v);
+    return true;
+  };
+  bool vertices_read = false, faces_read = false;
   for (const auto& e : elements) {
     if (e.props.empty()) continue;
-    const bool is_vertex = e.name == "vertex";
-    const bool is_face = e.name == "face";
+    const bool is_vertex = e.name == "vertex" && !vertices_read;
+    const bool is_face = e.name == "face" && !faces_read;
+    vertices_read = vertices_read || is_vertex;
+    faces_read = faces_read || is_face;
+    if (is_vertex)
+      points.reserve(static_cast<std::size_t>(std::min<long long>(e.count, static_cast<long long>(data.size() / 3))));
     for (long long i = 0; i < e.count; ++i) {
+      Vec3 xyz = Vec3::Zero();
       auto truncated = [&]() {
         fail(path, "file ends inside element '" + e.name + "' " + std::to_string(i) + " of " +
                        std::to_string(e.count));
@@ -424,34 +582,41 @@ void checkPLY(const std::string& path, const std::string& data) {
         double v = 0;
         bool parsed = true;
         if (!p.list) {
-          if (!readValue(p.type, v, parsed)) truncated();
+          if (!readValue(p.type_code, v, parsed)) truncated();
           if (!parsed)
             fail(path, "cannot parse property '" + p.name + "' of element '" + e.name + "' " + std::to_string(i) +
-                           ": " + quote(tokens[ti - 1]));
-          if (is_vertex && (p.name == "x" || p.name == "y" || p.name == "z") && !std::isfinite(v))
-            fail(path, nonFinite(i));
+                           ": " + quoteTok(last));
+          if (is_vertex && p.role >= 0) {
+            if (!std::isfinite(v)) fail(path, nonFinite(i));
+            xyz[p.role] = v;
+          }
           continue;
         }
-        if (!readValue(p.count_type, v, parsed)) truncated();
+        if (!readValue(p.count_code, v, parsed)) truncated();
         if (!parsed || v < 0 || v != std::floor(v))
           fail(path, "invalid list length in element '" + e.name + "' " + std::to_string(i));
-        const bool indices = is_face && (p.name == "vertex_indices" || p.name == "vertex_index");
+        const bool indices = is_face && p.role == 3;
         const long long n = static_cast<long long>(v);
-        const std::size_t avail = ascii ? tokens.size() - ti : bin.remaining() / plyTypeSize(p.type);
+        // Values left: at most one per two bytes in ASCII (a digit and a separator).
+        const std::size_t avail =
+            ascii ? static_cast<std::size_t>(end - cur) / 2 + 1 : bin.remaining() / kPlySize[p.type_code];
         if (static_cast<unsigned long long>(n) > avail) truncated();
         if (indices && n < 3) fail(path, tooFewCorners(i, n));
         for (long long c = 0; c < n; ++c) {
           if (!indices && !ascii) {
-            bin.skip(static_cast<std::size_t>(plyTypeSize(p.type)) * static_cast<std::size_t>(n));
+            bin.skip(static_cast<std::size_t>(kPlySize[p.type_code]) * static_cast<std::size_t>(n));
             break;
           }
-          if (!readValue(p.type, v, parsed)) truncated();
+          if (!readValue(p.type_code, v, parsed)) truncated();
           if (!indices) continue;
           if (!parsed || v != std::floor(v))
             fail(path, "cannot parse vertex index of face " + std::to_string(i));
           if (v < 0 || v >= static_cast<double>(nv)) fail(path, outOfRange(i, static_cast<long long>(v), nv));
+          polys.index.push_back(static_cast<std::size_t>(v));
         }
+        if (indices) polys.start.push_back(polys.index.size());
       }
+      if (is_vertex) points.push_back(xyz);
     }
   }
 }
@@ -537,13 +702,34 @@ std::vector<int> weldRepresentatives(const std::vector<Vec3>& pts, const std::ve
   std::vector<int> rep(n);
   for (int i = 0; i < n; ++i) rep[i] = i;
   if (tol <= 0) {
-    std::unordered_map<Key3, int, Key3Hash> seen;
-    seen.reserve(pts.size());
+    // Open addressing on the coordinate bits: the first vertex at a position
+    // represents it (an unordered_map took a third of the loading time).
+    std::size_t cap = 16;
+    while (cap < 2 * static_cast<std::size_t>(n)) cap *= 2;
+    std::vector<int> slot(cap, -1);
+    const Key3Hash hash;
     for (int i = 0; i < n; ++i) {
       if (!used[i]) continue;
       const Key3 k{bitsOf(pts[i].x()), bitsOf(pts[i].y()), bitsOf(pts[i].z())};
-      auto it = seen.emplace(k, i).first;
-      rep[i] = it->second;
+      // Coordinates read as floats have all-zero low mantissa bits: finish
+      // the hash with a full avalanche (splitmix64) before taking low bits.
+      std::uint64_t z = static_cast<std::uint64_t>(hash(k)) + 0x9E3779B97F4A7C15ull;
+      z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+      z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+      z ^= z >> 31;
+      std::size_t j = static_cast<std::size_t>(z) & (cap - 1);
+      for (;;) {
+        const int o = slot[j];
+        if (o < 0) {
+          slot[j] = i;
+          break;
+        }
+        if (Key3{bitsOf(pts[o].x()), bitsOf(pts[o].y()), bitsOf(pts[o].z())} == k) {
+          rep[i] = o;
+          break;
+        }
+        j = (j + 1) & (cap - 1);
+      }
     }
     return rep;
   }
@@ -624,10 +810,19 @@ std::string readWholeFile(const std::string& path) {
   if (fs::is_directory(path, ec)) fail(path, "is a directory, not a mesh file");
   std::ifstream in(path, std::ios::binary);
   if (!in) fail(path, std::string("cannot open the file for reading (") + std::strerror(errno) + ")");
-  std::ostringstream ss;
-  ss << in.rdbuf();
+  std::string data;
+  const auto size = fs::file_size(path, ec);
+  if (!ec) {
+    data.resize(static_cast<std::size_t>(size));
+    in.read(data.data(), static_cast<std::streamsize>(size));
+    data.resize(static_cast<std::size_t>(in.gcount()));
+  }
+  // Anything beyond the size (a file still growing, or a size unknown): read on.
+  std::ostringstream rest;
+  rest << in.rdbuf();
+  data += rest.str();
   if (in.bad()) fail(path, "error while reading the file");
-  return ss.str();
+  return data;
 }
 
 }  // namespace
@@ -647,44 +842,60 @@ LoadedMesh loadMesh(const std::string& path, const LoadOptions& options) {
     while (i < data.size() && std::isspace(static_cast<unsigned char>(data[i]))) ++i;
     if (i == data.size()) fail(path, "the file is empty (only whitespace)");
   }
-  if (ext == "off") checkOFF(path, data);
-  else if (ext == "obj") checkOBJ(path, data);
-  else if (ext == "ply") checkPLY(path, data);
-  else checkSTL(path, data);
-
-  std::vector<Point> points;
-  std::vector<std::vector<std::size_t>> polygons;
-  bool ok = false;
-  try {
-    ok = CGAL::IO::read_polygon_soup(path, points, polygons);
-  } catch (const std::exception& e) {
-    fail(path, std::string("the CGAL reader failed: ") + e.what());
+  // OFF and PLY: one dedicated pass that checks and reads (CGAL's readers
+  // took 4× longer on a 742k-face OFF, and trusted its counts); OBJ and STL:
+  // the checker, then CGAL's polygon-soup reader.
+  std::vector<Vec3> pts;
+  Polygons polys;
+  if (ext == "off" || ext == "ply") {
+    if (ext == "off")
+      parseOFF(path, data, pts, polys);
+    else
+      parsePLY(path, data, pts, polys);
+  } else {
+    if (ext == "obj")
+      checkOBJ(path, data);
+    else
+      checkSTL(path, data);
+    std::vector<Point> points;
+    std::vector<std::vector<std::size_t>> polygons;
+    bool ok = false;
+    try {
+      ok = CGAL::IO::read_polygon_soup(path, points, polygons);
+    } catch (const std::exception& e) {
+      fail(path, std::string("the CGAL reader failed: ") + e.what());
+    }
+    if (!ok) fail(path, "could not be parsed as " + ext + " (CGAL reader failed)");
+    pts.reserve(points.size());
+    for (const Point& q : points) pts.emplace_back(q.x(), q.y(), q.z());
+    for (const auto& poly : polygons) {
+      polys.index.insert(polys.index.end(), poly.begin(), poly.end());
+      polys.start.push_back(polys.index.size());
+    }
   }
-  if (!ok) fail(path, "could not be parsed as " + ext + " (CGAL reader failed)");
-  if (polygons.empty()) fail(path, kNoFaces);
+  if (polys.size() == 0) fail(path, kNoFaces);
 
   LoadedMesh out;
   out.format = ext;
-  const long long nv = static_cast<long long>(points.size());
+  const long long nv = static_cast<long long>(pts.size());
   TriangleSoup& soup = out.soup;
-  soup.points.reserve(points.size());
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    const Vec3 p(points[i].x(), points[i].y(), points[i].z());
-    if (!p.allFinite()) fail(path, nonFinite(static_cast<long long>(i)));
-    soup.points.push_back(p);
-  }
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    if (!pts[i].allFinite()) fail(path, nonFinite(static_cast<long long>(i)));
+  soup.points = std::move(pts);
   if (nv > std::numeric_limits<int>::max() / 4) fail(path, "too many vertices");
-  soup.triangles.reserve(polygons.size());
-  for (std::size_t f = 0; f < polygons.size(); ++f) {
-    const auto& poly = polygons[f];
-    if (poly.size() < 3) fail(path, tooFewCorners(static_cast<long long>(f), static_cast<long long>(poly.size())));
-    for (std::size_t v : poly)
-      if (v >= static_cast<std::size_t>(nv)) fail(path, outOfRange(static_cast<long long>(f), static_cast<long long>(v), nv));
-    if (poly.size() > 3) ++out.polygons_triangulated;
-    for (std::size_t k = 1; k + 1 < poly.size(); ++k)
+  soup.triangles.reserve(polys.index.size() - 2 * polys.size());
+  for (std::size_t f = 0; f < polys.size(); ++f) {
+    const std::size_t* poly = polys.index.data() + polys.start[f];
+    const std::size_t n = polys.start[f + 1] - polys.start[f];
+    if (n < 3) fail(path, tooFewCorners(static_cast<long long>(f), static_cast<long long>(n)));
+    for (std::size_t k = 0; k < n; ++k)
+      if (poly[k] >= static_cast<std::size_t>(nv))
+        fail(path, outOfRange(static_cast<long long>(f), static_cast<long long>(poly[k]), nv));
+    if (n > 3) ++out.polygons_triangulated;
+    for (std::size_t k = 1; k + 1 < n; ++k)
       soup.triangles.push_back({static_cast<int>(poly[0]), static_cast<int>(poly[k]), static_cast<int>(poly[k + 1])});
   }
-  out.input_polygons = static_cast<int>(polygons.size());
+  out.input_polygons = static_cast<int>(polys.size());
 
   const std::vector<int> map = compact(soup, options.weld, options.weld_tolerance, &out.welded_vertices);
   if (ext == "stl") {
@@ -694,9 +905,9 @@ LoadedMesh loadMesh(const std::string& path, const LoadOptions& options) {
     out.vertex_map.resize(out.input_vertices);
     int merged = 0;
     std::vector<char> seen(soup.points.size(), 0);
-    for (std::size_t f = 0; f < polygons.size(); ++f)
+    for (std::size_t f = 0; f < polys.size(); ++f)
       for (int k = 0; k < 3; ++k) {
-        const int v = map[polygons[f][k]];
+        const int v = map[polys.index[polys.start[f] + k]];
         out.vertex_map[3 * f + k] = v;
         if (seen[v]) ++merged;
         seen[v] = 1;

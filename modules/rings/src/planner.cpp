@@ -4,10 +4,12 @@
 #include <cmath>
 #include <memory>
 #include <numeric>
+#include <queue>
 
 #include "parallel.hpp"
 #include "planner_steps.hpp"
 #include "ropecage/rings/isocurve.hpp"
+#include "ropecage/rings/simplify.hpp"
 
 namespace ropecage::rings {
 
@@ -57,6 +59,9 @@ void validateOptions(const PlannerOptions& o) {
   if (h.roots < 0 || h.roots > 10000) throw InputError("homology.roots must be between 0 and 10000");
   if (!(h.root_budget >= 0 && h.root_budget <= 1e10)) throw InputError("homology.root_budget must be in [0, 1e10]");
   if (!(h.root_spacing >= 0 && h.root_spacing <= 10)) throw InputError("homology.root_spacing must be in [0, 10]");
+  if (o.coarse.above_faces < 0) throw InputError("coarse.above_faces must be >= 0");
+  if (o.coarse.faces < 1000 || o.coarse.faces > 100000000)
+    throw InputError("coarse.faces must be between 1000 and 100000000 (got " + std::to_string(o.coarse.faces) + ")");
   const auto& s = o.stability;
   if (!(s.length_tolerance >= 0 && s.length_tolerance < 1)) throw InputError("stability.length_tolerance must be in [0, 1)");
   if (s.max_descents < 0 || s.max_descents > 1000) throw InputError("stability.max_descents must be between 0 and 1000");
@@ -150,6 +155,153 @@ std::vector<int> landmarks(const topology::FieldResult& field, const topology::F
 
 }  // namespace
 
+namespace {
+
+/// Steps 3–5 on one mesh (the planned one, or its simplification): isocurve
+/// and homology rings, stretched. `field` and `critical` are per vertex of
+/// `mesh`; `basis` receives its homology basis.
+struct Stage {
+  const SurfaceMesh& mesh;
+  const std::vector<double>& field;
+  const std::vector<int>& critical;  ///< split and merge critical vertices of `mesh`
+  int root;                          ///< homology root vertex of `mesh`
+};
+
+std::vector<detail::Candidate> initialAndStretched(const Stage& in, const PlannerOptions& o,
+                                                   const std::vector<double>& isovalues, double g_max, int threads,
+                                                   topology::HomologyBasis* basis, int* iso_rings,
+                                                   int* homology_rings, detail::StepStats& st, core::Timings& t,
+                                                   core::Progress* progress) {
+  const double diag = in.mesh.bbox().diagonal();
+  core::Stopwatch sw;
+  const IsoLoopSet iso = extractIsoLoopSet(in.mesh, in.field, isovalues);
+  const std::vector<char> keep = loopsToStretch(iso, o.isovalues, g_max);
+  *iso_rings = static_cast<int>(std::count(keep.begin(), keep.end(), 1));
+  t.add("isocurves", sw.elapsedMs());
+
+  sw.reset();
+  topology::HomologyOptions ho;
+  ho.push_fraction = o.homology.push_fraction;
+  *basis = topology::computeHomology(in.mesh, in.root, ho);
+  std::vector<topology::LinkedLoop> linked;
+  if (o.homology.enabled) {
+    topology::LoopSearchOptions lo;
+    lo.max_classes = o.homology.classes_per_genus * basis->genus;
+    lo.per_class = o.homology.loops_per_class;
+    lo.max_linking = o.homology.max_linking;
+    lo.cover_radius = o.homology.root_spacing * diag;
+    lo.max_roots = std::min(o.homology.roots,
+                            std::max(2, static_cast<int>(o.homology.root_budget / std::max(1, in.mesh.numVertices()))));
+    lo.roots = in.critical;
+    linked = topology::shortLinkedLoops(in.mesh, *basis, lo);
+  }
+  const std::vector<detail::InitialRing> initial = initialRings(in.mesh, iso, keep, linked);
+  *homology_rings = static_cast<int>(initial.size()) - *iso_rings;
+  t.add("homology", sw.elapsedMs());
+
+  sw.reset();
+  std::unique_ptr<core::Progress> stretch_progress;
+  if (progress)
+    stretch_progress = std::make_unique<core::Progress>("rings: stretching", static_cast<double>(initial.size()));
+  const double merge_before = st.merge_ms;
+  std::vector<detail::Candidate> rings = detail::stretchAll(in.mesh, initial, o, diag, threads, st, stretch_progress.get());
+  if (stretch_progress) stretch_progress->finish();
+  t.add("stretching", sw.elapsedMs() - (st.merge_ms - merge_before));
+  return rings;
+}
+
+/// The rings found on the simplification, carried to the fine mesh: each
+/// coarse ring's left chain lifted through the collapse regions, pushed off
+/// its vertices and stretched on the fine mesh (a few rounds: it starts
+/// within about a coarse edge of where it ends).
+std::vector<detail::Candidate> refine(const SurfaceMesh& fine, const SimplifiedMesh& s,
+                                      std::vector<detail::Candidate> coarse, const PlannerOptions& o, int threads,
+                                      detail::StepStats& st) {
+  const double diag = fine.bbox().diagonal();
+  const int n = static_cast<int>(coarse.size());
+  std::vector<StretchResult> res(n);
+  std::vector<char> ok(n, 0);
+  detail::parallelFor(n, threads, [&](int i, int) {
+    const std::vector<int> walk = liftWalk(fine, s, leftChain(s.mesh, coarse[i].ring.sleeve));
+    const Sleeve sleeve = pushedSleeve(fine, walk, true);
+    if (sleeve.portals.size() < 3) return;
+    res[i] = stretchRing(fine, sleeve, diag, o.stretch);
+    ok[i] = 1;
+  });
+  const detail::RingMatcher matcher(o.merge_tolerance * diag);
+  std::vector<detail::Candidate> out;
+  core::Stopwatch msw;
+  for (int i = 0; i < n; ++i) {
+    if (!ok[i] || res[i].collapsed) {
+      ++st.collapsed;
+      continue;
+    }
+    detail::Candidate c = std::move(coarse[i]);
+    c.ring = std::move(res[i]);
+    c.box = detail::RingMatcher::boxOf(c.ring.points);
+    const int k = matcher.find(c.ring.points, c.ring.length, out, out.size());
+    if (k >= 0) {
+      ++st.merged;
+      detail::Candidate& t = out[k];
+      t.merged_isovalues.insert(t.merged_isovalues.end(), c.merged_isovalues.begin(), c.merged_isovalues.end());
+      if (c.ring.length < t.ring.length) {
+        std::swap(t.ring, c.ring);
+        t.box = c.box;
+      }
+      continue;
+    }
+    out.push_back(std::move(c));
+  }
+  st.merge_ms += msw.elapsedMs();
+  return out;
+}
+
+std::vector<int> splitsAndMerges(const topology::FloodResult& flood) {
+  std::vector<int> v;
+  for (const auto& c : flood.points)
+    if (c.kind == topology::CriticalKind::Split || c.kind == topology::CriticalKind::Merge) v.push_back(c.vertex);
+  return v;
+}
+
+}  // namespace
+
+namespace {
+
+/// The coarse field carried to the fine mesh: exact at the coarse vertices
+/// (fine vertices themselves) and at the ground, elsewhere extended along
+/// fine edges (multi-source Dijkstra) — within about a coarse edge of the
+/// field a fine computation would give.
+std::vector<double> liftField(const SurfaceMesh& fine, const SimplifiedMesh& s, const std::vector<double>& coarse,
+                              const std::vector<int>& ground) {
+  const int nv = fine.numVertices();
+  std::vector<double> d(nv, std::numeric_limits<double>::infinity());
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap;
+  for (int c = 0; c < s.mesh.numVertices(); ++c) d[s.fine_of[c]] = coarse[c];
+  for (int g : ground) d[g] = 0;
+  for (int v = 0; v < nv; ++v)
+    if (std::isfinite(d[v])) heap.emplace(d[v], v);
+  while (!heap.empty()) {
+    const auto [dv, u] = heap.top();
+    heap.pop();
+    if (dv > d[u]) continue;
+    const int h0 = fine.vertexHalfedge(u);
+    int h = h0;
+    do {
+      const int w = fine.head(h);
+      const double nd = dv + (fine.position(w) - fine.position(u)).norm();
+      if (nd < d[w]) {
+        d[w] = nd;
+        heap.emplace(nd, w);
+      }
+      h = fine.rotateCCW(h);
+    } while (h != h0);
+  }
+  return d;
+}
+
+}  // namespace
+
 PlanResult planRings(const SurfaceMesh& mesh, const Vec3& up, const PlannerOptions& o) {
   validateOptions(o);
   PlanResult r;
@@ -158,62 +310,99 @@ PlanResult planRings(const SurfaceMesh& mesh, const Vec3& up, const PlannerOptio
   r.threads = threads;
   std::unique_ptr<core::Progress> progress;
   if (o.progress_faces > 0 && mesh.numFaces() >= o.progress_faces)
-    progress = std::make_unique<core::Progress>("rings (" + std::to_string(mesh.numFaces()) + " faces)", 1.0);
-  auto step = [&](const char* name) {
-    if (progress) progress->update(0, name);
+    progress = std::make_unique<core::Progress>("rings (" + std::to_string(mesh.numFaces()) + " faces)", 6.0, 0.0);
+  int steps_done = 0;
+  auto step = [&](const char* name) {  // field, flooding, stretching, homology / refining, stability, caging
+    if (progress) progress->update(std::min(steps_done++, 5), name);
   };
-
-  core::Stopwatch sw;
-  step("field");
-  r.field = topology::computeField(mesh, up, o.field);
-  r.timings.add("field", sw.elapsedMs());
-
-  sw.reset();
-  step("flooding");
-  r.flood = topology::floodCriticalPoints(mesh, r.field.values, r.field.sources);
-  r.timings.add("flooding", sw.elapsedMs());
-
-  sw.reset();
-  step("isocurves");
-  std::vector<double> crit;
-  for (const auto& c : r.flood.points) crit.push_back(c.value);
-  r.isovalues = ringIsovalues(o.isovalues, r.field.max_value, crit, o.missed_branches);
-  const IsoLoopSet iso = extractIsoLoopSet(mesh, r.field.values, r.isovalues);
-  const std::vector<char> keep = loopsToStretch(iso, o.isovalues, r.field.max_value);
-  r.initial_rings = static_cast<int>(std::count(keep.begin(), keep.end(), 1));
-  r.timings.add("isocurves", sw.elapsedMs());
-
-  sw.reset();
-  step("homology");
-  topology::HomologyOptions ho;
-  ho.push_fraction = o.homology.push_fraction;
-  r.homology = topology::computeHomology(mesh, lowestVertex(mesh, up.normalized()), ho);
-  std::vector<topology::LinkedLoop> linked;
-  if (o.homology.enabled) {
-    topology::LoopSearchOptions lo;
-    lo.max_classes = o.homology.classes_per_genus * r.homology.genus;
-    lo.per_class = o.homology.loops_per_class;
-    lo.max_linking = o.homology.max_linking;
-    lo.cover_radius = o.homology.root_spacing * diag;
-    lo.max_roots = std::min(o.homology.roots,
-                            std::max(2, static_cast<int>(o.homology.root_budget / std::max(1, mesh.numVertices()))));
-    for (const auto& c : r.flood.points)
-      if (c.kind == topology::CriticalKind::Split || c.kind == topology::CriticalKind::Merge) lo.roots.push_back(c.vertex);
-    linked = topology::shortLinkedLoops(mesh, r.homology, lo);
-  }
-  const std::vector<detail::InitialRing> initial = initialRings(mesh, iso, keep, linked);
-  r.homology_rings = static_cast<int>(initial.size()) - r.initial_rings;
-  r.timings.add("homology", sw.elapsedMs());
-
-  sw.reset();
+  const Vec3 up_unit = up.normalized();
+  const bool coarse = o.coarse.above_faces > 0 && mesh.numFaces() >= o.coarse.above_faces &&
+                      o.coarse.faces < mesh.numFaces();
   detail::StepStats st;
-  std::unique_ptr<core::Progress> stretch_progress;
-  if (progress)
-    stretch_progress = std::make_unique<core::Progress>("rings: stretching", static_cast<double>(initial.size()));
-  std::vector<detail::Candidate> rings =
-      detail::stretchAll(mesh, initial, o, diag, threads, st, stretch_progress.get());
-  if (stretch_progress) stretch_progress->finish();
-  const double stretch_ms = sw.elapsedMs();
+  std::vector<detail::Candidate> rings;
+  core::Stopwatch sw;
+  if (coarse) {
+    // Steps 1–6 on a simplification (its vertices are fine vertices; the
+    // ground is kept), then every ring carried back and finished here.
+    step("simplifying");
+    const std::vector<int> ground = topology::groundVertices(mesh, up_unit, o.field.ground_tolerance, nullptr);
+    std::vector<char> is_ground(mesh.numVertices(), 0);
+    for (int g : ground) is_ground[g] = 1;
+    SimplifyOptions so;
+    so.target_faces = o.coarse.faces;
+    so.keep = &is_ground;
+    const SimplifiedMesh s = simplifyMesh(mesh, so);
+    r.coarse_faces = s.mesh.numFaces();
+    r.timings.add("simplify", sw.elapsedMs());
+
+    sw.reset();
+    step("field");
+    if (!(up.norm() > 0) || !up.allFinite()) throw InputError("up direction must be a finite non-zero vector");
+    topology::FieldResult fc;
+    fc.method = o.field.method;
+    for (int c = 0; c < s.mesh.numVertices(); ++c)
+      if (is_ground[s.fine_of[c]]) fc.sources.push_back(c);
+    fc.values = topology::fieldSolvers().create(o.field.method)->distances(s.mesh, fc.sources, o.field, &fc.graph_nodes);
+    for (double v : fc.values) {
+      if (!std::isfinite(v)) throw InputError("field: a vertex is unreachable from the ground (disconnected mesh)");
+      fc.max_value = std::max(fc.max_value, v);
+    }
+    r.field = fc;
+    r.field.sources = ground;
+    topology::groundVertices(mesh, up_unit, o.field.ground_tolerance, &r.field.ground_height);
+    r.field.values = liftField(mesh, s, fc.values, ground);
+    r.field.max_value = *std::max_element(r.field.values.begin(), r.field.values.end());
+    r.timings.add("field", sw.elapsedMs());
+
+    sw.reset();
+    step("flooding");
+    topology::FloodResult flood = topology::floodCriticalPoints(s.mesh, fc.values, fc.sources);
+    std::vector<double> crit;
+    for (const auto& c : flood.points) crit.push_back(c.value);
+    r.isovalues = ringIsovalues(o.isovalues, fc.max_value, crit, o.missed_branches);
+    const std::vector<int> critical = splitsAndMerges(flood);
+    r.flood = flood;
+    for (auto& c : r.flood.points) {
+      c.vertex = s.fine_of[c.vertex];
+      c.face = -1;
+    }
+    r.timings.add("flooding", sw.elapsedMs());
+
+    step("stretching on the simplification");
+    int root = 0;
+    for (int c = 1; c < s.mesh.numVertices(); ++c)
+      if (s.mesh.position(c).dot(up_unit) < s.mesh.position(root).dot(up_unit)) root = c;
+    topology::HomologyBasis coarse_basis;
+    rings = initialAndStretched({s.mesh, fc.values, critical, root}, o, r.isovalues, fc.max_value, threads,
+                                &coarse_basis, &r.initial_rings, &r.homology_rings, st, r.timings, progress.get());
+    sw.reset();
+    std::vector<int> descents;
+    std::vector<char> stable;
+    rings = detail::settleAll(s.mesh, std::move(rings), o, s.mesh.bbox().diagonal(), threads, st, &descents, &stable);
+    step("refining on the full mesh");
+    rings = refine(mesh, s, std::move(rings), o, threads, st);
+    r.timings.add("refine", sw.elapsedMs());
+    sw.reset();
+    topology::HomologyOptions ho;
+    ho.push_fraction = o.homology.push_fraction;
+    r.homology = topology::computeHomology(mesh, lowestVertex(mesh, up_unit), ho);
+    r.timings.add("homology", sw.elapsedMs());
+  } else {
+    step("field");
+    r.field = topology::computeField(mesh, up, o.field);
+    r.timings.add("field", sw.elapsedMs());
+    sw.reset();
+    step("flooding");
+    r.flood = topology::floodCriticalPoints(mesh, r.field.values, r.field.sources);
+    r.timings.add("flooding", sw.elapsedMs());
+    std::vector<double> crit;
+    for (const auto& c : r.flood.points) crit.push_back(c.value);
+    r.isovalues = ringIsovalues(o.isovalues, r.field.max_value, crit, o.missed_branches);
+    step("isocurves, homology and stretching");
+    rings = initialAndStretched({mesh, r.field.values, splitsAndMerges(r.flood), lowestVertex(mesh, up_unit)}, o,
+                                r.isovalues, r.field.max_value, threads, &r.homology, &r.initial_rings,
+                                &r.homology_rings, st, r.timings, progress.get());
+  }
 
   sw.reset();
   step("stability");
@@ -221,10 +410,8 @@ PlanResult planRings(const SurfaceMesh& mesh, const Vec3& up, const PlannerOptio
   std::vector<char> stable;
   const double merge_before = st.merge_ms;
   rings = detail::settleAll(mesh, std::move(rings), o, diag, threads, st, &descents, &stable);
-  const double stability_ms = sw.elapsedMs() - (st.merge_ms - merge_before);
-  r.timings.add("stretching", stretch_ms - merge_before);
+  r.timings.add("stability", sw.elapsedMs() - (st.merge_ms - merge_before));
   r.timings.add("merging", st.merge_ms);
-  r.timings.add("stability", stability_ms);
   r.collapsed = st.collapsed;
   r.merged = st.merged;
   r.stopped_early = st.stopped_early;

@@ -80,6 +80,14 @@ struct HomologyRingOptions {
   double push_fraction = 1e-3;
 };
 
+/// Large meshes are planned on a simplification first (simplify.hpp).
+struct CoarseOptions {
+  /// Meshes with at least this many faces get the coarse path; 0 = never.
+  int above_faces = 150000;
+  /// Faces of the simplification (≥ 1000).
+  int faces = 40000;
+};
+
 struct PlannerOptions {
   topology::FieldOptions field;
   /// k: uniform isovalues i/(k+1)·g_max (the paper uses 50).
@@ -98,6 +106,7 @@ struct PlannerOptions {
   bool early_sweep = true;
   HomologyRingOptions homology;
   StabilityOptions stability;
+  CoarseOptions coarse;
   CagingOptions caging;
   /// Threads for stretching, stability and caging: 0 = std::thread::hardware_concurrency().
   /// The result is the same for every value.
@@ -185,7 +194,12 @@ struct PlanResult {
   int alternates = 0;                 ///< rings kept as alternates of a shorter ring of the same cage
   int unconverged = 0;                ///< kept, but hit the round cap
   int threads = 1;                    ///< threads used
-  core::Timings timings;  ///< field, flooding, isocurves, homology, stretching, merging, stability, caging (ms)
+  /// Faces of the simplification the rings were stretched on first (0: none,
+  /// the mesh was small enough). The counts above then refer to it.
+  int coarse_faces = 0;
+  /// field, flooding, [simplify], isocurves, homology, stretching, [refine,
+  /// homology of the full mesh], stability, merging, caging (ms).
+  core::Timings timings;
 };
 
 PlanResult planRings(const core::SurfaceMesh& mesh, const Vec3& up, const PlannerOptions& options = {});
