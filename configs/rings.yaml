@@ -28,6 +28,8 @@ rings:                       # initial rings = isocurves of the field (paper §I
   early_sweep: true          # stop stretching a ring once half its strip lies in faces an earlier ring of its branch swept (it ends the same way)
   threads: 0                 # threads for stretching, stability and caging; 0 = all hardware threads; 0..256; the result does not depend on it
   progress_faces: 100000     # log progress (step, %, elapsed, ETA) at info level for meshes with at least this many faces; 0 = never; >= 0
+  coarse_above_faces: 150000 # meshes with at least this many faces are planned on a topology-preserving simplification first, rings finished on the full mesh; 0 = never; >= 0
+  coarse_faces: 40000        # faces of that simplification; 1000..100000000
 
 homology:                    # the solid's cycles, linking numbers, and rings started from the shortest loops of every linked class
   enabled: true              # also stretch the shortest loops of every linked class (finds cages no isocurve crosses, e.g. through a bolt hole)

@@ -66,6 +66,8 @@ PlanConfig loadPlanConfig(const std::string& path) {
   rings.get("early_sweep", p.early_sweep);
   rings.get("threads", p.threads);
   rings.get("progress_faces", p.progress_faces);
+  rings.get("coarse_above_faces", p.coarse.above_faces);
+  rings.get("coarse_faces", p.coarse.faces);
   rings.finish();
   Section homology(root, "homology");
   homology.get("enabled", p.homology.enabled);
@@ -395,7 +397,9 @@ json toJson(const PlanReport& r, const PlanConfig& config) {
                              {"early_merge", p.early_merge},
                              {"early_sweep", p.early_sweep},
                              {"threads", p.threads},
-                             {"progress_faces", p.progress_faces}}},
+                             {"progress_faces", p.progress_faces},
+                             {"coarse_above_faces", p.coarse.above_faces},
+                             {"coarse_faces", p.coarse.faces}}},
                   {"homology", {{"enabled", p.homology.enabled},
                                 {"classes_per_genus", p.homology.classes_per_genus},
                                 {"loops_per_class", p.homology.loops_per_class},
@@ -453,6 +457,7 @@ json toJson(const PlanReport& r, const PlanConfig& config) {
                         {"tails", f.tails},         {"flood", f.flood_euler},   {"final_loops", f.final_loops},
                         {"holds", f.eulerHolds()}};
     c["isovalues"] = pl.isovalues.size();
+    c["coarse_faces"] = pl.coarse_faces;
     c["summary"] = {{"initial_rings", pl.initial_rings},
                     {"homology_rings", pl.homology_rings},
                     {"rings", pl.rings.size()},

@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <numeric>
 
+#include "radix_sort.hpp"
+
 namespace ropecage::core {
 
 BoundingBox boundingBox(const std::vector<Vec3>& points) {
@@ -34,35 +36,25 @@ SurfaceMesh::SurfaceMesh(std::vector<Vec3> positions, std::vector<Tri> faces)
       throw InputError("face " + std::to_string(f) + " is degenerate (repeated vertex)");
   }
   const int nh = 3 * nf;
-  // Pair halfedges through a sort on the undirected key (min, max, h).
-  struct Key {
-    std::uint64_t key;
-    int h;
-  };
-  std::vector<Key> keys(nh);
-  for (int h = 0; h < nh; ++h) {
-    std::uint64_t a = static_cast<std::uint32_t>(tail(h));
-    std::uint64_t b = static_cast<std::uint32_t>(head(h));
-    if (a > b) std::swap(a, b);
-    keys[h] = {(a << 32) | b, h};
-  }
-  std::sort(keys.begin(), keys.end(),
-            [](const Key& x, const Key& y) { return x.key < y.key || (x.key == y.key && x.h < y.h); });
+  // Pair halfedges: group them by undirected edge (in the order of the key
+  // (min, max) of their endpoints; no sort needed).
+  std::vector<int> order, start;
+  detail::undirectedEdgeGroups(faces_, nv, [](int) { return true; }, order, start);
+  if (static_cast<int>(order.size()) != nh) throw InputError("mesh has a face with a repeated vertex");
   twin_.assign(nh, -1);
   edge_of_.assign(nh, -1);
   edge_halfedge_.clear();
   edge_halfedge_.reserve(nh / 2);
-  for (int i = 0; i < nh;) {
-    int j = i;
-    while (j < nh && keys[j].key == keys[i].key) ++j;
-    const int h0 = keys[i].h;
+  for (size_t g = 0; g + 1 < start.size(); ++g) {
+    const int i = start[g], j = start[g + 1];
+    const int h0 = order[i];
     if (j - i == 1)
       throw InputError("edge (" + std::to_string(tail(h0)) + ", " + std::to_string(head(h0)) +
                        ") is a border edge: the mesh is not closed");
     if (j - i > 2)
       throw InputError("edge (" + std::to_string(tail(h0)) + ", " + std::to_string(head(h0)) + ") is shared by " +
                        std::to_string(j - i) + " faces: the mesh is not edge-manifold");
-    const int h1 = keys[i + 1].h;
+    const int h1 = order[i + 1];
     if (tail(h0) == tail(h1))
       throw InputError("edge (" + std::to_string(tail(h0)) + ", " + std::to_string(head(h0)) +
                        ") is used twice in the same direction: faces are not consistently oriented");
@@ -71,7 +63,6 @@ SurfaceMesh::SurfaceMesh(std::vector<Vec3> positions, std::vector<Tri> faces)
     const int e = static_cast<int>(edge_halfedge_.size());
     edge_of_[h0] = edge_of_[h1] = e;
     edge_halfedge_.push_back(h0);
-    i = j;
   }
   vertex_halfedge_.assign(nv, -1);
   std::vector<int> out_degree(nv, 0);

@@ -11,6 +11,8 @@
 #include <numeric>
 #include <unordered_map>
 
+#include "radix_sort.hpp"
+
 namespace ropecage::core {
 namespace {
 
@@ -34,10 +36,6 @@ class UnionFind {
   std::vector<int> parent_;
 };
 
-std::uint64_t edgeKey(int a, int b) {
-  if (a > b) std::swap(a, b);
-  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
-}
 
 bool inRange(const Tri& t, int nv) {
   for (int v : t)
@@ -55,24 +53,11 @@ struct EdgeGroups {
 };
 
 EdgeGroups groupEdges(const std::vector<Tri>& tris, const std::vector<char>& use) {
-  std::vector<std::pair<std::uint64_t, int>> keys;
-  keys.reserve(3 * tris.size());
-  for (std::size_t f = 0; f < tris.size(); ++f) {
-    if (!use[f]) continue;
-    for (int k = 0; k < 3; ++k) {
-      const int a = tris[f][k], b = tris[f][(k + 1) % 3];
-      if (a == b) continue;
-      keys.emplace_back(edgeKey(a, b), static_cast<int>(3 * f + k));
-    }
-  }
-  std::sort(keys.begin(), keys.end());
+  int nv = 0;
+  for (std::size_t f = 0; f < tris.size(); ++f)
+    if (use[f]) nv = std::max(nv, std::max(tris[f][0], std::max(tris[f][1], tris[f][2])) + 1);
   EdgeGroups g;
-  g.order.reserve(keys.size());
-  for (std::size_t i = 0; i < keys.size(); ++i) {
-    if (i == 0 || keys[i].first != keys[i - 1].first) g.start.push_back(static_cast<int>(i));
-    g.order.push_back(keys[i].second);
-  }
-  g.start.push_back(static_cast<int>(keys.size()));
+  detail::undirectedEdgeGroups(tris, nv, [&](int f) { return use[f] != 0; }, g.order, g.start);
   return g;
 }
 
@@ -121,10 +106,8 @@ ValidationReport validate(const TriangleSoup& soup, const ValidationOptions& opt
   std::vector<char> good(nf, 0);   // used for the topology analysis
   const double diag = boundingBox(P).diagonal();
   const double min_area = options.area_tolerance * diag * diag;
-  std::unordered_map<std::uint64_t, int> seen;  // sorted triple hash -> first face (verified below)
-  std::vector<std::vector<int>> buckets;
-  seen.reserve(2 * static_cast<std::size_t>(nf));
   std::vector<char> referenced(nv, 0);
+  std::vector<char> candidate(nf, 0);  // valid, not repeated: duplicates are looked for among these
   for (int f = 0; f < nf; ++f) {
     const Tri& t = T[f];
     if (!inRange(t, nv)) {
@@ -137,31 +120,57 @@ ValidationReport validate(const TriangleSoup& soup, const ValidationOptions& opt
       ++r.degenerate_faces;
       continue;
     }
-    Tri s = t;
-    std::sort(s.begin(), s.end());
-    const std::uint64_t h = (static_cast<std::uint64_t>(s[0]) * 0x9E3779B97F4A7C15ull) ^
-                            (static_cast<std::uint64_t>(s[1]) * 0xC2B2AE3D27D4EB4Full) ^
-                            (static_cast<std::uint64_t>(s[2]) * 0x165667B19E3779F9ull);
-    auto it = seen.find(h);
-    bool dup = false;
-    if (it == seen.end()) {
-      seen.emplace(h, static_cast<int>(buckets.size()));
-      buckets.push_back({f});
-    } else {
+    candidate[f] = 1;
+  }
+  // Second copies of a face (same three vertices as an earlier face): sorted
+  // vertex triples, packed into 63 bits when the indices allow it.
+  std::vector<char> duplicate(nf, 0);
+  if (nv <= (1 << 21)) {
+    std::vector<detail::KeyValue> keys;
+    keys.reserve(nf);
+    for (int f = 0; f < nf; ++f) {
+      if (!candidate[f]) continue;
+      Tri t = T[f];
+      std::sort(t.begin(), t.end());
+      keys.push_back({(static_cast<std::uint64_t>(t[0]) << 42) | (static_cast<std::uint64_t>(t[1]) << 21) |
+                          static_cast<std::uint64_t>(t[2]),
+                      f});
+    }
+    detail::radixSort(keys);
+    for (std::size_t i = 1; i < keys.size(); ++i)
+      if (keys[i].key == keys[i - 1].key) duplicate[keys[i].value] = 1;
+  } else {
+    std::unordered_map<std::uint64_t, int> seen;  // sorted triple hash -> bucket (verified below)
+    std::vector<std::vector<int>> buckets;
+    seen.reserve(2 * static_cast<std::size_t>(nf));
+    for (int f = 0; f < nf; ++f) {
+      if (!candidate[f]) continue;
+      Tri s3 = T[f];
+      std::sort(s3.begin(), s3.end());
+      const std::uint64_t h = (static_cast<std::uint64_t>(s3[0]) * 0x9E3779B97F4A7C15ull) ^
+                              (static_cast<std::uint64_t>(s3[1]) * 0xC2B2AE3D27D4EB4Full) ^
+                              (static_cast<std::uint64_t>(s3[2]) * 0x165667B19E3779F9ull);
+      auto it = seen.find(h);
+      if (it == seen.end()) {
+        seen.emplace(h, static_cast<int>(buckets.size()));
+        buckets.push_back({f});
+        continue;
+      }
       for (int g : buckets[it->second]) {
         Tri u = T[g];
         std::sort(u.begin(), u.end());
-        if (u == s) {
-          dup = true;
-          break;
-        }
+        if (u == s3) duplicate[f] = 1;
       }
-      if (!dup) buckets[it->second].push_back(f);
+      if (!duplicate[f]) buckets[it->second].push_back(f);
     }
-    if (dup) {
+  }
+  for (int f = 0; f < nf; ++f) {
+    if (!candidate[f]) continue;
+    if (duplicate[f]) {
       ++r.duplicate_faces;
       continue;
     }
+    const Tri& t = T[f];
     const double area = 0.5 * (P[t[1]] - P[t[0]]).cross(P[t[2]] - P[t[0]]).norm();
     if (!(area > min_area) || area == 0) ++r.degenerate_faces;  // still a valid face topologically
     good[f] = 1;
@@ -169,9 +178,14 @@ ValidationReport validate(const TriangleSoup& soup, const ValidationOptions& opt
   for (int v = 0; v < nv; ++v)
     if (!referenced[v]) ++r.unreferenced_vertices;
 
-  // Components: all faces with valid indices, through shared edges.
+  // Components: all faces with valid indices, through shared edges. (The
+  // edge analysis below uses the good faces; without defects they are the
+  // same faces and one grouping serves both.)
+  const bool same_faces = valid == good;
+  EdgeGroups eg_valid;
   {
-    const EdgeGroups all = groupEdges(T, valid);
+    eg_valid = groupEdges(T, valid);
+    const EdgeGroups& all = eg_valid;
     UnionFind uf(nf);
     for (std::size_t g = 0; g + 1 < all.start.size(); ++g)
       for (int i = all.start[g] + 1; i < all.start[g + 1]; ++i)
@@ -185,7 +199,7 @@ ValidationReport validate(const TriangleSoup& soup, const ValidationOptions& opt
   }
 
   // Edge analysis on the good faces.
-  const EdgeGroups eg = groupEdges(T, good);
+  const EdgeGroups eg = same_faces ? std::move(eg_valid) : groupEdges(T, good);
   const int ngroups = static_cast<int>(eg.start.size()) - 1;
   const int nh = 3 * nf;
   // partner[h]: the other halfedge of a 2-face edge; -1 for border, -2 for non-manifold.
