@@ -109,6 +109,7 @@ std::vector<detail::InitialRing> initialRings(const SurfaceMesh& mesh, const Iso
     if (r.sleeve.portals.size() < 3) continue;
     r.length = l.loop.length;
     r.homology = true;
+    r.arc = iso.arcs + static_cast<int>(hom.size());  // its own branch
     hom.push_back(std::move(r));
   }
   std::stable_sort(hom.begin(), hom.end(),
@@ -204,7 +205,8 @@ std::vector<detail::Candidate> initialAndStretched(const Stage& in, const Planne
   if (progress)
     stretch_progress = std::make_unique<core::Progress>("rings: stretching", static_cast<double>(initial.size()));
   const double merge_before = st.merge_ms;
-  std::vector<detail::Candidate> rings = detail::stretchAll(in.mesh, initial, o, diag, threads, st, stretch_progress.get());
+  std::vector<detail::Candidate> rings =
+      detail::stretchAll(in.mesh, initial, o, diag, threads, st, stretch_progress.get(), basis);
   if (stretch_progress) stretch_progress->finish();
   t.add("stretching", sw.elapsedMs() - (st.merge_ms - merge_before));
   return rings;

@@ -12,7 +12,7 @@ struct InitialRing {
   Sleeve sleeve;
   double length = 0;
   double isovalue = 0;
-  int arc = -1;           ///< branch of an isocurve ring; −1 for homology rings (no sweep sharing)
+  int arc = -1;           ///< branch of an isocurve ring; a unique id for a homology ring
   bool homology = false;  ///< from a shortest loop of a linked class
 };
 
@@ -48,9 +48,11 @@ class RingMatcher {
 
 /// Step 5: stretches every initial ring (in waves, on `threads` threads),
 /// returns the distinct converged rings in order of first convergence.
+/// `basis` (may be null) lets rings of different branches stop on each
+/// other's sweeps when their homology classes agree.
 std::vector<Candidate> stretchAll(const core::SurfaceMesh& mesh, const std::vector<InitialRing>& initial,
                                   const PlannerOptions& options, double diagonal, int threads, StepStats& stats,
-                                  core::Progress* progress);
+                                  core::Progress* progress, const topology::HomologyBasis* basis = nullptr);
 
 /// Step 6 and 7: stability test of every ring, then merging of rings that
 /// became the same.

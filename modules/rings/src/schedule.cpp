@@ -2,14 +2,15 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
+
+#include <spdlog/spdlog.h>
 #include <limits>
 #include <numeric>
 #include <unordered_map>
 
 #include "parallel.hpp"
 #include "planner_steps.hpp"
+#include "ropecage/rings/linking.hpp"
 
 namespace ropecage::rings::detail {
 
@@ -43,7 +44,7 @@ double directedHausdorff(const std::vector<SurfacePoint>& A, const std::vector<S
 /// Wave size: rings of one wave are stretched in parallel and see only the
 /// rings of earlier waves (fixed, so the result does not depend on threads);
 /// a wave holds at most one ring per branch.
-constexpr int kWave = 8;
+constexpr int kWave = 2;
 
 /// Per face, the branches (arcs) whose rings swept it and how they ended.
 struct Mark {
@@ -92,12 +93,22 @@ int RingMatcher::find(const std::vector<SurfacePoint>& pts, double len, const st
 
 std::vector<Candidate> stretchAll(const SurfaceMesh& mesh, const std::vector<InitialRing>& initial,
                                   const PlannerOptions& o, double diag, int threads, StepStats& st,
-                                  core::Progress* progress) {
+                                  core::Progress* progress, const topology::HomologyBasis* basis) {
   const int n = static_cast<int>(initial.size());
   const RingMatcher matcher(o.merge_tolerance * diag);
   std::vector<Candidate> kept;
   std::vector<int> kept_result;   // kept index -> its result id
   std::vector<int> result_kept;   // result id -> kept index, −1 = collapsed
+  // result id -> homology class of its ring (canonical sign); empty when it
+  // collapsed or is separating (then only its own branch may stop on its sweep).
+  std::vector<std::vector<int>> result_class;
+  auto classOf = [&](const Sleeve& sl) {
+    std::vector<int> c;
+    if (!basis || basis->genus == 0) return c;
+    c = canonicalSign(basis->classOfWalk(mesh, leftChain(mesh, sl)));
+    if (std::all_of(c.begin(), c.end(), [](int x) { return x == 0; })) c.clear();
+    return c;
+  };
   // Sweep marks: two inline per face, more in an overflow map.
   std::vector<std::array<Mark, 2>> marks(mesh.numFaces());
   std::unordered_map<int, std::vector<Mark>> overflow;
@@ -151,32 +162,59 @@ std::vector<Candidate> stretchAll(const SurfaceMesh& mesh, const std::vector<Ini
       std::vector<int>& stamp = stamps[worker];
       const int token = w0 + i;
       // Records the strip's faces as swept; returns the result of an earlier
-      // ring of this branch whose sweep holds at least half of the strip.
-      std::vector<std::pair<int, int>> hits;  // (result, faces)
+      // ring whose sweep holds at least half of the strip: of this branch,
+      // or of another one when its ring has this strip's homology class
+      // (non-zero: a non-separating class; then they end the same way too).
+      std::vector<std::pair<int, int>> same, cross;  // (result, faces)
+      auto bump = [](std::vector<std::pair<int, int>>& v, int r) {
+        auto it = std::find_if(v.begin(), v.end(), [r](const auto& x) { return x.first == r; });
+        if (it == v.end())
+          v.emplace_back(r, 1);
+        else
+          ++it->second;
+      };
+      auto best = [](const std::vector<std::pair<int, int>>& v, int& count) {
+        int b = -1;
+        count = 0;
+        for (const auto& [r, c] : v)
+          if (c > count || (c == count && r < b)) {
+            b = r;
+            count = c;
+          }
+        return b;
+      };
+      int checks = 0;
       auto record = [&](const Sleeve& s) {
-        hits.clear();
+        same.clear();
+        cross.clear();
         for (int h : s.portals) {
           const int f = SurfaceMesh::faceOf(h);
           if (stamp[f] != token) {
             stamp[f] = token;
             out.swept.push_back(f);
           }
-          if (!o.early_sweep || ir.arc < 0) continue;
-          const int r = sweepHit(f, ir.arc);
-          if (r < 0) continue;
-          auto it = std::find_if(hits.begin(), hits.end(), [r](const auto& x) { return x.first == r; });
-          if (it == hits.end())
-            hits.emplace_back(r, 1);
-          else
-            ++it->second;
-        }
-        int best = -1, count = 0;
-        for (const auto& [r, c] : hits)
-          if (c > count || (c == count && r < best)) {
-            best = r;
-            count = c;
+          if (!o.early_sweep) continue;
+          const auto& m = marks[f];
+          for (int k = 0; k < 2 && m[k].arc >= 0; ++k) {
+            if (m[k].arc == ir.arc) bump(same, m[k].result);
+            else if (!result_class[m[k].result].empty()) bump(cross, m[k].result);
           }
-        return 2 * count >= static_cast<int>(s.portals.size()) ? best : -1;
+          if (m[1].arc < 0) continue;
+          const auto it = overflow.find(f);
+          if (it == overflow.end()) continue;
+          for (const Mark& x : it->second) {
+            if (x.arc == ir.arc) bump(same, x.result);
+            else if (!result_class[x.result].empty()) bump(cross, x.result);
+          }
+        }
+        const int half = (static_cast<int>(s.portals.size()) + 1) / 2;
+        int count = 0;
+        const int r_same = best(same, count);
+        if (r_same >= 0 && count >= half) return r_same;
+        const int r_cross = best(cross, count);
+        if (r_cross >= 0 && count >= half && (checks++ % 4) == 0 && classOf(s) == result_class[r_cross])
+          return r_cross;
+        return -1;
       };
       auto stop = [&](const StretchResult& s) {
         const int hit = record(s.sleeve);
@@ -197,10 +235,10 @@ std::vector<Candidate> stretchAll(const SurfaceMesh& mesh, const std::vector<Ini
       };
       core::Stopwatch ring_clock;
       out.s = stretchRing(mesh, ir.sleeve, diag, o.stretch, stop);
-      if (std::getenv("ROPECAGE_DEBUG_RINGS"))
-        std::fprintf(stderr, "ring %d arc %d len0 %.4f -> %.4f rounds %d portals %zu stop %d collapsed %d %.2f ms\n",
-                     w0 + i, ir.arc, ir.length, out.s.length, out.s.rounds, out.s.sleeve.portals.size(),
-                     static_cast<int>(out.stop), out.s.collapsed, ring_clock.elapsedMs());
+      SPDLOG_TRACE("ring {} (branch {}): {:.4f} -> {:.4f} m in {} rounds, {} portals, stop {}, collapsed {}, {:.2f} ms",
+                   w0 + i, ir.arc, ir.length, out.s.length, out.s.rounds, out.s.sleeve.portals.size(),
+                   static_cast<int>(out.stop), out.s.collapsed, ring_clock.elapsedMs());
+      (void)ring_clock;
       if (out.stop == Stop::None) record(out.s.sleeve);  // the last strip is swept too
     });
     // Commit in order.
@@ -223,6 +261,7 @@ std::vector<Candidate> stretchAll(const SurfaceMesh& mesh, const std::vector<Ini
         ++st.collapsed;
         result = static_cast<int>(result_kept.size());
         result_kept.push_back(-1);
+        result_class.emplace_back();
       } else {
         int k = wr.stop == Stop::Near ? wr.hit : matcher.find(wr.s.points, wr.s.length, kept, kept.size());
         if (k >= 0) {
@@ -248,6 +287,7 @@ std::vector<Candidate> stretchAll(const SurfaceMesh& mesh, const std::vector<Ini
           c.ring = std::move(wr.s);
           result = static_cast<int>(result_kept.size());
           result_kept.push_back(static_cast<int>(kept.size()));
+          result_class.push_back(classOf(c.ring.sleeve));
           kept_result.push_back(result);
           kept.push_back(std::move(c));
         }

@@ -493,6 +493,12 @@ std::vector<LinkedLoop> shortLinkedLoops(const SurfaceMesh& m, const HomologyBas
           if (u < w && settled[w] && parent[w] != h && parent[u] != m.twin(h)) {
             const int* pu = &P[static_cast<size_t>(u) * ng];
             const int* pw = &P[static_cast<size_t>(w) * ng];
+            const int e = m.edge(h);
+            // Most loops bound (same tree class on both ends, no coefficient on the edge).
+            if (b.coef_begin[e] == b.coef_begin[e + 1] && std::equal(pu, pu + ng, pw)) {
+              h = m.rotateCCW(h);
+              continue;
+            }
             for (int i = 0; i < ng; ++i) cls[i] = pu[i] - pw[i];
             addCoef(h, cls.data(), 1);
             if (linkedKey(b, cls, o.max_linking, key, flipped))
