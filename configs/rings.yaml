@@ -36,7 +36,7 @@ homology:                    # the solid's cycles, linking numbers, and rings st
   classes_per_genus: 2       # at most this many linked classes (times the genus), a greedy basis of them first; 0..100
   loops_per_class: 2         # initial rings per linked class; 0..100
   max_linking: 1             # only classes whose linking numbers are all within ±this; 1..1000
-  roots: 16                  # shortest-path trees from up to this many split/merge critical points (besides the lowest vertex); 0..10000
+  roots: 8                   # shortest-path trees from up to this many split/merge critical points (besides the lowest vertex); 0..10000
   root_budget: 2.0e6         # cap on those trees' work in vertices visited: roots = min(roots, max(2, root_budget / #vertices)); 0..1e10
   root_spacing: 0.05         # roots closer than this fraction of the bbox diagonal to an earlier root are skipped; 0..10
   push_fraction: 0.001       # the solid's cycles are pushed inside by this fraction of the local edge length; in (0, 0.5)

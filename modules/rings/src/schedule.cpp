@@ -131,17 +131,7 @@ std::vector<Candidate> stretchAll(const SurfaceMesh& mesh, const std::vector<Ini
       }
     }
   };
-  auto sweepHit = [&](int f, int arc) {
-    const auto& m = marks[f];
-    if (m[0].arc == arc) return m[0].result;
-    if (m[1].arc == arc) return m[1].result;
-    if (m[1].arc < 0) return -1;
-    const auto it = overflow.find(f);
-    if (it == overflow.end()) return -1;
-    for (const Mark& x : it->second)
-      if (x.arc == arc) return x.result;
-    return -1;
-  };
+
 
   for (int w0 = 0, w1 = 0; w0 < n; w0 = w1) {
     // A wave ends after kWave rings, or before a second ring of a branch

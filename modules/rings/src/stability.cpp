@@ -13,11 +13,17 @@ StabilityResult settleRing(const core::SurfaceMesh& mesh, const StretchResult& r
     r.stable = true;
     return r;
   }
+  // After a descent, only the side it went to is tried until it stops
+  // paying off; both sides are tried before the ring counts as stable.
+  int only_side = -1;
+  bool tried_other = false;
   for (;;) {
     const double len = r.ring.length;
     StretchResult best;
     bool have_shorter = false;
+    int best_side = -1;
     for (int side = 0; side < 2; ++side) {
+      if (only_side >= 0 && side != only_side) continue;
       r.displaced_length[side] = std::numeric_limits<double>::quiet_NaN();
       const std::vector<int> chain = side == 0 ? leftChain(mesh, r.ring.sleeve) : rightChain(mesh, r.ring.sleeve);
       const Sleeve displaced = pushedSleeve(mesh, chain, side == 0);
@@ -32,9 +38,15 @@ StabilityResult settleRing(const core::SurfaceMesh& mesh, const StretchResult& r
       if (s.length < len * (1 - o.length_tolerance) && (!have_shorter || s.length < best.length)) {
         best = std::move(s);
         have_shorter = true;
+        best_side = side;
       }
     }
     if (!have_shorter) {
+      if (only_side >= 0 && !tried_other) {  // the descent is over: now the other side
+        only_side = 1 - only_side;
+        tried_other = true;
+        continue;
+      }
       r.stable = true;
       return r;
     }
@@ -44,6 +56,8 @@ StabilityResult settleRing(const core::SurfaceMesh& mesh, const StretchResult& r
     }
     ++r.descents;
     r.ring = std::move(best);
+    only_side = best_side;
+    tried_other = false;
   }
 }
 

@@ -1,5 +1,7 @@
 #include "ropecage/topology/homology.hpp"
 
+#include "indexed_heap.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -430,17 +432,16 @@ std::vector<LinkedLoop> shortLinkedLoops(const SurfaceMesh& m, const HomologyBas
         std::fill(P.begin() + static_cast<size_t>(v) * ng, P.begin() + static_cast<size_t>(v + 1) * ng, 0);
       }
       touched.clear();
-      using Item = std::pair<double, int>;
-      std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap;
+      IndexedHeap heap(nv, dist);
       dist[root] = 0;
       depth[root] = 0;
       touched.push_back(root);
-      heap.emplace(0.0, root);
+      heap.push(root);
       std::vector<int> order;
       while (!heap.empty()) {
-        const auto [d, u] = heap.top();
-        heap.pop();
-        if (settled[u] || d > o.radius) continue;
+        const int u = heap.pop();
+        const double d = dist[u];
+        if (d > o.radius) break;
         settled[u] = 1;
         order.push_back(u);
         if (d < o.cover_radius) covered[u] = 1;  // roots this close add little
@@ -455,13 +456,13 @@ std::vector<LinkedLoop> shortLinkedLoops(const SurfaceMesh& m, const HomologyBas
         int h = h0;
         do {
           const int w = m.head(h);
-          if (!settled[w]) {
+          if (!heap.settled(w)) {
             const double nd = d + (m.position(w) - m.position(u)).norm();
             if (nd < dist[w]) {
               if (std::isinf(dist[w])) touched.push_back(w);
               dist[w] = nd;
               parent[w] = h;
-              heap.emplace(nd, w);
+              heap.push(w);
             }
           }
           h = m.rotateCCW(h);

@@ -70,7 +70,7 @@ struct HomologyRingOptions {
   /// in flooding order, skipping those closer than root_spacing to an
   /// earlier root; their loops find the shortest ring of classes the first
   /// tree only crosses with long loops.
-  int roots = 16;
+  int roots = 8;
   /// Cap on the work of those trees, in vertices visited: the number of
   /// roots is min(roots, max(2, root_budget / #vertices)).
   double root_budget = 2e6;
