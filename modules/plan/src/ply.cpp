@@ -1,6 +1,7 @@
 #include "ropecage/plan/ply.hpp"
 
 #include <fstream>
+#include <vector>
 
 namespace ropecage::plan {
 
@@ -8,37 +9,43 @@ using core::InputError;
 using core::Vec3;
 
 void writeRingsPly(const std::string& path, const MeshPlan& r) {
-  size_t nv = 0, ne = 0;
+  // Every ring, then its alternates (paler), in output order.
+  struct Item {
+    const rings::PlannedRing* ring;
+    bool alternate;
+  };
+  std::vector<Item> items;
   for (const auto& cp : r.components)
     for (const auto& ring : cp.plan.rings) {
-      nv += ring.points.size();
-      ne += ring.points.size();
+      items.push_back({&ring, false});
+      for (const auto& a : ring.alternates) items.push_back({&a, true});
     }
+  size_t nv = 0;
+  for (const auto& it : items) nv += it.ring->points.size();
   std::ofstream out(path);
   if (!out) throw InputError(path + ": cannot open the file for writing");
-  out << "ply\nformat ascii 1.0\ncomment ropecage rings: green = non-separating (topological cage), orange = "
-         "separating, grey = not simple\nelement vertex "
+  out << "ply\nformat ascii 1.0\ncomment ropecage rings: green = linked with the solid, orange = waist, grey = "
+         "no cage; paler = an alternate of the ring before it\nelement vertex "
       << nv << "\nproperty double x\nproperty double y\nproperty double z\nproperty uchar red\nproperty uchar "
                "green\nproperty uchar blue\nproperty int ring\nelement edge "
-      << ne << "\nproperty int vertex1\nproperty int vertex2\nend_header\n";
+      << nv << "\nproperty int vertex1\nproperty int vertex2\nend_header\n";
   out.precision(17);
   int ring_id = 0;
-  for (const auto& cp : r.components)
-    for (const auto& ring : cp.plan.rings) {
-      const bool simple = ring.caging.simple;
-      const bool topo = simple && !ring.caging.separating;
-      for (const auto& p : ring.points)
-        out << p.position.x() << ' ' << p.position.y() << ' ' << p.position.z() << ' ' << (!simple ? "128 128 128" : topo ? "40 200 60" : "255 140 0")
-            << ' ' << ring_id << '\n';
-      ++ring_id;
-    }
+  for (const auto& it : items) {
+    const char* colour = it.ring->cage == rings::CageKind::Linked ? (it.alternate ? "150 230 160" : "40 200 60")
+                         : it.ring->cage == rings::CageKind::Waist ? (it.alternate ? "255 200 140" : "255 140 0")
+                                                                   : (it.alternate ? "200 200 200" : "128 128 128");
+    for (const auto& p : it.ring->points)
+      out << p.position.x() << ' ' << p.position.y() << ' ' << p.position.z() << ' ' << colour << ' ' << ring_id
+          << '\n';
+    ++ring_id;
+  }
   size_t base = 0;
-  for (const auto& cp : r.components)
-    for (const auto& ring : cp.plan.rings) {
-      const size_t n = ring.points.size();
-      for (size_t i = 0; i < n; ++i) out << base + i << ' ' << base + (i + 1) % n << '\n';
-      base += n;
-    }
+  for (const auto& it : items) {
+    const size_t n = it.ring->points.size();
+    for (size_t i = 0; i < n; ++i) out << base + i << ' ' << base + (i + 1) % n << '\n';
+    base += n;
+  }
   if (!out) throw InputError(path + ": write failed");
 }
 

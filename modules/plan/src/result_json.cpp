@@ -1,6 +1,8 @@
 #include "ropecage/plan/result_json.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <yaml-cpp/yaml.h>
 
@@ -53,6 +55,10 @@ json fieldOptionsJson(const topology::FieldOptions& f) {
 }  // namespace
 
 json ringJson(const rings::PlannedRing& ring, const std::vector<int>& vertex_ids) {
+  return ringJson(ring, vertex_ids, true);
+}
+
+json ringJson(const rings::PlannedRing& ring, const std::vector<int>& vertex_ids, bool with_alternates) {
   auto gid = [&](int v) { return vertex_ids.empty() ? v : vertex_ids[v]; };
   json pts = json::array(), on = json::array(), normals = json::array();
   for (size_t i = 0; i < ring.points.size(); ++i) {
@@ -69,12 +75,20 @@ json ringJson(const rings::PlannedRing& ring, const std::vector<int>& vertex_ids
          {"on", on},
          {"normals", normals},
          {"length", ring.length},
+         {"centroid", vec(ring.centroid)},
          {"initial_length", ring.initial_length},
+         {"source", ring.source},
          {"isovalue", ring.isovalue},
          {"merged_isovalues", ring.merged_isovalues},
+         {"cage", rings::toString(ring.cage)},
+         {"rank", ring.rank},
+         {"linking", ring.linking},
+         {"homology", ring.homology},
          {"separating", c.simple ? json(c.separating) : json(nullptr)},
          {"simple", c.simple},
          {"converged", ring.converged},
+         {"stable", ring.stable},
+         {"descents", ring.descents},
          {"residual",
           {{"max", number(ring.certificate.residual())},
            {"edge", ring.certificate.edge_residual},
@@ -83,20 +97,29 @@ json ringJson(const rings::PlannedRing& ring, const std::vector<int>& vertex_ids
            {"vertex_points", ring.certificate.vertex_points}}},
          {"rounds", ring.rounds},
          {"pushes", ring.pushes}};
-  if (!c.simple) {
-    j["escape_margin"] = nullptr;
-    j["cage"] = "unknown";
-  } else if (!c.separating) {
-    j["escape_margin"] = nullptr;
-    j["cage"] = "topological";
-  } else {
-    j["cage"] = "length";
+  if (ring.cage == rings::CageKind::None) j["cage_reason"] = ring.cage_reason;
+  if (c.simple && c.separating) {
     j["escape_margin"] = number(c.escape_margin);
     j["margin_method"] = c.method;
     json sides = json::array();
     for (const auto& s : c.sides)
       sides.push_back({{"toward_ground", s.touches_ground}, {"faces", s.faces}, {"width", s.width}, {"margin", s.margin}});
     j["sides"] = sides;
+  } else {
+    j["escape_margin"] = nullptr;
+  }
+  if (with_alternates) {
+    json alt = json::array();
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (const auto& a : ring.alternates) {
+      alt.push_back(ringJson(a, vertex_ids, false));
+      lo = std::min(lo, a.length);
+      hi = std::max(hi, a.length);
+    }
+    j["alternates"] = {{"count", ring.alternates.size()},
+                       {"length_min", number(lo)},
+                       {"length_max", number(hi)},
+                       {"rings", alt}};
   }
   return j;
 }
@@ -174,12 +197,29 @@ json resultJson(const PlanReport& r, const PlanConfig& config) {
                   {"rings", {{"isovalues", p.isovalues},
                              {"missed_branches", p.missed_branches},
                              {"merge_tolerance", p.merge_tolerance},
-                             {"early_merge", p.early_merge}}},
+                             {"early_merge", p.early_merge},
+                             {"early_sweep", p.early_sweep},
+                             {"threads", p.threads},
+                             {"progress_faces", p.progress_faces},
+                             {"coarse_above_faces", p.coarse.above_faces},
+                             {"coarse_faces", p.coarse.faces}}},
+                  {"homology", {{"enabled", p.homology.enabled},
+                                {"classes_per_genus", p.homology.classes_per_genus},
+                                {"loops_per_class", p.homology.loops_per_class},
+                                {"max_linking", p.homology.max_linking},
+                                {"roots", p.homology.roots},
+                                {"root_budget", p.homology.root_budget},
+                                {"root_spacing", p.homology.root_spacing},
+                                {"push_fraction", p.homology.push_fraction}}},
+                  {"stability", {{"enabled", p.stability.enabled},
+                                 {"length_tolerance", p.stability.length_tolerance},
+                                 {"max_descents", p.stability.max_descents}}},
                   {"stretch", {{"angle_tolerance", p.stretch.angle_tolerance},
                                {"max_rounds", p.stretch.max_rounds},
                                {"bisection_iterations", p.stretch.bisection_iterations},
                                {"collapse_length", p.stretch.collapse_length}}},
-                  {"caging", {{"sweep_levels", p.caging.sweep_levels}}}};
+                  {"caging", {{"sweep_levels", p.caging.sweep_levels},
+                              {"min_escape_margin", p.caging.min_escape_margin}}}};
   json comps = json::array();
   for (size_t i = 0; i < r.plan.components.size(); ++i) {
     const auto& cp = r.plan.components[i];
@@ -220,11 +260,30 @@ json resultJson(const PlanReport& r, const PlanConfig& config) {
                         {"tails", f.tails},         {"flood", f.flood_euler},   {"final_loops", f.final_loops},
                         {"holds", f.eulerHolds()}};
     c["isovalues"] = pl.isovalues.size();
+    c["coarse_faces"] = pl.coarse_faces;
     c["summary"] = {{"initial_rings", pl.initial_rings},
+                    {"homology_rings", pl.homology_rings},
                     {"rings", pl.rings.size()},
                     {"collapsed", pl.collapsed},
                     {"merged", pl.merged},
+                    {"stopped_early", pl.stopped_early},
+                    {"unstable", pl.unstable},
+                    {"descended", pl.descended},
+                    {"low_margin", pl.low_margin},
+                    {"alternates", pl.alternates},
                     {"unconverged", pl.unconverged}};
+    {
+      json cycles = json::array();
+      for (const auto& cyc : pl.homology.solidCycles()) {
+        json poly = json::array();
+        for (const auto& q : cyc) poly.push_back(vec(q));
+        cycles.push_back(poly);
+      }
+      c["homology"] = {{"genus", pl.homology.genus},
+                       {"basis_size", 2 * pl.homology.genus},
+                       {"root", pl.homology.root < 0 ? -1 : cp.component.vertex_ids[pl.homology.root]},
+                       {"solid_cycles", cycles}};
+    }
     json rs = json::array();
     for (const auto& ring : pl.rings) rs.push_back(ringJson(ring, cp.component.vertex_ids));
     c["rings"] = rs;

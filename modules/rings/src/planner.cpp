@@ -2,8 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
+#include <numeric>
+#include <queue>
 
+#include "parallel.hpp"
+#include "planner_steps.hpp"
 #include "ropecage/rings/isocurve.hpp"
+#include "ropecage/rings/simplify.hpp"
 
 namespace ropecage::rings {
 
@@ -20,41 +26,277 @@ std::string toString(CageKind kind) {
 }
 
 void validateOptions(const PlannerOptions& o) {
-  if (o.isovalues < 1) throw InputError("rings.isovalues must be >= 1 (got " + std::to_string(o.isovalues) + ")");
   auto finiteNonNegative = [](double x) { return std::isfinite(x) && x >= 0; };
+  if (o.isovalues < 1) throw InputError("rings.isovalues must be >= 1 (got " + std::to_string(o.isovalues) + ")");
+  if (o.isovalues > 100000)
+    throw InputError("rings.isovalues must be <= 100000 (got " + std::to_string(o.isovalues) + ")");
   if (!finiteNonNegative(o.merge_tolerance)) throw InputError("rings.merge_tolerance must be finite and >= 0");
+  if (o.threads < 0 || o.threads > 256)
+    throw InputError("rings.threads must be between 0 and 256 (got " + std::to_string(o.threads) + ")");
+  if (o.progress_faces < 0) throw InputError("rings.progress_faces must be >= 0");
   if (o.stretch.max_rounds < 0) throw InputError("stretch.max_rounds must be >= 0");
+  if (o.stretch.max_rounds > 10000000) throw InputError("stretch.max_rounds must be <= 10000000");
   if (o.stretch.bisection_iterations < 1) throw InputError("stretch.bisection_iterations must be >= 1");
+  if (o.stretch.bisection_iterations > 10000) throw InputError("stretch.bisection_iterations must be <= 10000");
   if (!finiteNonNegative(o.stretch.angle_tolerance) || o.stretch.angle_tolerance >= M_PI)
     throw InputError("stretch.angle_tolerance must be finite, >= 0 and < pi");
   if (!finiteNonNegative(o.stretch.collapse_length)) throw InputError("stretch.collapse_length must be finite and >= 0");
   if (o.caging.sweep_levels < 1) throw InputError("caging.sweep_levels must be >= 1");
+  if (o.caging.sweep_levels > 100000) throw InputError("caging.sweep_levels must be <= 100000");
+  if (!finiteNonNegative(o.caging.min_escape_margin))
+    throw InputError("caging.min_escape_margin must be finite and >= 0");
   if (!finiteNonNegative(o.field.ground_tolerance)) throw InputError("field.ground_tolerance must be finite and >= 0");
+  const auto& h = o.homology;
+  if (h.classes_per_genus < 0 || h.classes_per_genus > 100)
+    throw InputError("homology.classes_per_genus must be between 0 and 100");
+  if (h.loops_per_class < 0 || h.loops_per_class > 100)
+    throw InputError("homology.loops_per_class must be between 0 and 100");
+  if (!(h.push_fraction > 0 && h.push_fraction < 0.5)) throw InputError("homology.push_fraction must be in (0, 0.5)");
+  if (h.max_linking < 1 || h.max_linking > 1000) throw InputError("homology.max_linking must be between 1 and 1000");
+  if (h.roots < 0 || h.roots > 10000) throw InputError("homology.roots must be between 0 and 10000");
+  if (!(h.root_budget >= 0 && h.root_budget <= 1e10)) throw InputError("homology.root_budget must be in [0, 1e10]");
+  if (!(h.root_spacing >= 0 && h.root_spacing <= 10)) throw InputError("homology.root_spacing must be in [0, 10]");
+  if (o.coarse.above_faces < 0) throw InputError("coarse.above_faces must be >= 0");
+  if (o.coarse.faces < 1000 || o.coarse.faces > 100000000)
+    throw InputError("coarse.faces must be between 1000 and 100000000 (got " + std::to_string(o.coarse.faces) + ")");
+  const auto& s = o.stability;
+  if (!(s.length_tolerance >= 0 && s.length_tolerance < 1)) throw InputError("stability.length_tolerance must be in [0, 1)");
+  if (s.max_descents < 0 || s.max_descents > 1000) throw InputError("stability.max_descents must be between 0 and 1000");
 }
 
 namespace {
 
-double pointSegment(const Vec3& p, const Vec3& a, const Vec3& b) {
-  const Vec3 d = b - a;
-  const double l2 = d.squaredNorm();
-  const double t = l2 > 0 ? std::clamp((p - a).dot(d) / l2, 0.0, 1.0) : 0.0;
-  return (a + t * d - p).norm();
+/// The lowest vertex along `up` (ties: lowest index): the homology root.
+int lowestVertex(const SurfaceMesh& m, const Vec3& up) {
+  int best = 0;
+  double lo = m.position(0).dot(up);
+  for (int v = 1; v < m.numVertices(); ++v) {
+    const double h = m.position(v).dot(up);
+    if (h < lo) {
+      lo = h;
+      best = v;
+    }
+  }
+  return best;
 }
 
-/// One-sided Hausdorff distance from A's points to B's closed polyline,
-/// stopping early once it exceeds `limit`.
-double directedHausdorff(const std::vector<SurfacePoint>& A, const std::vector<SurfacePoint>& B, double limit,
-                         size_t stride = 1) {
-  double worst = 0;
-  for (size_t i = 0; i < A.size(); i += stride) {
-    const SurfacePoint& p = A[i];
-    double best = std::numeric_limits<double>::infinity();
-    for (size_t j = 0; j < B.size() && best > worst; ++j)
-      best = std::min(best, pointSegment(p.position, B[j].position, B[(j + 1) % B.size()].position));
-    worst = std::max(worst, best);
-    if (worst > limit) return worst;
+/// Initial rings: every isocurve loop (shortest first), then the shortest
+/// loops of the linked classes (shortest first).
+std::vector<detail::InitialRing> initialRings(const SurfaceMesh& mesh, const IsoLoopSet& iso,
+                                              const std::vector<char>& keep,
+                                              const std::vector<topology::LinkedLoop>& linked) {
+  std::vector<detail::InitialRing> out;
+  std::vector<int> order;
+  for (int i = 0; i < static_cast<int>(iso.loops.size()); ++i)
+    if (keep[i]) order.push_back(i);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return iso.loops[a].length < iso.loops[b].length; });
+  for (int i : order) {
+    detail::InitialRing r;
+    r.sleeve = iso.loops[i].sleeve;
+    r.length = iso.loops[i].length;
+    r.isovalue = iso.loops[i].isovalue;
+    r.arc = iso.arc[i];
+    out.push_back(std::move(r));
   }
-  return worst;
+  std::vector<detail::InitialRing> hom;
+  for (const auto& l : linked) {
+    detail::InitialRing r;
+    r.sleeve = pushedSleeve(mesh, l.loop.vertices, true);
+    if (r.sleeve.portals.size() < 3) continue;
+    r.length = l.loop.length;
+    r.homology = true;
+    r.arc = iso.arcs + static_cast<int>(hom.size());  // its own branch
+    hom.push_back(std::move(r));
+  }
+  std::stable_sort(hom.begin(), hom.end(),
+                   [](const detail::InitialRing& a, const detail::InitialRing& b) { return a.length < b.length; });
+  for (auto& r : hom) out.push_back(std::move(r));
+  return out;
+}
+
+/// The isocurve loops to stretch: every loop of a uniform isovalue, and of
+/// the isovalues added for missed branches only those on a branch no uniform
+/// isovalue crosses (the shortest one per branch) — the others would start
+/// on a branch that already has rings.
+std::vector<char> loopsToStretch(const IsoLoopSet& iso, int k, double g_max) {
+  const int n = static_cast<int>(iso.loops.size());
+  auto uniform = [&](double c) {
+    const double i = c / g_max * (k + 1);
+    return std::abs(i - std::round(i)) < 1e-9 && std::round(i) >= 1 && std::round(i) <= k &&
+           c == std::round(i) / double(k + 1) * g_max;
+  };
+  std::vector<char> keep(n, 0), arc_uniform(iso.arcs, 0);
+  std::vector<int> best(iso.arcs, -1);
+  for (int i = 0; i < n; ++i)
+    if (uniform(iso.loops[i].isovalue)) {
+      keep[i] = 1;
+      arc_uniform[iso.arc[i]] = 1;
+    }
+  for (int i = 0; i < n; ++i) {
+    const int a = iso.arc[i];
+    if (keep[i] || arc_uniform[a]) continue;
+    if (best[a] < 0 || iso.loops[i].length < iso.loops[best[a]].length) best[a] = i;
+  }
+  for (int a = 0; a < iso.arcs; ++a)
+    if (best[a] >= 0) keep[best[a]] = 1;
+  return keep;
+}
+
+/// A ground vertex first, then every critical vertex: the landmarks whose
+/// sides tell separating rings apart.
+std::vector<int> landmarks(const topology::FieldResult& field, const topology::FloodResult& flood) {
+  std::vector<int> l{field.sources.front()};
+  for (const auto& c : flood.points) l.push_back(c.vertex);
+  return l;
+}
+
+}  // namespace
+
+namespace {
+
+/// Steps 3–5 on one mesh (the planned one, or its simplification): isocurve
+/// and homology rings, stretched. `field` and `critical` are per vertex of
+/// `mesh`; `basis` receives its homology basis.
+struct Stage {
+  const SurfaceMesh& mesh;
+  const std::vector<double>& field;
+  const std::vector<int>& critical;  ///< split and merge critical vertices of `mesh`
+  int root;                          ///< homology root vertex of `mesh`
+};
+
+std::vector<detail::Candidate> initialAndStretched(const Stage& in, const PlannerOptions& o,
+                                                   const std::vector<double>& isovalues, double g_max, int threads,
+                                                   topology::HomologyBasis* basis, int* iso_rings,
+                                                   int* homology_rings, detail::StepStats& st, core::Timings& t,
+                                                   core::Progress* progress) {
+  const double diag = in.mesh.bbox().diagonal();
+  core::Stopwatch sw;
+  const IsoLoopSet iso = extractIsoLoopSet(in.mesh, in.field, isovalues);
+  const std::vector<char> keep = loopsToStretch(iso, o.isovalues, g_max);
+  *iso_rings = static_cast<int>(std::count(keep.begin(), keep.end(), 1));
+  t.add("isocurves", sw.elapsedMs());
+
+  sw.reset();
+  topology::HomologyOptions ho;
+  ho.push_fraction = o.homology.push_fraction;
+  *basis = topology::computeHomology(in.mesh, in.root, ho);
+  std::vector<topology::LinkedLoop> linked;
+  if (o.homology.enabled) {
+    topology::LoopSearchOptions lo;
+    lo.max_classes = o.homology.classes_per_genus * basis->genus;
+    lo.per_class = o.homology.loops_per_class;
+    lo.max_linking = o.homology.max_linking;
+    lo.cover_radius = o.homology.root_spacing * diag;
+    lo.max_roots = std::min(o.homology.roots,
+                            std::max(2, static_cast<int>(o.homology.root_budget / std::max(1, in.mesh.numVertices()))));
+    lo.roots = in.critical;
+    linked = topology::shortLinkedLoops(in.mesh, *basis, lo);
+  }
+  const std::vector<detail::InitialRing> initial = initialRings(in.mesh, iso, keep, linked);
+  *homology_rings = static_cast<int>(initial.size()) - *iso_rings;
+  t.add("homology", sw.elapsedMs());
+
+  sw.reset();
+  std::unique_ptr<core::Progress> stretch_progress;
+  if (progress)
+    stretch_progress = std::make_unique<core::Progress>("rings: stretching", static_cast<double>(initial.size()));
+  const double merge_before = st.merge_ms;
+  std::vector<detail::Candidate> rings =
+      detail::stretchAll(in.mesh, initial, o, diag, threads, st, stretch_progress.get(), basis);
+  if (stretch_progress) stretch_progress->finish();
+  t.add("stretching", sw.elapsedMs() - (st.merge_ms - merge_before));
+  return rings;
+}
+
+/// The rings found on the simplification, carried to the fine mesh: each
+/// coarse ring's left chain lifted through the collapse regions, pushed off
+/// its vertices and stretched on the fine mesh (a few rounds: it starts
+/// within about a coarse edge of where it ends).
+std::vector<detail::Candidate> refine(const SurfaceMesh& fine, const SimplifiedMesh& s,
+                                      std::vector<detail::Candidate> coarse, const PlannerOptions& o, int threads,
+                                      detail::StepStats& st) {
+  const double diag = fine.bbox().diagonal();
+  const int n = static_cast<int>(coarse.size());
+  std::vector<StretchResult> res(n);
+  std::vector<char> ok(n, 0);
+  detail::parallelFor(n, threads, [&](int i, int) {
+    const std::vector<int> walk = liftWalk(fine, s, leftChain(s.mesh, coarse[i].ring.sleeve));
+    const Sleeve sleeve = pushedSleeve(fine, walk, true);
+    if (sleeve.portals.size() < 3) return;
+    res[i] = stretchRing(fine, sleeve, diag, o.stretch);
+    ok[i] = 1;
+  });
+  const detail::RingMatcher matcher(o.merge_tolerance * diag);
+  std::vector<detail::Candidate> out;
+  core::Stopwatch msw;
+  for (int i = 0; i < n; ++i) {
+    if (!ok[i] || res[i].collapsed) {
+      ++st.collapsed;
+      continue;
+    }
+    detail::Candidate c = std::move(coarse[i]);
+    c.ring = std::move(res[i]);
+    c.box = detail::RingMatcher::boxOf(c.ring.points);
+    const int k = matcher.find(c.ring.points, c.ring.length, out, out.size());
+    if (k >= 0) {
+      ++st.merged;
+      detail::Candidate& t = out[k];
+      t.merged_isovalues.insert(t.merged_isovalues.end(), c.merged_isovalues.begin(), c.merged_isovalues.end());
+      if (c.ring.length < t.ring.length) {
+        std::swap(t.ring, c.ring);
+        t.box = c.box;
+      }
+      continue;
+    }
+    out.push_back(std::move(c));
+  }
+  st.merge_ms += msw.elapsedMs();
+  return out;
+}
+
+std::vector<int> splitsAndMerges(const topology::FloodResult& flood) {
+  std::vector<int> v;
+  for (const auto& c : flood.points)
+    if (c.kind == topology::CriticalKind::Split || c.kind == topology::CriticalKind::Merge) v.push_back(c.vertex);
+  return v;
+}
+
+}  // namespace
+
+namespace {
+
+/// The coarse field carried to the fine mesh: exact at the coarse vertices
+/// (fine vertices themselves) and at the ground, elsewhere extended along
+/// fine edges (multi-source Dijkstra) — within about a coarse edge of the
+/// field a fine computation would give.
+std::vector<double> liftField(const SurfaceMesh& fine, const SimplifiedMesh& s, const std::vector<double>& coarse,
+                              const std::vector<int>& ground) {
+  const int nv = fine.numVertices();
+  std::vector<double> d(nv, std::numeric_limits<double>::infinity());
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap;
+  for (int c = 0; c < s.mesh.numVertices(); ++c) d[s.fine_of[c]] = coarse[c];
+  for (int g : ground) d[g] = 0;
+  for (int v = 0; v < nv; ++v)
+    if (std::isfinite(d[v])) heap.emplace(d[v], v);
+  while (!heap.empty()) {
+    const auto [dv, u] = heap.top();
+    heap.pop();
+    if (dv > d[u]) continue;
+    const int h0 = fine.vertexHalfedge(u);
+    int h = h0;
+    do {
+      const int w = fine.head(h);
+      const double nd = dv + (fine.position(w) - fine.position(u)).norm();
+      if (nd < d[w]) {
+        d[w] = nd;
+        heap.emplace(nd, w);
+      }
+      h = fine.rotateCCW(h);
+    } while (h != h0);
+  }
+  return d;
 }
 
 }  // namespace
@@ -63,143 +305,124 @@ PlanResult planRings(const SurfaceMesh& mesh, const Vec3& up, const PlannerOptio
   validateOptions(o);
   PlanResult r;
   const double diag = mesh.bbox().diagonal();
+  const int threads = detail::resolveThreads(o.threads);
+  r.threads = threads;
+  std::unique_ptr<core::Progress> progress;
+  if (o.progress_faces > 0 && mesh.numFaces() >= o.progress_faces)
+    progress = std::make_unique<core::Progress>("rings (" + std::to_string(mesh.numFaces()) + " faces)", 6.0, 0.0);
+  int steps_done = 0;
+  auto step = [&](const char* name) {  // field, flooding, stretching, homology / refining, stability, caging
+    if (progress) progress->update(std::min(steps_done++, 5), name);
+  };
+  const Vec3 up_unit = up.normalized();
+  const bool coarse = o.coarse.above_faces > 0 && mesh.numFaces() >= o.coarse.above_faces &&
+                      o.coarse.faces < mesh.numFaces();
+  detail::StepStats st;
+  std::vector<detail::Candidate> rings;
   core::Stopwatch sw;
-  r.field = topology::computeField(mesh, up, o.field);
-  r.timings.add("field", sw.elapsedMs());
+  if (coarse) {
+    // Steps 1–6 on a simplification (its vertices are fine vertices; the
+    // ground is kept), then every ring carried back and finished here.
+    step("simplifying");
+    const std::vector<int> ground = topology::groundVertices(mesh, up_unit, o.field.ground_tolerance, nullptr);
+    std::vector<char> is_ground(mesh.numVertices(), 0);
+    for (int g : ground) is_ground[g] = 1;
+    SimplifyOptions so;
+    so.target_faces = o.coarse.faces;
+    so.keep = &is_ground;
+    const SimplifiedMesh s = simplifyMesh(mesh, so);
+    r.coarse_faces = s.mesh.numFaces();
+    r.timings.add("simplify", sw.elapsedMs());
 
-  sw.reset();
-  r.flood = topology::floodCriticalPoints(mesh, r.field.values, r.field.sources);
-  r.timings.add("flooding", sw.elapsedMs());
+    sw.reset();
+    step("field");
+    if (!(up.norm() > 0) || !up.allFinite()) throw InputError("up direction must be a finite non-zero vector");
+    topology::FieldResult fc;
+    fc.method = o.field.method;
+    for (int c = 0; c < s.mesh.numVertices(); ++c)
+      if (is_ground[s.fine_of[c]]) fc.sources.push_back(c);
+    fc.values = topology::makeFieldSolver(o.field)->distances(s.mesh, fc.sources, &fc.graph_nodes);
+    for (double v : fc.values) {
+      if (!std::isfinite(v)) throw InputError("field: a vertex is unreachable from the ground (disconnected mesh)");
+      fc.max_value = std::max(fc.max_value, v);
+    }
+    r.field = fc;
+    r.field.sources = ground;
+    topology::groundVertices(mesh, up_unit, o.field.ground_tolerance, &r.field.ground_height);
+    r.field.values = liftField(mesh, s, fc.values, ground);
+    r.field.max_value = *std::max_element(r.field.values.begin(), r.field.values.end());
+    r.timings.add("field", sw.elapsedMs());
 
-  sw.reset();
-  std::vector<double> crit;
-  for (const auto& c : r.flood.points) crit.push_back(c.value);
-  r.isovalues = ringIsovalues(o.isovalues, r.field.max_value, crit, o.missed_branches);
-  std::vector<IsoLoop> loops;
-  for (double c : r.isovalues) {
-    auto l = extractIsoLoops(mesh, r.field.values, c);
-    for (auto& x : l) loops.push_back(std::move(x));
+    sw.reset();
+    step("flooding");
+    topology::FloodResult flood = topology::floodCriticalPoints(s.mesh, fc.values, fc.sources);
+    std::vector<double> crit;
+    for (const auto& c : flood.points) crit.push_back(c.value);
+    r.isovalues = ringIsovalues(o.isovalues, fc.max_value, crit, o.missed_branches);
+    const std::vector<int> critical = splitsAndMerges(flood);
+    r.flood = flood;
+    for (auto& c : r.flood.points) {
+      c.vertex = s.fine_of[c.vertex];
+      c.face = -1;
+    }
+    r.timings.add("flooding", sw.elapsedMs());
+
+    step("stretching on the simplification");
+    int root = 0;
+    for (int c = 1; c < s.mesh.numVertices(); ++c)
+      if (s.mesh.position(c).dot(up_unit) < s.mesh.position(root).dot(up_unit)) root = c;
+    topology::HomologyBasis coarse_basis;
+    rings = initialAndStretched({s.mesh, fc.values, critical, root}, o, r.isovalues, fc.max_value, threads,
+                                &coarse_basis, &r.initial_rings, &r.homology_rings, st, r.timings, progress.get());
+    sw.reset();
+    std::vector<int> descents;
+    std::vector<char> stable;
+    rings = detail::settleAll(s.mesh, std::move(rings), o, s.mesh.bbox().diagonal(), threads, st, &descents, &stable);
+    step("refining on the full mesh");
+    rings = refine(mesh, s, std::move(rings), o, threads, st);
+    r.timings.add("refine", sw.elapsedMs());
+    sw.reset();
+    topology::HomologyOptions ho;
+    ho.push_fraction = o.homology.push_fraction;
+    r.homology = topology::computeHomology(mesh, lowestVertex(mesh, up_unit), ho);
+    r.timings.add("homology", sw.elapsedMs());
+  } else {
+    step("field");
+    r.field = topology::computeField(mesh, up, o.field);
+    r.timings.add("field", sw.elapsedMs());
+    sw.reset();
+    step("flooding");
+    r.flood = topology::floodCriticalPoints(mesh, r.field.values, r.field.sources);
+    r.timings.add("flooding", sw.elapsedMs());
+    std::vector<double> crit;
+    for (const auto& c : r.flood.points) crit.push_back(c.value);
+    r.isovalues = ringIsovalues(o.isovalues, r.field.max_value, crit, o.missed_branches);
+    step("isocurves, homology and stretching");
+    rings = initialAndStretched({mesh, r.field.values, splitsAndMerges(r.flood), lowestVertex(mesh, up_unit)}, o,
+                                r.isovalues, r.field.max_value, threads, &r.homology, &r.initial_rings,
+                                &r.homology_rings, st, r.timings, progress.get());
   }
-  r.initial_rings = static_cast<int>(loops.size());
-  r.timings.add("isocurves", sw.elapsedMs());
 
   sw.reset();
-  // Stretch every initial ring. Rings that converge to the same place are
-  // merged (Hausdorff distance and length difference within merge_tolerance
-  // of the diagonal), keeping the one that changed most; with early_merge a
-  // ring is stopped as soon as it is that close to a ring already converged.
-  const double tol = o.merge_tolerance * diag;
-  std::vector<PlannedRing> kept;
-  std::vector<core::BoundingBox> kept_box;
-  auto boxOf = [](const std::vector<SurfacePoint>& pts) {
-    core::BoundingBox b{pts.front().position, pts.front().position};
-    for (const SurfacePoint& q : pts) {
-      b.min = b.min.cwiseMin(q.position);
-      b.max = b.max.cwiseMax(q.position);
-    }
-    return b;
-  };
-  // Hausdorff distance ≤ tol needs each box inside the other grown by tol.
-  auto boxesClose = [&](const core::BoundingBox& a, const core::BoundingBox& b) {
-    return (a.min - b.min).cwiseAbs().maxCoeff() <= tol && (a.max - b.max).cwiseAbs().maxCoeff() <= tol;
-  };
-  double merge_ms = 0;
-  auto sameAs = [&](const std::vector<SurfacePoint>& pts, double len) -> int {
-    core::Stopwatch msw;
-    int found = -1;
-    const core::BoundingBox box = boxOf(pts);
-    for (size_t k = 0; k < kept.size() && found < 0; ++k) {
-      if (std::abs(kept[k].length - len) > tol) continue;
-      if (!boxesClose(box, kept_box[k])) continue;
-      // A few points first: most candidates are rejected there.
-      if (directedHausdorff(pts, kept[k].points, tol, std::max<size_t>(1, pts.size() / 8)) > tol) continue;
-      if (directedHausdorff(pts, kept[k].points, tol) > tol) continue;
-      if (directedHausdorff(kept[k].points, pts, tol) > tol) continue;
-      found = static_cast<int>(k);
-    }
-    merge_ms += msw.elapsedMs();
-    return found;
-  };
-  for (const IsoLoop& loop : loops) {
-    int target = -1;
-    auto stop = [&](const StretchResult& s) {
-      // Every fourth round is often enough: a ring moves little per round.
-      target = o.early_merge && s.rounds % 4 == 0 ? sameAs(s.points, s.length) : -1;
-      return target >= 0;
-    };
-    StretchResult s = stretchRing(mesh, loop.sleeve, diag, o.stretch, stop);
-    if (s.collapsed) {
-      ++r.collapsed;
-      continue;
-    }
-    if (!s.stopped) target = sameAs(s.points, s.length);
-    if (target >= 0) {
-      ++r.merged;
-      PlannedRing& k = kept[target];
-      k.merged_isovalues.push_back(loop.isovalue);
-      if (s.stopped || loop.length - s.length <= k.initial_length - k.length) continue;
-      // The new one changed more: it represents the pair.
-      k.points = std::move(s.points);
-      k.length = s.length;
-      k.initial_length = loop.length;
-      k.isovalue = loop.isovalue;
-      k.converged = s.converged;
-      k.rounds = s.rounds;
-      k.pushes = s.pushes;
-      k.sleeve = std::move(s.sleeve);
-      kept_box[target] = boxOf(k.points);
-      continue;
-    }
-    PlannedRing pr;
-    pr.points = std::move(s.points);
-    pr.length = s.length;
-    pr.initial_length = loop.length;
-    pr.isovalue = loop.isovalue;
-    pr.merged_isovalues = {loop.isovalue};
-    pr.converged = s.converged;
-    pr.rounds = s.rounds;
-    pr.pushes = s.pushes;
-    pr.sleeve = std::move(s.sleeve);
-    kept_box.push_back(boxOf(pr.points));
-    kept.push_back(std::move(pr));
-  }
-  r.timings.add("stretching", sw.elapsedMs() - merge_ms);
-  r.timings.add("merging", merge_ms);
-  // The paper's top candidates first: largest change from the initial state.
-  std::sort(kept.begin(), kept.end(), [](const PlannedRing& a, const PlannedRing& b) {
-    return a.initial_length - a.length > b.initial_length - b.length;
-  });
+  step("stability");
+  std::vector<int> descents;
+  std::vector<char> stable;
+  const double merge_before = st.merge_ms;
+  rings = detail::settleAll(mesh, std::move(rings), o, diag, threads, st, &descents, &stable);
+  r.timings.add("stability", sw.elapsedMs() - (st.merge_ms - merge_before));
+  r.timings.add("merging", st.merge_ms);
+  r.collapsed = st.collapsed;
+  r.merged = st.merged;
+  r.stopped_early = st.stopped_early;
+  r.unstable = st.unstable;
+  r.descended = st.descended;
 
   sw.reset();
-  const CagingAnalyzer analyzer(mesh, r.field.values, o.caging);
-  const std::vector<Vec3> vn = mesh.vertexNormals();
-  for (PlannedRing& ring : kept) {
-    std::sort(ring.merged_isovalues.begin(), ring.merged_isovalues.end());
-    ring.caging = analyzer.analyze(ring.sleeve, ring.points);
-    ring.certificate = certify(mesh, ring.points);
-    ring.normals.clear();
-    for (const SurfacePoint& q : ring.points) {
-      const Vec3 n = q.onVertex() ? vn[q.vertex] : Vec3((1 - q.t) * vn[q.a] + q.t * vn[q.b]);
-      ring.normals.push_back(-n.normalized());
-    }
-    if (!ring.converged) ++r.unconverged;
-    // Provisional classification: non-separating counts as linked until
-    // the linking-number test replaces it.
-    if (!ring.caging.simple) {
-      ring.cage = CageKind::None;
-      ring.cage_reason = "not simple: crosses a face twice, sides not computed";
-    } else if (!ring.caging.separating) {
-      ring.cage = CageKind::Linked;
-    } else if (ring.caging.escape_margin > 0) {
-      ring.cage = CageKind::Waist;
-    } else {
-      ring.cage = CageKind::None;
-      ring.cage_reason = "separating with no escape margin";
-    }
-  }
-  for (size_t i = 0; i < kept.size(); ++i) kept[i].rank = static_cast<int>(i);
-  r.rings = std::move(kept);
+  step("caging");
+  const CagingAnalyzer analyzer(mesh, r.field.values, o.caging, landmarks(r.field, r.flood));
+  r.rings = detail::buildCages({mesh, r.homology, analyzer, o, threads}, std::move(rings), descents, stable, r);
   r.timings.add("caging", sw.elapsedMs());
+  if (progress) progress->finish();
   return r;
 }
 

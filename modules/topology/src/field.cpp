@@ -1,5 +1,7 @@
 #include "ropecage/topology/field.hpp"
 
+#include "indexed_heap.hpp"
+
 #include <cmath>
 #include <limits>
 

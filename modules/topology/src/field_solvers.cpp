@@ -8,6 +8,8 @@
 #include "ropecage/core/plugin.hpp"
 #include "ropecage/topology/field.hpp"
 
+#include "indexed_heap.hpp"
+
 namespace ropecage::topology {
 
 using core::InputError;
@@ -86,22 +88,21 @@ std::vector<double> dijkstra(const SurfaceMesh& mesh, const std::vector<int>& so
   std::vector<double> dist(n, std::numeric_limits<double>::infinity());
   std::vector<Vec3> pos(n);
   for (int i = 0; i < n; ++i) pos[i] = g.position(i);
-  using Item = std::pair<double, int>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap;
+  IndexedHeap heap(n, dist);
   for (int s : sources) {
     dist[s] = 0;
-    heap.emplace(0.0, s);
+    heap.push(s);
   }
   while (!heap.empty()) {
-    const auto [d, u] = heap.top();
-    heap.pop();
-    if (d > dist[u]) continue;
+    const int u = heap.pop();
+    const double d = dist[u];
     const Vec3& pu = pos[u];
     g.forNeighbours(u, [&](int w) {
+      if (heap.settled(w)) return;
       const double nd = d + (pos[w] - pu).norm();
       if (nd < dist[w]) {
         dist[w] = nd;
-        heap.emplace(nd, w);
+        heap.push(w);
       }
     });
   }

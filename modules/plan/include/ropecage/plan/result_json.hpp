@@ -11,9 +11,12 @@
 
 namespace ropecage::plan {
 
-/// A ring; `vertex_ids` maps its mesh's vertex indices to the indices the
-/// output uses (a component's to the planned mesh's; empty = identity).
+/// A ring, with its alternates nested under it; `vertex_ids` maps its mesh's
+/// vertex indices to the indices the output uses (a component's to the
+/// planned mesh's; empty = identity).
 nlohmann::json ringJson(const rings::PlannedRing& ring, const std::vector<int>& vertex_ids = {});
+/// The same, the alternates left out when `with_alternates` is false.
+nlohmann::json ringJson(const rings::PlannedRing& ring, const std::vector<int>& vertex_ids, bool with_alternates);
 
 /// A grasp candidate.
 nlohmann::json graspJson(const grasp::Grasp& grasp);

@@ -1,0 +1,344 @@
+// Step 5 of planRings: stretching every initial ring, with early stops.
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include <spdlog/spdlog.h>
+#include <limits>
+#include <numeric>
+#include <unordered_map>
+
+#include "parallel.hpp"
+#include "planner_steps.hpp"
+#include "ropecage/rings/linking.hpp"
+
+namespace ropecage::rings::detail {
+
+using core::SurfaceMesh;
+
+namespace {
+
+double pointSegment(const Vec3& p, const Vec3& a, const Vec3& b) {
+  const Vec3 d = b - a;
+  const double l2 = d.squaredNorm();
+  const double t = l2 > 0 ? std::clamp((p - a).dot(d) / l2, 0.0, 1.0) : 0.0;
+  return (a + t * d - p).norm();
+}
+
+/// One-sided Hausdorff distance from A's points to B's closed polyline,
+/// stopping early once it exceeds `limit`.
+double directedHausdorff(const std::vector<SurfacePoint>& A, const std::vector<SurfacePoint>& B, double limit,
+                         size_t stride = 1) {
+  double worst = 0;
+  for (size_t i = 0; i < A.size(); i += stride) {
+    const SurfacePoint& p = A[i];
+    double best = std::numeric_limits<double>::infinity();
+    for (size_t j = 0; j < B.size() && best > worst; ++j)
+      best = std::min(best, pointSegment(p.position, B[j].position, B[(j + 1) % B.size()].position));
+    worst = std::max(worst, best);
+    if (worst > limit) return worst;
+  }
+  return worst;
+}
+
+/// Wave size: rings of one wave are stretched in parallel and see only the
+/// rings of earlier waves (fixed, so the result does not depend on threads);
+/// a wave holds at most one ring per branch.
+constexpr int kWave = 2;
+
+/// Per face, the branches (arcs) whose rings swept it and how they ended.
+struct Mark {
+  int arc = -1;
+  int result = -1;
+};
+
+enum class Stop { None, Sweep, Near };
+
+struct WaveResult {
+  StretchResult s;
+  Stop stop = Stop::None;
+  int hit = -1;  ///< result id (Sweep) or kept index (Near)
+  std::vector<int> swept;
+};
+
+}  // namespace
+
+core::BoundingBox RingMatcher::boxOf(const std::vector<SurfacePoint>& pts) {
+  core::BoundingBox b{pts.front().position, pts.front().position};
+  for (const SurfacePoint& q : pts) {
+    b.min = b.min.cwiseMin(q.position);
+    b.max = b.max.cwiseMax(q.position);
+  }
+  return b;
+}
+
+int RingMatcher::find(const std::vector<SurfacePoint>& pts, double len, const std::vector<Candidate>& rings,
+                      size_t count) const {
+  if (pts.empty()) return -1;
+  const core::BoundingBox box = boxOf(pts);
+  for (size_t k = 0; k < count; ++k) {
+    const Candidate& c = rings[k];
+    if (std::abs(c.ring.length - len) > tol_) continue;
+    // Hausdorff distance ≤ tol needs each box inside the other grown by tol.
+    if ((box.min - c.box.min).cwiseAbs().maxCoeff() > tol_ || (box.max - c.box.max).cwiseAbs().maxCoeff() > tol_)
+      continue;
+    // A few points first: most candidates are rejected there.
+    if (directedHausdorff(pts, c.ring.points, tol_, std::max<size_t>(1, pts.size() / 8)) > tol_) continue;
+    if (directedHausdorff(pts, c.ring.points, tol_) > tol_) continue;
+    if (directedHausdorff(c.ring.points, pts, tol_) > tol_) continue;
+    return static_cast<int>(k);
+  }
+  return -1;
+}
+
+std::vector<Candidate> stretchAll(const SurfaceMesh& mesh, const std::vector<InitialRing>& initial,
+                                  const PlannerOptions& o, double diag, int threads, StepStats& st,
+                                  core::Progress* progress, const topology::HomologyBasis* basis) {
+  const int n = static_cast<int>(initial.size());
+  const RingMatcher matcher(o.merge_tolerance * diag);
+  std::vector<Candidate> kept;
+  std::vector<int> kept_result;   // kept index -> its result id
+  std::vector<int> result_kept;   // result id -> kept index, −1 = collapsed
+  // result id -> homology class of its ring (canonical sign); empty when it
+  // collapsed or is separating (then only its own branch may stop on its sweep).
+  std::vector<std::vector<int>> result_class;
+  auto classOf = [&](const Sleeve& sl) {
+    std::vector<int> c;
+    if (!basis || basis->genus == 0) return c;
+    c = canonicalSign(basis->classOfWalk(mesh, leftChain(mesh, sl)));
+    if (std::all_of(c.begin(), c.end(), [](int x) { return x == 0; })) c.clear();
+    return c;
+  };
+  // Sweep marks: two inline per face, more in an overflow map.
+  std::vector<std::array<Mark, 2>> marks(mesh.numFaces());
+  std::unordered_map<int, std::vector<Mark>> overflow;
+  std::vector<std::vector<int>> stamps(std::max(1, threads));
+  for (auto& s : stamps) s.assign(mesh.numFaces(), -1);
+
+  auto markFaces = [&](const std::vector<int>& faces, int arc, int result) {
+    if (arc < 0) return;
+    for (int f : faces) {
+      auto& m = marks[f];
+      if (m[0].arc == arc || m[1].arc == arc) continue;
+      if (m[0].arc < 0) {
+        m[0] = {arc, result};
+      } else if (m[1].arc < 0) {
+        m[1] = {arc, result};
+      } else {
+        auto& more = overflow[f];
+        if (std::none_of(more.begin(), more.end(), [arc](const Mark& x) { return x.arc == arc; }))
+          more.push_back({arc, result});
+      }
+    }
+  };
+
+
+  for (int w0 = 0, w1 = 0; w0 < n; w0 = w1) {
+    // A wave ends after kWave rings, or before a second ring of a branch
+    // already in it: rings of one branch then see each other's sweeps.
+    w1 = w0 + 1;
+    while (w1 < n && w1 - w0 < kWave) {
+      const int arc = initial[w1].arc;
+      bool repeated = false;
+      for (int k = w0; k < w1 && !repeated; ++k) repeated = arc >= 0 && initial[k].arc == arc;
+      if (repeated) break;
+      ++w1;
+    }
+    const size_t committed = kept.size();
+    std::vector<WaveResult> res(w1 - w0);
+    parallelFor(w1 - w0, threads, [&](int i, int worker) {
+      const InitialRing& ir = initial[w0 + i];
+      WaveResult& out = res[i];
+      std::vector<int>& stamp = stamps[worker];
+      const int token = w0 + i;
+      // Records the strip's faces as swept; returns the result of an earlier
+      // ring whose sweep holds at least half of the strip: of this branch,
+      // or of another one when its ring has this strip's homology class
+      // (non-zero: a non-separating class; then they end the same way too).
+      std::vector<std::pair<int, int>> same, cross;  // (result, faces)
+      auto bump = [](std::vector<std::pair<int, int>>& v, int r) {
+        auto it = std::find_if(v.begin(), v.end(), [r](const auto& x) { return x.first == r; });
+        if (it == v.end())
+          v.emplace_back(r, 1);
+        else
+          ++it->second;
+      };
+      auto best = [](const std::vector<std::pair<int, int>>& v, int& count) {
+        int b = -1;
+        count = 0;
+        for (const auto& [r, c] : v)
+          if (c > count || (c == count && r < b)) {
+            b = r;
+            count = c;
+          }
+        return b;
+      };
+      int checks = 0;
+      auto record = [&](const Sleeve& s) {
+        same.clear();
+        cross.clear();
+        for (int h : s.portals) {
+          const int f = SurfaceMesh::faceOf(h);
+          if (stamp[f] != token) {
+            stamp[f] = token;
+            out.swept.push_back(f);
+          }
+          if (!o.early_sweep) continue;
+          const auto& m = marks[f];
+          for (int k = 0; k < 2 && m[k].arc >= 0; ++k) {
+            if (m[k].arc == ir.arc) bump(same, m[k].result);
+            else if (!result_class[m[k].result].empty()) bump(cross, m[k].result);
+          }
+          if (m[1].arc < 0) continue;
+          const auto it = overflow.find(f);
+          if (it == overflow.end()) continue;
+          for (const Mark& x : it->second) {
+            if (x.arc == ir.arc) bump(same, x.result);
+            else if (!result_class[x.result].empty()) bump(cross, x.result);
+          }
+        }
+        const int half = (static_cast<int>(s.portals.size()) + 1) / 2;
+        int count = 0;
+        const int r_same = best(same, count);
+        if (r_same >= 0 && count >= half) return r_same;
+        const int r_cross = best(cross, count);
+        if (r_cross >= 0 && count >= half && (checks++ % 4) == 0 && classOf(s) == result_class[r_cross])
+          return r_cross;
+        return -1;
+      };
+      auto stop = [&](const StretchResult& s) {
+        const int hit = record(s.sleeve);
+        if (hit >= 0) {
+          out.stop = Stop::Sweep;
+          out.hit = hit;
+          return true;
+        }
+        if (o.early_merge && s.rounds % 4 == 0) {
+          const int k = matcher.find(s.points, s.length, kept, committed);
+          if (k >= 0) {
+            out.stop = Stop::Near;
+            out.hit = k;
+            return true;
+          }
+        }
+        return false;
+      };
+      core::Stopwatch ring_clock;
+      out.s = stretchRing(mesh, ir.sleeve, diag, o.stretch, stop);
+      SPDLOG_TRACE("ring {} (branch {}): {:.4f} -> {:.4f} m in {} rounds, {} portals, stop {}, collapsed {}, {:.2f} ms",
+                   w0 + i, ir.arc, ir.length, out.s.length, out.s.rounds, out.s.sleeve.portals.size(),
+                   static_cast<int>(out.stop), out.s.collapsed, ring_clock.elapsedMs());
+      (void)ring_clock;
+      if (out.stop == Stop::None) record(out.s.sleeve);  // the last strip is swept too
+    });
+    // Commit in order.
+    core::Stopwatch msw;
+    for (int i = 0; i < w1 - w0; ++i) {
+      const InitialRing& ir = initial[w0 + i];
+      WaveResult& wr = res[i];
+      int result = -1;
+      if (wr.stop == Stop::Sweep) {
+        result = wr.hit;
+        ++st.stopped_early;
+        const int k = result_kept[result];
+        if (k < 0) {
+          ++st.collapsed;
+        } else {
+          ++st.merged;
+          if (!ir.homology) kept[k].merged_isovalues.push_back(ir.isovalue);
+        }
+      } else if (wr.s.collapsed) {
+        ++st.collapsed;
+        result = static_cast<int>(result_kept.size());
+        result_kept.push_back(-1);
+        result_class.emplace_back();
+      } else {
+        int k = wr.stop == Stop::Near ? wr.hit : matcher.find(wr.s.points, wr.s.length, kept, kept.size());
+        if (k >= 0) {
+          ++st.merged;
+          if (wr.stop == Stop::Near) ++st.stopped_early;
+          Candidate& c = kept[k];
+          if (!ir.homology) c.merged_isovalues.push_back(ir.isovalue);
+          if (wr.stop == Stop::None && wr.s.length < c.ring.length) {  // keep the shortest of the pair
+            c.ring = std::move(wr.s);
+            c.initial_length = ir.length;
+            c.isovalue = ir.isovalue;
+            c.homology = ir.homology;
+            c.box = RingMatcher::boxOf(c.ring.points);
+          }
+          result = kept_result[k];
+        } else {
+          Candidate c;
+          c.initial_length = ir.length;
+          c.isovalue = ir.isovalue;
+          c.homology = ir.homology;
+          if (!ir.homology) c.merged_isovalues.push_back(ir.isovalue);
+          c.box = RingMatcher::boxOf(wr.s.points);
+          c.ring = std::move(wr.s);
+          result = static_cast<int>(result_kept.size());
+          result_kept.push_back(static_cast<int>(kept.size()));
+          result_class.push_back(classOf(c.ring.sleeve));
+          kept_result.push_back(result);
+          kept.push_back(std::move(c));
+        }
+      }
+      markFaces(wr.swept, ir.arc, result);
+    }
+    st.merge_ms += msw.elapsedMs();
+    if (progress) progress->update(w1, "stretching rings");
+  }
+  return kept;
+}
+
+std::vector<Candidate> settleAll(const SurfaceMesh& mesh, std::vector<Candidate> rings, const PlannerOptions& o,
+                                 double diag, int threads, StepStats& st, std::vector<int>* descents,
+                                 std::vector<char>* stable) {
+  const int n = static_cast<int>(rings.size());
+  std::vector<StabilityResult> res(n);
+  parallelFor(n, threads, [&](int i, int) {
+    if (rings[i].ring.converged)
+      res[i] = settleRing(mesh, rings[i].ring, diag, o.stretch, o.stability);
+    else
+      res[i].stable = false;  // unconverged: not tested, kept as it is
+  });
+  const RingMatcher matcher(o.merge_tolerance * diag);
+  std::vector<Candidate> out;
+  descents->clear();
+  stable->clear();
+  core::Stopwatch msw;
+  for (int i = 0; i < n; ++i) {
+    if (res[i].collapsed) {
+      ++st.unstable;
+      continue;
+    }
+    Candidate c = std::move(rings[i]);
+    if (res[i].descents > 0) {
+      ++st.descended;
+      c.ring = std::move(res[i].ring);
+      c.box = RingMatcher::boxOf(c.ring.points);
+    }
+    const int k = matcher.find(c.ring.points, c.ring.length, out, out.size());
+    if (k >= 0) {
+      ++st.merged;
+      Candidate& t = out[k];
+      t.merged_isovalues.insert(t.merged_isovalues.end(), c.merged_isovalues.begin(), c.merged_isovalues.end());
+      if (c.ring.length < t.ring.length) {
+        std::swap(t.ring, c.ring);
+        t.box = c.box;
+        t.initial_length = c.initial_length;
+        t.isovalue = c.isovalue;
+        t.homology = c.homology;
+        (*descents)[k] = res[i].descents;
+        (*stable)[k] = res[i].stable;
+      }
+      continue;
+    }
+    descents->push_back(res[i].descents);
+    stable->push_back(res[i].stable);
+    out.push_back(std::move(c));
+  }
+  st.merge_ms += msw.elapsedMs();
+  return out;
+}
+
+}  // namespace ropecage::rings::detail
