@@ -167,6 +167,31 @@ TriangleSoup spool(double flange_radius, double neck_radius, double height, int 
   return revolveProfile(profile, 0.0, h, segments);
 }
 
+TriangleSoup dumbbell(double bulb_radius, double neck_radius, double gap, int rings, int segments) {
+  const double Rb = bulb_radius, rn = neck_radius;
+  requireSegments(segments, "dumbbell");
+  if (!(rn > 0) || !(Rb > rn) || !std::isfinite(Rb))
+    throw std::invalid_argument("dumbbell: need 0 < neck_radius < bulb_radius");
+  if (!(gap > 0) || !std::isfinite(gap)) throw std::invalid_argument("dumbbell: gap must be > 0");
+  if (rings < 3) throw std::invalid_argument("dumbbell: rings must be >= 3");
+  const int n = rings % 2 == 1 ? rings : rings + 1;
+  const double d = 2 * Rb + gap, c1 = Rb, c2 = Rb + d, zm = Rb + 0.5 * d, height = 2 * Rb + d;
+  const double c = 4 * (Rb - rn) / (d * d);
+  auto radius = [&](double z) {
+    auto sphere = [&](double centre) { return std::sqrt(std::max(0.0, Rb * Rb - (z - centre) * (z - centre))); };
+    double r = std::max(sphere(c1), sphere(c2));
+    if (z > c1 && z < c2) r = std::max(r, rn + c * (z - zm) * (z - zm));
+    return r;
+  };
+  std::vector<std::pair<double, double>> profile;
+  profile.reserve(n);
+  for (int i = 1; i <= n; ++i) {
+    const double z = i == (n + 1) / 2 ? zm : height * i / (n + 1);
+    profile.emplace_back(i == (n + 1) / 2 ? rn : radius(z), z);
+  }
+  return revolveProfile(profile, 0.0, height, segments);
+}
+
 TriangleSoup torus(double major_radius, double minor_radius, int major_segments, int minor_segments, const Vec3& axis) {
   const double R = major_radius, r = minor_radius;
   requireSegments(major_segments, "torus");

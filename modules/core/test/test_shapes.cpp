@@ -169,6 +169,32 @@ TEST(Shapes, SpoolRejectsBadArguments) {
   EXPECT_THROW(shapes::spool(1.0, 0.4, 2.0, 8, 2), std::invalid_argument);
 }
 
+TEST(Shapes, DumbbellStandsOnZ0WithExactNeckRing) {
+  const double Rb = 0.03, rn = 0.01, gap = 0.04;
+  const auto soup = shapes::dumbbell(Rb, rn, gap, 80, 64);
+  const SurfaceMesh m(soup.points, soup.triangles);
+  EXPECT_EQ(m.genus(), 0);
+  EXPECT_GT(m.signedVolume(), 0);
+  const auto box = m.bbox();
+  EXPECT_NEAR(box.min.z(), 0.0, 1e-12);
+  EXPECT_NEAR(box.max.z(), 4 * Rb + gap, 1e-12);
+  EXPECT_NEAR(box.max.x(), Rb, 1e-3);  // the bulbs' equators (up to the ring spacing)
+  // One ring of vertices lies on the neck circle, and nothing between the bulbs is thinner.
+  const double zm = 2 * Rb + gap / 2;
+  int on_neck = 0;
+  for (const auto& p : m.positions()) {
+    const double r = std::hypot(p.x(), p.y());
+    if (std::abs(p.z() - zm) < 1e-12) {
+      ++on_neck;
+      EXPECT_NEAR(r, rn, 1e-12);
+    }
+    if (p.z() > Rb && p.z() < 3 * Rb + gap) EXPECT_GE(r, rn - 1e-12);
+  }
+  EXPECT_EQ(on_neck, 64);
+  EXPECT_THROW(shapes::dumbbell(0.01, 0.02, 0.04, 80, 64), std::invalid_argument);
+  EXPECT_THROW(shapes::dumbbell(0.03, 0.01, 0.0, 80, 64), std::invalid_argument);
+}
+
 TEST(Shapes, TorusGenus1AndVolume) {
   const double R = 1.0, r = 0.3;
   const double exact = 2 * kPi * kPi * R * r * r;

@@ -33,6 +33,21 @@ TriangleSoup revolution(const std::function<double(double)>& radius, double z0, 
 /// 0 < r < R, h > 0, rings >= 1, segments >= 3.
 TriangleSoup spool(double flange_radius, double neck_radius, double height, int rings, int segments);
 
+/// Dumbbell standing on z = 0 along +z: two spheres of radius Rb ("bulbs")
+/// centred on the axis at z = Rb and z = Rb + d, d = 2·Rb + gap (gap = the
+/// distance between the spheres along the axis), joined between their
+/// centres by a smooth neck r(z) = rn + c·(z − zm)² with zm = Rb + d/2 (the
+/// neck's height) and c = 4·(Rb − rn)/d², which meets the bulbs' radius at
+/// their centres. Profile r(z) = the largest of the two spheres' radii there
+/// and (between the centres) the neck's; height 4·Rb + gap. Profile rings
+/// uniform in z strictly inside (0, height); `rings` is rounded up to an odd
+/// number so that one ring lies exactly on the neck circle (z = zm, radius
+/// rn), the strict minimum of the profile between the bulbs. Known answers:
+/// neck girth 2π·rn, each bulb's girth (the escape width of a loop around
+/// the neck, on either side) 2π·Rb. Throws std::invalid_argument unless
+/// 0 < rn < Rb, gap > 0, rings >= 3, segments >= 3.
+TriangleSoup dumbbell(double bulb_radius, double neck_radius, double gap, int rings, int segments);
+
 /// Torus with tube radius r around a circle of radius R. `axis` is the
 /// direction of the torus' symmetry axis; "upright" (standing on its rim
 /// like a wheel) is axis = x with up = z. Lowest point at z = -(R + r).
