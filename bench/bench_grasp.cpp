@@ -1,13 +1,15 @@
-// Google Benchmark of the grasp planner (Algorithm 1 + caging tests + FCL
-// collision and clearance): 20 rings × 32 samples on the elephant subdivided
-// twice (88 928 faces). Single-threaded. Run:
+// Google Benchmark of the grasp planner (frames from the rings, approach
+// cone, closing the hand, stand-off search with FCL, the section tests of
+// every candidate and the waists' section sweeps, clearance, ranking): 20
+// rings × 32 samples on the elephant subdivided twice (88 928 faces).
+// Single-threaded. Run:
 //   build/bench/bench_grasp --benchmark_counters_tabular=true
 //
 // The rings come from rings::planRings on the same mesh (set-up, not timed).
 // The object is scaled to the size of a toy (longest side 0.25 m) so that
-// the default soft gripper fits around its legs, trunk and ears: most
-// candidates then pass the caging tests and reach the collision checks,
-// which are what this measures.
+// the default soft gripper fits around its legs, trunk and ears: many
+// candidates then reach the section tests and the collision checks, which
+// are what this measures.
 #include <benchmark/benchmark.h>
 
 #include <map>
@@ -50,24 +52,34 @@ const Scene& scene() {
 void report(benchmark::State& state, const grasp::GraspResult& res, const std::map<std::string, double>& step) {
   const Scene& s = scene();
   std::map<std::string, int> why;
-  for (const auto& g : res.grasps) ++why[g.accepted ? "accepted" : g.reason.substr(0, g.reason.find(':'))];
+  int sectioned = 0;
+  for (const auto& g : res.grasps) {
+    ++why[g.accepted ? "accepted" : g.reason.substr(0, g.reason.find(':'))];
+    sectioned += g.enclosed_pieces >= 0;
+  }
   state.counters["faces"] = s.mesh.numFaces();
   state.counters["rings"] = s.rings.size();
   state.counters["candidates"] = res.grasps.size();
+  state.counters["sectioned"] = sectioned;  // candidates that reached the section test
   state.counters["accepted"] = why["accepted"];
+  state.counters["distinct"] = res.distinct;
+  state.counters["below"] = why["approach from below"];
+  state.counters["no_close"] = why["gripper cannot close"];
   state.counters["object_coll"] = why["object collision"];
   state.counters["table_coll"] = why["table collision"];
   state.counters["not_caging"] = why["not caging"];
+  state.counters["too_long"] = why["loop too long"];
+  state.counters["hole"] = why["hole too small"];
   for (const auto& [k, v] : step) state.counters[k + "_ms"] = v / state.iterations();
 }
 
-/// One-shot planGrasps: BVH build included. `fcl_fit`: FCL's default BVH fitter instead of the fast one.
+/// One-shot planGrasps: checker and slicer builds included. `fcl_fit`: FCL's default BVH fitter instead of the fast one.
 void oneShot(benchmark::State& state, const std::string& gripper_file, bool fcl_fit) {
   const Scene& s = scene();
   const auto gripper = gripper_file.empty() ? grasp::GripperModel{}
                                             : grasp::loadGripper(std::string(ROPECAGE_CONFIG_DIR) + gripper_file);
   grasp::GraspOptions options;
-  options.fast_bvh_fit = !fcl_fit;
+  options.collision.fast_bvh_fit = !fcl_fit;
   grasp::GraspResult res;
   std::map<std::string, double> step;
   for (auto _ : state) {
@@ -77,7 +89,7 @@ void oneShot(benchmark::State& state, const std::string& gripper_file, bool fcl_
   report(state, res, step);
 }
 
-/// Stateful GraspPlanner: BVH built once outside the loop (the LCM stage's case).
+/// Stateful GraspPlanner: checker and slicer built once outside the loop (the LCM stage's case).
 void stateful(benchmark::State& state) {
   const Scene& s = scene();
   const grasp::GraspPlanner planner(s.mesh, core::Vec3::UnitZ(), s.ground, grasp::GripperModel{});
@@ -88,7 +100,8 @@ void stateful(benchmark::State& state) {
     for (const auto& st : res.timings.steps) step[st.first] += st.second;
   }
   report(state, res, step);
-  state.counters["bvh_once_ms"] = planner.bvhBuildMs();
+  state.counters["checker_once_ms"] = planner.checkerBuildMs();
+  state.counters["slicer_once_ms"] = planner.slicerBuildMs();
 }
 
 }  // namespace

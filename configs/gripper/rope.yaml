@@ -1,36 +1,39 @@
-# A rope (0.56 m, 6 mm thick) used as a caging "gripper": a thin closed loop
-# laid around the ring and pulled tight (paper §V, rope experiments).
+# A rope (0.56 m, 6 mm thick) used as a caging "gripper": a loop laid around
+# the ring and pulled tight towards the hand that holds its tail (paper §V,
+# rope experiments). Model: modules/grasp/include/ropecage/grasp/rope.hpp.
+# Every key is required; unknown keys, wrong types and invalid values are
+# rejected with the key's name. Metres, degrees.
 #
-# How the loop maps onto the two-finger model (see grasp/planner.hpp):
-#   * palm   = the back of the loop, the straight piece of rope held by the
-#              hand across the opening: rope-thick along x_p and z_p, as wide
-#              as the open loop plus both sides (max_opening + 2·thickness);
-#   * finger = each side of the loop (half of the rest of the rope), as thick
-#              and as wide as the rope;
-#   * max_opening = the loop laid open to its width (here 0.15 m);
-#   * curl   = a rope bends freely: the sides may close all the way across the
-#              opening (curl = max_opening);
-#   * the two "fingertips" are where the sides meet behind the ring; the
-#     model's fingertip gap (|tau_0 − tau_1|, which must stay below the ring's
-#     extent) is the part of the loop the two-finger model leaves open —
-#     the real loop is closed there, so tau_tip is just one rope thickness.
-# Rope length ≈ palm.y + 2·finger.length = 0.162 + 0.4 ≈ 0.56 m. Metres.
+# The loop: its centre line is the convex hull of the ring's outline (in the
+# ring's local plane) and the knot where the tail leaves it, grown by the
+# rope's radius, with the knot placed so that the loop has the length
+# L + play × (W − L) for a ring of length L caging loops shorter than W
+# (its escape width), L × (1 + play) for a linked ring (any length cages). The tail runs straight
+# from the knot to the hand; the stand-off is measured from the knot.
+type: rope
 name: rope
 
-palm:
-  x: 0.006
-  y: 0.162
-  z: 0.006
+rope:
+  length: 0.56     # whole rope, loop and tail; > 0
+  diameter: 0.006  # > 0
+  play: 0.25       # tightened this far from the ring's length (0) towards its escape width (1); in [0, 2] (>= 1: a loose loop)
 
-finger:
-  length: 0.2
-  width: 0.006
-  thickness: 0.006
-  max_opening: 0.15
-  curl: 0.15
+hand:              # the hand that holds the tail: a box whose front face is centred on p_g
+  x: 0.03          # depth along x_p; > 0
+  y: 0.04          # span along y_p; > 0
+  z: 0.03          # height along z_p; > 0
 
-thresholds:
-  tau_g: 0.005
-  tau_f: 0.15
-  tau_tip: 0.006
-  samples_per_ring: 32
+placement:         # common to every gripper kind (see soft_two_finger.yaml)
+  samples_per_ring: 32  # in [3, 1024]
+  min_standoff: 0.01    # first tail length tried between the knot and the hand; >= 0
+  standoff_step: 0.01   # > 0
+  max_standoff: 0.1     # >= min_standoff, at most 256 steps
+
+reach:
+  max_approach_up_deg: 10  # in [-90, 90]
+  wrist_radius: 0.025      # the wrist / arm behind the hand; > 0
+  wrist_length: 0.15       # > 0
+
+ranking:
+  nms_distance: 0.01   # >= 0
+  nms_angle_deg: 15    # in [0, 180]

@@ -248,19 +248,48 @@ json ringJson(const ComponentPlan& cp, const rings::PlannedRing& ring) {
 json graspJson(const grasp::Grasp& g) {
   json rot = json::array();
   for (int r = 0; r < 3; ++r) rot.push_back({g.rotation(r, 0), g.rotation(r, 1), g.rotation(r, 2)});
+  json loop = json::array();
+  for (const Vec3& p : g.hand_loop) loop.push_back(vec(p));
   json j{{"ring", g.ring},
          {"sample", g.sample},
+         {"cage", rings::toString(g.cage)},
+         {"rank", g.rank},
+         {"score", g.score},
+         {"accepted", g.accepted},
          {"position", vec(g.position)},
          {"rotation", rot},
          {"quaternion", {g.quaternion.x(), g.quaternion.y(), g.quaternion.z(), g.quaternion.w()}},
          {"fingertips", {vec(g.fingertips[0]), vec(g.fingertips[1])}},
          {"approach", vec(g.approach)},
+         {"approach_up_deg", num(g.approach_up_deg)},
          {"ring_point", vec(g.ring_point)},
-         {"score", g.score},
-         {"accepted", g.accepted},
+         {"ring_depth", num(g.ring_depth)},
+         {"standoff", num(g.standoff)},
+         {"tip_depth", num(g.tip_depth)},
+         {"hand_loop", loop},
+         {"loop_length", num(g.loop_length)},
+         {"escape_width", num(g.escape_width)},
+         {"slack", num(g.slack)},
+         {"enclosed_pieces", g.enclosed_pieces},
+         {"crossed_pieces", g.crossed_pieces},
+         {"shrink", g.shrink},
+         {"frame_from_normals", g.frame_from_normals},
          {"clearance", num(g.clearance)}};
+  if (g.suppressed_by >= 0) j["suppressed_by"] = g.suppressed_by;
   if (!g.accepted) j["reason"] = g.reason;
   return j;
+}
+
+json graspRingJson(const grasp::RingSummary& s) {
+  return {{"ring", s.ring},
+          {"cage", rings::toString(s.cage)},
+          {"length", s.length},
+          {"escape_width", num(s.escape_width)},
+          {"loop_length", num(s.loop_length)},
+          {"candidates", s.candidates},
+          {"accepted", s.accepted},
+          {"best_rank", s.best_rank},
+          {"summary", s.line}};
 }
 
 }  // namespace
@@ -329,17 +358,23 @@ json toJson(const PlanReport& r, const PlanConfig& config) {
   j["up"] = vec(r.up);
   if (config.grasps) {
     const auto& gm = config.gripper;
-    j["gripper"] = {{"name", gm.name},
-                    {"palm", {gm.palm.x, gm.palm.y, gm.palm.z}},
-                    {"finger", {{"length", gm.finger.length},
-                                {"width", gm.finger.width},
-                                {"thickness", gm.finger.thickness},
-                                {"max_opening", gm.finger.max_opening},
-                                {"curl", gm.finger.curl}}},
-                    {"thresholds", {{"tau_g", gm.thresholds.tau_g},
-                                    {"tau_f", gm.thresholds.tau_f},
-                                    {"tau_tip", gm.thresholds.tau_tip},
-                                    {"samples_per_ring", gm.thresholds.samples_per_ring}}}};
+    json dims = json::object();
+    for (const auto& [key, value] : gm.hand->parameters()) dims[key] = value;
+    j["gripper"] = {{"type", gm.type()},
+                    {"name", gm.name},
+                    {"dimensions", dims},
+                    {"reach", gm.hand->reach()},
+                    {"placement", {{"samples_per_ring", gm.placement.samples_per_ring},
+                                   {"min_standoff", gm.placement.min_standoff},
+                                   {"standoff_step", gm.placement.standoff_step},
+                                   {"max_standoff", gm.placement.max_standoff}}},
+                    {"approach", {{"max_approach_up_deg", gm.reach.max_approach_up_deg},
+                                  {"wrist_radius", gm.reach.wrist_radius},
+                                  {"wrist_length", gm.reach.wrist_length}}},
+                    {"ranking", {{"nms_distance", gm.ranking.nms_distance},
+                                 {"nms_angle_deg", gm.ranking.nms_angle_deg}}},
+                    {"options", {{"collision_checker", config.grasp.collision_checker},
+                                 {"sweep_levels", config.grasp.sweep_levels}}}};
   }
   const auto& p = config.planner;
   j["options"] = {{"load", {{"weld", config.load.weld}, {"weld_tolerance", config.load.weld_tolerance}}},
@@ -413,8 +448,15 @@ json toJson(const PlanReport& r, const PlanConfig& config) {
       json gs = json::array();
       for (const auto& g : cp.grasps.grasps) gs.push_back(graspJson(g));
       c["grasps"] = gs;
+      json gr = json::array();
+      for (const auto& s : cp.grasps.rings) gr.push_back(graspRingJson(s));
+      c["grasp_rings"] = gr;
       c["grasp_status"] = cp.grasps.status;
       c["grasps_accepted"] = cp.grasps.accepted;
+      c["grasps_distinct"] = cp.grasps.distinct;
+      json gt = json::object();
+      for (const auto& st : cp.grasps.timings.steps) gt[st.first] = st.second;
+      c["grasp_timings_ms"] = gt;
       t["grasps"] = cp.grasps.timings.total();
     }
     c["timings_ms"] = t;
@@ -467,24 +509,38 @@ void writeRingsPly(const std::string& path, const PlanReport& r) {
 namespace ropecage::pipeline {
 
 void writeGraspsPly(const std::string& path, const PlanReport& r) {
-  size_t n = 0;
-  for (const auto& cp : r.components) n += cp.grasps.grasps.size();
-  std::ofstream out(path);
-  if (!out) throw InputError(path + ": cannot open the file for writing");
-  out << "ply\nformat ascii 1.0\ncomment ropecage grasps: hand position p_g to fingertips f_0, f_1 and ring point "
-         "p_r; green = accepted, red = rejected\nelement vertex "
-      << 4 * n << "\nproperty double x\nproperty double y\nproperty double z\nproperty uchar red\nproperty uchar "
-                  "green\nproperty uchar blue\nelement edge "
-      << 3 * n << "\nproperty int vertex1\nproperty int vertex2\nend_header\n";
-  out.precision(17);
+  // Per candidate: its hand loop (a closed polyline) and the approach line
+  // from the hand position p_g to the ring point p_r.
+  size_t nv = 0, ne = 0;
   for (const auto& cp : r.components)
     for (const auto& g : cp.grasps.grasps) {
-      const char* c = g.accepted ? " 40 200 60\n" : " 220 40 40\n";
-      for (const Vec3& p : {g.position, g.fingertips[0], g.fingertips[1], g.ring_point})
-        out << p.x() << ' ' << p.y() << ' ' << p.z() << c;
+      nv += g.hand_loop.size() + 2;
+      ne += g.hand_loop.size() + 1;
     }
-  for (size_t i = 0; i < n; ++i)
-    out << 4 * i << ' ' << 4 * i + 1 << '\n' << 4 * i << ' ' << 4 * i + 2 << '\n' << 4 * i << ' ' << 4 * i + 3 << '\n';
+  std::ofstream out(path);
+  if (!out) throw InputError(path + ": cannot open the file for writing");
+  out << "ply\nformat ascii 1.0\ncomment ropecage grasps: per candidate its closed hand loop and the approach line "
+         "p_g -> p_r; green = accepted and distinct, yellow = accepted but suppressed, red = rejected\nelement vertex "
+      << nv << "\nproperty double x\nproperty double y\nproperty double z\nproperty uchar red\nproperty uchar "
+               "green\nproperty uchar blue\nproperty int grasp\nelement edge "
+      << ne << "\nproperty int vertex1\nproperty int vertex2\nend_header\n";
+  out.precision(17);
+  int id = 0;
+  for (const auto& cp : r.components)
+    for (const auto& g : cp.grasps.grasps) {
+      const char* c = g.rank >= 0 ? " 40 200 60 " : g.accepted ? " 230 200 40 " : " 220 40 40 ";
+      for (const Vec3& p : g.hand_loop) out << p.x() << ' ' << p.y() << ' ' << p.z() << c << id << '\n';
+      for (const Vec3& p : {g.position, g.ring_point}) out << p.x() << ' ' << p.y() << ' ' << p.z() << c << id << '\n';
+      ++id;
+    }
+  size_t base = 0;
+  for (const auto& cp : r.components)
+    for (const auto& g : cp.grasps.grasps) {
+      const size_t n = g.hand_loop.size();
+      for (size_t i = 0; i < n; ++i) out << base + i << ' ' << base + (i + 1) % n << '\n';
+      out << base + n << ' ' << base + n + 1 << '\n';
+      base += n + 2;
+    }
   if (!out) throw InputError(path + ": write failed");
 }
 

@@ -1,6 +1,8 @@
 #include "ropecage/grasp/frame.hpp"
 
 #include <algorithm>
+
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <sstream>
 
@@ -80,6 +82,65 @@ HandFrame handFrame(const Vec3& n_r, const Vec3& n_next, const Vec3& tangent, do
   f.rotation.col(0) = x;
   f.rotation.col(1) = y;
   f.rotation.col(2) = z;
+  return f;
+}
+
+namespace {
+
+/// Normal of the least-squares plane of P[first..first+count) (cyclic), or
+/// zero when the points are (nearly) collinear. `centroid` receives their mean.
+Vec3 planeNormal(const std::vector<RingSample>& P, int first, int count, Vec3& centroid) {
+  const int n = static_cast<int>(P.size());
+  centroid.setZero();
+  for (int j = 0; j < count; ++j) centroid += P[((first + j) % n + n) % n].position;
+  centroid /= count;
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (int j = 0; j < count; ++j) {
+    const Vec3 d = P[((first + j) % n + n) % n].position - centroid;
+    cov += d * d.transpose();
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+  es.computeDirect(cov);  // eigenvalues ascending
+  const Eigen::Vector3d ev = es.eigenvalues();
+  if (!(ev[2] > 0) || ev[1] < 1e-6 * ev[2]) return Vec3::Zero();
+  return es.eigenvectors().col(0).normalized();
+}
+
+}  // namespace
+
+HandFrame ringFrame(const std::vector<RingSample>& P, int k, double parallel_tolerance) {
+  const int n = static_cast<int>(P.size());
+  if (n < 3) throw InputError("ringFrame: need at least 3 samples (got " + std::to_string(n) + ")");
+  const Vec3& p = P[k].position;
+  Vec3 t = P[(k + 1) % n].position - P[(k + n - 1) % n].position;
+  const int half = std::max(1, n / 4);
+  Vec3 centroid;
+  Vec3 z = planeNormal(P, k - half, 2 * half + 1, centroid);
+  if (z.isZero()) z = planeNormal(P, 0, n, centroid);
+  if (z.isZero() || !(t.norm() > 0)) {
+    const HandFrame f = handFrame(P[k].normal, P[(k + 1) % n].normal, P[k].tangent, parallel_tolerance);
+    HandFrame g = f;
+    g.degenerate = true;
+    return g;
+  }
+  const Vec3 y = t.normalized();
+  z = z - z.dot(y) * y;
+  if (!(z.norm() > 1e-9)) {  // the tangent is normal to the plane: no frame from it
+    HandFrame g = handFrame(P[k].normal, P[(k + 1) % n].normal, P[k].tangent, parallel_tolerance);
+    g.degenerate = true;
+    return g;
+  }
+  z.normalize();
+  Vec3 x = y.cross(z);
+  const double into = (centroid - p).dot(x);
+  if (into < 0 || (into == 0 && x.dot(P[k].normal) < 0)) {
+    x = -x;
+    z = -z;
+  }
+  HandFrame f;
+  f.rotation.col(0) = x;
+  f.rotation.col(1) = y;
+  f.rotation.col(2) = x.cross(y);
   return f;
 }
 

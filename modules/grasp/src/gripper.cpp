@@ -2,16 +2,20 @@
 
 #include <cmath>
 #include <iomanip>
-#include <set>
 #include <sstream>
+#include <stdexcept>
 
 #include <yaml-cpp/yaml.h>
+
+#include "ropecage/grasp/rope.hpp"
+#include "ropecage/grasp/soft_two_finger.hpp"
+#include "yaml_keys.hpp"
 
 namespace ropecage::grasp {
 
 using core::InputError;
 
-namespace {
+namespace detail {
 
 std::string num(double x) {
   std::ostringstream o;
@@ -19,9 +23,10 @@ std::string num(double x) {
   return o.str();
 }
 
-void requirePositive(double x, const std::string& key) {
-  if (!std::isfinite(x)) throw InputError("gripper: '" + key + "' must be finite (got " + num(x) + ")");
-  if (!(x > 0)) throw InputError("gripper: '" + key + "' must be > 0 (got " + num(x) + ")");
+std::string num3(double x) {
+  std::ostringstream o;
+  o << std::setprecision(3) << x;
+  return o.str();
 }
 
 std::string describe(const YAML::Node& n) {
@@ -31,103 +36,176 @@ std::string describe(const YAML::Node& n) {
   return "null";
 }
 
-/// One mapping of the file: every key required, unknown keys rejected.
-class Section {
- public:
-  /// Unknown keys are rejected first (a misspelt key is reported as unknown, not as the key it misses).
-  Section(const YAML::Node& root, const std::string& name, const std::set<std::string>& keys) : name_(name) {
-    const YAML::Node n = root[name];
-    if (!n) throw InputError("gripper: missing key '" + name + "'");
-    if (!n.IsMap()) throw InputError("gripper: '" + name + "' must be a mapping (got " + describe(n) + ")");
-    node_ = n;
-    rejectUnknown(node_, keys, name_ + ".");
+void rejectUnknown(const YAML::Node& node, const std::set<std::string>& known, const std::string& prefix) {
+  for (const auto& kv : node) {
+    const std::string k = kv.first.as<std::string>();
+    if (known.count(k)) continue;
+    std::string list;
+    for (const auto& x : known) list += (list.empty() ? "" : ", ") + x;
+    throw InputError("gripper: unknown key '" + prefix + k + "' (known: " + list + ")");
   }
-  double number(const std::string& key) {
-    const YAML::Node n = at(key);
-    try {
-      if (n.IsScalar()) return n.as<double>();
-    } catch (const YAML::Exception&) {
-    }
-    throw InputError("gripper: '" + name_ + "." + key + "' must be a number (got " + describe(n) + ")");
-  }
-  int integer(const std::string& key) {
-    const YAML::Node n = at(key);
-    try {
-      if (n.IsScalar()) return n.as<int>();
-    } catch (const YAML::Exception&) {
-    }
-    throw InputError("gripper: '" + name_ + "." + key + "' must be an integer (got " + describe(n) + ")");
-  }
-  static void rejectUnknown(const YAML::Node& node, const std::set<std::string>& known, const std::string& prefix) {
-    for (const auto& kv : node) {
-      const std::string k = kv.first.as<std::string>();
-      if (known.count(k)) continue;
-      std::string list;
-      for (const auto& x : known) list += (list.empty() ? "" : ", ") + x;
-      throw InputError("gripper: unknown key '" + prefix + k + "' (known: " + list + ")");
-    }
-  }
+}
 
- private:
-  YAML::Node at(const std::string& key) {
-    const YAML::Node n = node_[key];
-    if (!n) throw InputError("gripper: missing key '" + name_ + "." + key + "'");
-    return n;
+// Unknown keys are rejected first (a misspelt key is reported as unknown, not as the key it misses).
+Keys::Keys(const YAML::Node& root, const std::string& name, const std::set<std::string>& keys) : name_(name) {
+  const YAML::Node n = root[name];
+  if (!n) throw InputError("gripper: missing key '" + name + "'");
+  if (!n.IsMap()) throw InputError("gripper: '" + name + "' must be a mapping (got " + describe(n) + ")");
+  node_ = n;
+  rejectUnknown(node_, keys, name_ + ".");
+}
+
+YAML::Node Keys::at(const std::string& key) const {
+  const YAML::Node n = node_[key];
+  if (!n) throw InputError("gripper: missing key '" + name_ + "." + key + "'");
+  return n;
+}
+
+double Keys::number(const std::string& key) const {
+  const YAML::Node n = at(key);
+  try {
+    if (n.IsScalar()) return n.as<double>();
+  } catch (const YAML::Exception&) {
   }
-  std::string name_;
-  YAML::Node node_;
-};
+  throw InputError("gripper: '" + name_ + "." + key + "' must be a number (got " + describe(n) + ")");
+}
+
+int Keys::integer(const std::string& key) const {
+  const YAML::Node n = at(key);
+  try {
+    if (n.IsScalar()) return n.as<int>();
+  } catch (const YAML::Exception&) {
+  }
+  throw InputError("gripper: '" + name_ + "." + key + "' must be an integer (got " + describe(n) + ")");
+}
+
+void requirePositive(double x, const std::string& key) {
+  if (!std::isfinite(x)) throw InputError("gripper: '" + key + "' must be finite (got " + num(x) + ")");
+  if (!(x > 0)) throw InputError("gripper: '" + key + "' must be > 0 (got " + num(x) + ")");
+}
+
+void requireNonNegative(double x, const std::string& key) {
+  if (!std::isfinite(x) || x < 0) throw InputError("gripper: '" + key + "' must be finite and >= 0 (got " + num(x) + ")");
+}
+
+void requireRange(double x, double lo, double hi, const std::string& key) {
+  if (!(x >= lo && x <= hi))
+    throw InputError("gripper: '" + key + "' must be in [" + num(lo) + ", " + num(hi) + "] (got " + num(x) + ")");
+}
+
+}  // namespace detail
+
+namespace detail {
+// Defined with the kinds (soft_two_finger.cpp, rope.cpp).
+void addSoftTwoFinger(GripperKindRegistry& registry);
+void addRope(GripperKindRegistry& registry);
+}  // namespace detail
+
+GripperModel::GripperModel() : hand(makeSoftTwoFinger({})) {}
+
+void validateGripper(const GripperModel& g) {
+  using namespace detail;
+  if (g.name.empty()) throw InputError("gripper: 'name' must not be empty");
+  if (!g.hand) throw InputError("gripper: no hand model");
+  const auto& p = g.placement;
+  if (p.samples_per_ring < 3 || p.samples_per_ring > 1024)
+    throw InputError("gripper: 'placement.samples_per_ring' must be in [3, 1024] (got " +
+                     std::to_string(p.samples_per_ring) + ")");
+  requireNonNegative(p.min_standoff, "placement.min_standoff");
+  requirePositive(p.standoff_step, "placement.standoff_step");
+  requireNonNegative(p.max_standoff, "placement.max_standoff");
+  if (p.max_standoff < p.min_standoff)
+    throw InputError("gripper: 'placement.max_standoff' (" + num(p.max_standoff) +
+                     ") must be >= 'placement.min_standoff' (" + num(p.min_standoff) + ")");
+  if ((p.max_standoff - p.min_standoff) / p.standoff_step > 256)
+    throw InputError("gripper: 'placement.max_standoff' − 'placement.min_standoff' must be at most 256 × "
+                     "'placement.standoff_step' (got " +
+                     num((p.max_standoff - p.min_standoff) / p.standoff_step) + " steps)");
+  requireRange(g.reach.max_approach_up_deg, -90, 90, "reach.max_approach_up_deg");
+  requirePositive(g.reach.wrist_radius, "reach.wrist_radius");
+  requirePositive(g.reach.wrist_length, "reach.wrist_length");
+  requireNonNegative(g.ranking.nms_distance, "ranking.nms_distance");
+  requireRange(g.ranking.nms_angle_deg, 0, 180, "ranking.nms_angle_deg");
+}
+
+void GripperKindRegistry::add(const std::string& type, std::vector<std::string> keys, Factory factory) {
+  if (!kinds_.emplace(type, Entry{std::move(keys), std::move(factory)}).second)
+    throw std::logic_error("gripper kind '" + type + "' registered twice");
+}
+
+const GripperKindRegistry::Entry& GripperKindRegistry::at(const std::string& type) const {
+  const auto it = kinds_.find(type);
+  if (it == kinds_.end()) {
+    std::string known;
+    for (const auto& kv : kinds_) known += (known.empty() ? "" : ", ") + kv.first;
+    throw InputError("gripper: unknown type '" + type + "' (known: " + known + ")");
+  }
+  return it->second;
+}
+
+const std::vector<std::string>& GripperKindRegistry::keys(const std::string& type) const { return at(type).keys; }
+
+std::shared_ptr<const Gripper> GripperKindRegistry::create(const std::string& type, const YAML::Node& root) const {
+  return at(type).factory(root);
+}
+
+std::vector<std::string> GripperKindRegistry::names() const {
+  std::vector<std::string> n;
+  for (const auto& kv : kinds_) n.push_back(kv.first);
+  return n;
+}
+
+GripperKindRegistry& gripperKinds() {
+  static GripperKindRegistry* registry = [] {
+    auto* r = new GripperKindRegistry();
+    detail::addSoftTwoFinger(*r);
+    detail::addRope(*r);
+    return r;
+  }();
+  return *registry;
+}
+
+namespace {
 
 GripperModel fromNode(const YAML::Node& root, const std::string& source) {
+  using namespace detail;
   if (!root || root.IsNull()) throw InputError("gripper: '" + source + "' is empty");
-  if (!root.IsMap()) throw InputError("gripper: '" + source + "' must be a mapping (name, palm, finger, thresholds)");
-  Section::rejectUnknown(root, {"name", "palm", "finger", "thresholds"}, "");
+  if (!root.IsMap())
+    throw InputError("gripper: '" + source + "' must be a mapping (type, name, placement, reach, ranking, …)");
+  const YAML::Node type = root["type"];
+  if (!type) {
+    std::string kinds;
+    for (const auto& n : gripperKinds().names()) kinds += (kinds.empty() ? "" : ", ") + n;
+    throw InputError("gripper: missing key 'type' (one of: " + kinds + ")");
+  }
+  if (!type.IsScalar()) throw InputError("gripper: 'type' must be a string (got " + describe(type) + ")");
+  const std::vector<std::string>& kind_keys = gripperKinds().keys(type.Scalar());
+  std::set<std::string> known{"type", "name", "placement", "reach", "ranking"};
+  known.insert(kind_keys.begin(), kind_keys.end());
+  rejectUnknown(root, known, "");
   GripperModel g;
   const YAML::Node name = root["name"];
   if (!name) throw InputError("gripper: missing key 'name'");
   if (!name.IsScalar()) throw InputError("gripper: 'name' must be a string (got " + describe(name) + ")");
   g.name = name.Scalar();
-  Section palm(root, "palm", {"x", "y", "z"});
-  g.palm.x = palm.number("x");
-  g.palm.y = palm.number("y");
-  g.palm.z = palm.number("z");
-  Section finger(root, "finger", {"length", "width", "thickness", "max_opening", "curl"});
-  g.finger.length = finger.number("length");
-  g.finger.width = finger.number("width");
-  g.finger.thickness = finger.number("thickness");
-  g.finger.max_opening = finger.number("max_opening");
-  g.finger.curl = finger.number("curl");
-  Section th(root, "thresholds", {"tau_g", "tau_f", "tau_tip", "samples_per_ring"});
-  g.thresholds.tau_g = th.number("tau_g");
-  g.thresholds.tau_f = th.number("tau_f");
-  g.thresholds.tau_tip = th.number("tau_tip");
-  g.thresholds.samples_per_ring = th.integer("samples_per_ring");
+  const Keys placement(root, "placement", {"samples_per_ring", "min_standoff", "standoff_step", "max_standoff"});
+  g.placement.samples_per_ring = placement.integer("samples_per_ring");
+  g.placement.min_standoff = placement.number("min_standoff");
+  g.placement.standoff_step = placement.number("standoff_step");
+  g.placement.max_standoff = placement.number("max_standoff");
+  const Keys reach(root, "reach", {"max_approach_up_deg", "wrist_radius", "wrist_length"});
+  g.reach.max_approach_up_deg = reach.number("max_approach_up_deg");
+  g.reach.wrist_radius = reach.number("wrist_radius");
+  g.reach.wrist_length = reach.number("wrist_length");
+  const Keys ranking(root, "ranking", {"nms_distance", "nms_angle_deg"});
+  g.ranking.nms_distance = ranking.number("nms_distance");
+  g.ranking.nms_angle_deg = ranking.number("nms_angle_deg");
+  g.hand = gripperKinds().create(type.Scalar(), root);
   validateGripper(g);
   return g;
 }
 
 }  // namespace
-
-void validateGripper(const GripperModel& g) {
-  if (g.name.empty()) throw InputError("gripper: 'name' must not be empty");
-  requirePositive(g.palm.x, "palm.x");
-  requirePositive(g.palm.y, "palm.y");
-  requirePositive(g.palm.z, "palm.z");
-  requirePositive(g.finger.length, "finger.length");
-  requirePositive(g.finger.width, "finger.width");
-  requirePositive(g.finger.thickness, "finger.thickness");
-  requirePositive(g.finger.max_opening, "finger.max_opening");
-  requirePositive(g.finger.curl, "finger.curl");
-  requirePositive(g.thresholds.tau_g, "thresholds.tau_g");
-  requirePositive(g.thresholds.tau_f, "thresholds.tau_f");
-  requirePositive(g.thresholds.tau_tip, "thresholds.tau_tip");
-  if (!(g.thresholds.tau_f < g.finger.length))
-    throw InputError("gripper: 'thresholds.tau_f' (" + num(g.thresholds.tau_f) + ") must be smaller than 'finger.length' (" +
-                     num(g.finger.length) + ")");
-  if (g.thresholds.samples_per_ring < 3)
-    throw InputError("gripper: 'thresholds.samples_per_ring' must be >= 3 (got " +
-                     std::to_string(g.thresholds.samples_per_ring) + ")");
-}
 
 GripperModel gripperFromYaml(const std::string& text, const std::string& source) {
   YAML::Node root;

@@ -101,14 +101,59 @@ TEST(HandFrame, ParallelNormalsUseTheTangent) {
   expectRightHandedOrthonormal(h.rotation, "scaled");
 }
 
-// Every sample of every ring of the real meshes: R_p orthonormal and
-// right-handed, x_p the sample's normal, z_p ∥ n_next × n_r (or the tangent
-// rule), p_g and the fingertips exactly as in Algorithm 1.
-TEST(HandFrame, OrthonormalRightHandedOnRealMeshes) {
+// A circle in a tilted plane: y_p along the tangent, z_p the plane's normal,
+// x_p towards the centre — whatever the normals say.
+TEST(RingFrame, CircleInATiltedPlane) {
+  const Vec3 c(0.1, -0.2, 0.3);
+  const Vec3 a = Vec3(1, 2, 3).normalized(), b = a.unitOrthogonal(), d = a.cross(b);
+  std::vector<Vec3> pts, normals;
+  const int n = 64;  // samples fall on vertices
+  for (int k = 0; k < n; ++k) {
+    const double t = 2 * M_PI * k / n;
+    pts.push_back(c + 0.05 * (std::cos(t) * b + std::sin(t) * d));
+    normals.push_back(Vec3(0.3, -1, 0.2));  // wrong on purpose: the frame must not use them
+  }
+  const auto P = grasp::sampleRing(makeRing(pts, normals), 32);
+  for (int k = 0; k < 32; ++k) {
+    const auto f = grasp::ringFrame(P, k);
+    EXPECT_FALSE(f.degenerate);
+    expectRightHandedOrthonormal(f.rotation, "sample " + std::to_string(k));
+    const Vec3 x = f.rotation.col(0), y = f.rotation.col(1), z = f.rotation.col(2);
+    EXPECT_NEAR(std::abs(z.dot(a)), 1.0, 1e-9) << k;
+    EXPECT_NEAR(x.dot((c - P[k].position).normalized()), 1.0, 1e-9) << k;
+    const Vec3 tangent = (P[(k + 1) % 32].position - P[(k + 31) % 32].position).normalized();
+    EXPECT_NEAR(y.dot(tangent), 1.0, 1e-12) << k;
+  }
+}
+
+// A ring along a crease (the spool's barrel–flange corner): vertex normals
+// halfway between the barrel's and the flange's tilt Algorithm 1's frame by
+// 45°; the frame from the ring stays in the ring's plane.
+TEST(RingFrame, StaysInTheRingsPlaneAtACrease) {
+  std::vector<Vec3> pts, normals;
+  const int n = 64;
+  for (int k = 0; k < n; ++k) {
+    const double t = 2 * M_PI * k / n;
+    const Vec3 radial(std::cos(t), std::sin(t), 0);
+    pts.push_back(0.03 * radial);
+    normals.push_back((-radial - Vec3::UnitZ()).normalized());  // inward, halfway between barrel and flange
+  }
+  const auto P = grasp::sampleRing(makeRing(pts, normals), 32);
+  for (int k = 0; k < 32; ++k) {
+    const Vec3 x_ring = grasp::ringFrame(P, k).rotation.col(0);
+    const Vec3 x_alg1 = grasp::handFrame(P[k].normal, P[(k + 1) % 32].normal, P[k].tangent).rotation.col(0);
+    EXPECT_NEAR(x_ring.z(), 0.0, 1e-12) << k;
+    EXPECT_NEAR(std::acos(std::clamp(x_alg1.dot(x_ring), -1.0, 1.0)) * 180 / M_PI, 45.0, 1e-6) << k;
+  }
+}
+
+// Every sample of every ring of the real meshes: the frame is orthonormal and
+// right-handed, y_p runs along the ring, x_p points into it, and the planner
+// uses exactly this frame.
+TEST(RingFrame, OrthonormalAndAlongTheRingOnRealMeshes) {
   const std::string dir = std::string(ROPECAGE_DATA_DIR) + "/meshes/";
   const grasp::GripperModel gripper;
-  const auto& th = gripper.thresholds;
-  const int S = th.samples_per_ring;
+  const int S = gripper.placement.samples_per_ring;
   for (const std::string name : {"eight", "pipe", "handle", "elephant"}) {
     const auto soup = core::loadMesh(dir + name + ".off").soup;
     const core::SurfaceMesh mesh(soup.points, soup.triangles);
@@ -117,40 +162,28 @@ TEST(HandFrame, OrthonormalRightHandedOnRealMeshes) {
     double ground = std::numeric_limits<double>::infinity();
     for (const Vec3& p : mesh.positions()) ground = std::min(ground, p.z());
     const auto res = grasp::planGrasps(mesh, plan.rings, Vec3::UnitZ(), ground, gripper);
-    ASSERT_EQ(res.grasps.size(), plan.rings.size() * S) << name;
     std::vector<std::vector<grasp::RingSample>> samples;
     for (const auto& ring : plan.rings) samples.push_back(grasp::sampleRing(ring, S));
-    int degenerate = 0;
+    int checked = 0;
     for (const auto& g : res.grasps) {
-      ASSERT_GE(g.sample, 0) << name;
       const std::string what = name + " ring " + std::to_string(g.ring) + " sample " + std::to_string(g.sample);
+      const auto& P = samples[g.ring];
+      const auto f = grasp::ringFrame(P, g.sample);
+      EXPECT_LT((f.rotation - g.rotation).norm(), 1e-12) << what;
       expectRightHandedOrthonormal(g.rotation, what);
       EXPECT_LT((g.quaternion.toRotationMatrix() - g.rotation).norm(), 1e-9) << what;
-      EXPECT_NEAR(g.quaternion.norm(), 1.0, 1e-12) << what;
-      const auto& P = samples[g.ring];
-      const auto& s = P[g.sample];
-      const Vec3 n_next = P[(g.sample + 1) % S].normal;
-      EXPECT_LT((g.rotation.col(0) - s.normal).norm(), 1e-12) << what;
-      EXPECT_LT((g.approach - s.normal).norm(), 1e-12) << what;
-      EXPECT_LT((g.ring_point - s.position).norm(), 1e-12) << what;
-      const Vec3 z = n_next.cross(s.normal);
-      if (g.degenerate_frame) {
-        ++degenerate;
-        EXPECT_LT(z.norm(), 1e-6) << what;
-      } else {
-        EXPECT_LT((g.rotation.col(2) - z.normalized()).norm(), 1e-9) << what;
-      }
-      EXPECT_LT((g.position - (s.position - th.tau_g * g.rotation.col(0))).norm(), 1e-12) << what;
-      double vmax = -1e300, vmin = 1e300;
-      for (const auto& q : P) {
-        vmax = std::max(vmax, (q.position - s.position).dot(g.rotation.col(1)));
-        vmin = std::min(vmin, (q.position - s.position).dot(g.rotation.col(1)));
-      }
-      const Vec3 f0 = s.position + th.tau_f * g.rotation.col(0) + (vmax - th.tau_tip) * g.rotation.col(1);
-      const Vec3 f1 = s.position + th.tau_f * g.rotation.col(0) + (vmin + th.tau_tip) * g.rotation.col(1);
-      EXPECT_LT((g.fingertips[0] - f0).norm(), 1e-12) << what;
-      EXPECT_LT((g.fingertips[1] - f1).norm(), 1e-12) << what;
+      EXPECT_LT((g.ring_point - P[g.sample].position).norm(), 1e-12) << what;
+      EXPECT_LT((g.approach - g.rotation.col(0)).norm(), 1e-12) << what;
+      if (g.frame_from_normals) continue;
+      const Vec3 tangent = (P[(g.sample + 1) % S].position - P[(g.sample + S - 1) % S].position).normalized();
+      EXPECT_NEAR(g.rotation.col(1).dot(tangent), 1.0, 1e-12) << what;
+      // Into the ring: towards the centroid of the half ring around the sample.
+      Vec3 centroid = Vec3::Zero();
+      for (int j = -S / 4; j <= S / 4; ++j) centroid += P[(g.sample + j + S) % S].position;
+      centroid /= (2 * (S / 4) + 1);
+      EXPECT_GT(g.rotation.col(0).dot(centroid - g.ring_point), 0) << what;
+      ++checked;
     }
-    EXPECT_EQ(degenerate, 0) << name << ": smooth rings should not need the tangent rule";
+    EXPECT_GT(checked, 0) << name;
   }
 }

@@ -1,6 +1,10 @@
 // ropecage/grasp/frame.hpp — the geometric steps of Algorithm 1 (Kwok et al.,
 // "Rope Caging and Grasping", ICRA 2016): even sampling of a ring with its
-// inward normals, and the hand frame R_p = [x_p y_p z_p] at a sample.
+// inward normals, the paper's hand frame R_p = [x_p y_p z_p] from the
+// normals, and the frame the planner uses instead, from the ring's own
+// geometry (its tangent and local plane): vertex normals tilt the hand at
+// creases (a ring along a barrel–flange corner has normals halfway between
+// the two faces), the ring's plane does not.
 #pragma once
 
 #include <string>
@@ -34,7 +38,9 @@ std::vector<RingSample> sampleRing(const rings::PlannedRing& ring, int count);
 
 struct HandFrame {
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  ///< R_p = [x_p y_p z_p], orthonormal, det +1
-  /// n_next ∥ n_r (|n_next × n_r| < parallel_tolerance): z_p came from the tangent.
+  /// handFrame: n_next ∥ n_r (|n_next × n_r| < parallel_tolerance), z_p came
+  /// from the tangent. ringFrame: the ring's plane was degenerate, the frame
+  /// came from the normals (handFrame).
   bool degenerate = false;
 };
 
@@ -49,5 +55,16 @@ struct HandFrame {
 /// x_p, any unit vector orthogonal to x_p is used for z_p.
 /// `n_r` must be non-zero (it is normalised).
 HandFrame handFrame(const Vec3& n_r, const Vec3& n_next, const Vec3& tangent, double parallel_tolerance = 1e-6);
+
+/// The hand frame at sample k of the ring's samples P, from the ring's
+/// geometry: y_p = the ring's tangent at P[k] (central difference of the
+/// neighbouring samples); z_p = the normal of the least-squares plane of the
+/// samples within a quarter of the ring on either side of k (half the ring),
+/// made orthogonal to y_p; x_p = y_p × z_p, the signs chosen so that x_p
+/// points from P[k] towards those samples' centroid (into the ring; the
+/// approach). When those samples are (nearly) collinear the whole ring's plane
+/// is used; when that is degenerate too, handFrame() from the normals
+/// (`degenerate` = true). Requires P.size() >= 3.
+HandFrame ringFrame(const std::vector<RingSample>& P, int k, double parallel_tolerance = 1e-6);
 
 }  // namespace ropecage::grasp

@@ -1,62 +1,69 @@
-// ropecage/grasp/planner.hpp — caging grasps from stretched rings: Algorithm 1
-// of Kwok et al., "Rope Caging and Grasping", ICRA 2016 (§IV), with a caging
-// test, collision checking against the object and the support plane (FCL),
-// clearance and ranking.
+// ropecage/grasp/planner.hpp — caging grasps from stretched rings: Algorithm
+// 1 of Kwok et al., "Rope Caging and Grasping", ICRA 2016 (§IV), with the
+// caging claim of every grasp made checkable (issue 11): the closed hand
+// loop as geometry, evidence from the object's cross-section, placement from
+// the ring, reachability, and a ranking by what each ring cages.
 //
-// For every ring, `samples_per_ring` samples (p_r, n_r) evenly spaced by arc
-// length (frame.hpp). At each sample, with n_next the next sample's normal:
-// R_g = R_p = [x_p y_p z_p] (handFrame), hand position p_g = p_r − tau_g·x_p,
-// fingertips f_i = p_r + tau_f·x_p + tau_i·y_p with
-// tau_0 = max_{p∈P} (p − p_r)·y_p − tau_tip and
-// tau_1 = min_{p∈P} (p − p_r)·y_p + tau_tip (P = the ring's samples).
+// Per ring (rings::PlannedRing; its `cage` says what it can cage):
+//   * cage None: no candidates; the ring's summary line says why.
+//   * Waist: its escape width W = min over its two sides of the ring
+//     planner's isocurve-sweep width (ring length + that side's escape
+//     margin) and of a planar-section sweep: sections parallel to the ring's
+//     plane, stepped away from the ring on each side (GraspOptions::
+//     sweep_levels per side, to the end of the object), following the piece
+//     the ring lies on; the side's width is the largest convex-hull perimeter
+//     met. Both are upper bounds of the true width (the least loop length
+//     that slips off), the smaller is the tighter.
+//   * `samples_per_ring` samples (frame.hpp), and at each sample p_r:
+//     1. frame from the ring (ringFrame): y_p the tangent, x_p the approach in
+//        the ring's local plane, z_p its normal;
+//     2. approach cone: x_p·up ≤ sin(max_approach_up_deg) — else
+//        "approach from below: 34° upward > 10°";
+//     3. the ring's outline in the hand plane; the gripper closes around it
+//        (Gripper::close: fingertips at the ring's depth along x_p plus the
+//        tip margin; the rope tightened to Gripper::loopLength) — else the
+//        gripper's reason ("gripper cannot close: needs opening …");
+//     4. stand-off search: min_standoff, + standoff_step, … ≤ max_standoff,
+//        until the hand's body parts (palm / hand, rope tail) and the wrist —
+//        a cylinder of wrist_radius × wrist_length behind the hand along
+//        −x_p — meet neither the table nor the object (CollisionChecker).
+//        Failing that: "object collision: palm hits the object at every
+//        stand-off from 0.003 to 0.05 m" / "table collision: wrist under the
+//        table …", or, when the fingers stop reaching past the ring first,
+//        "object collision: palm hits the object up to stand-off 0.011 m, and
+//        from 0.015 m the gripper cannot close: …";
+//     5. caging evidence: the mesh sliced by the loop plane (MeshSlicer,
+//        inside a ball around the loop) and the hand loop classified
+//        (classifyLoop): it must enclose the piece the ring lies on, and no
+//        other, and cross nothing — else "not caging: the ring's part leaves
+//        the hand's reach" / "not caging: crosses 1 part of the object" /
+//        "not caging: does not enclose the ring's part" / "not caging:
+//        encloses 2 other parts of the object";
+//     6. a Waist grasp also needs loop_length < W — else "loop too long:
+//        loop 0.27 m ≥ escape width 0.12 m";
+//     7. the loop's own parts (fingers) against the table and the object —
+//        else "table collision: finger0.distal2 under the table" or "object
+//        collision: finger1.distal3 hits the object"; on a Linked ring, when
+//        the loop passes between the ring's part and another one, the hole is
+//        measured (its extent along z_p where the loop stays clean in
+//        sections offset along z_p, and the in-plane gap) and a hole smaller
+//        than the finger is said so: "hole too small: hole 16 × 50 mm < finger
+//        width 20 mm";
+//     8. accepted. The best `clearance_ranks` distinct grasps (below) also get
+//        their clearance: the smallest distance from the hand's parts (the
+//        wrist excluded) to the object, up to `clearance_cap`.
 //
-// Closed-finger model (in the finger plane spanned by x_p, y_p through p_r,
-// coordinates u = (p − p_r)·x_p, v = (p − p_r)·y_p): finger i is mounted on
-// the palm's front face (u = −tau_g) at v = B_i = ±(max_opening + thickness)/2,
-// runs straight along x_p to its knuckle K_i = (u_k, B_i), then its curled
-// distal part is the straight chord K_i → f_i = (tau_f, tau_i) at 45°:
-// u_k = max(−tau_g, tau_f − d_i) with d_i = |B_i − tau_i| the fingertip's
-// inward travel. Collision geometry: palm box (front face centred on p_g) and,
-// per finger, a box of thickness × width around each of the two segments.
-//
-// A candidate is *caging* when all of these hold, tested in this order (the
-// first failure is the reason "not caging: …"):
-//   1. fingertip gap |tau_0 − tau_1| < the ring's extent along y_p
-//      ("fingertip gap 0.05 >= ring extent 0.04") — Algorithm 1's closure;
-//   2. opening needed = 2·max(max v, −min v) + 2·tau_g ≤ finger.max_opening:
-//      the ring (with the gap tau_g on each side) passes between the open
-//      fingers ("needs opening 0.2 > max_opening 0.1");
-//   3. fingertip travel max_i d_i ≤ finger.curl ("fingertips must curl 0.06 >
-//      curl 0.05");
-//   4. finger length needed (u_k + tau_g) + |K_i f_i| ≤ finger.length
-//      ("fingers need length 0.1 > finger.length 0.09");
-//   5. encircling: every sample's projection (u, v) lies inside the closed
-//      finger loop, the polygon (−tau_g, B_0) → K_0 → f_0 → f_1 → K_1 →
-//      (−tau_g, B_1) through the palm front and the fingers' centre lines
-//      ("ring not inside the closed fingers: 3 of 32 samples outside, ring
-//      depth 0.07 vs fingertips at 0.06").
-// Then, in this order: "table collision" (any gripper box meets the support
-// half-space {x : up·x ≤ ground_height}), "object collision" (any gripper box
-// meets the object's BVH). The others are accepted; their clearance is the
-// smallest FCL distance from a gripper box to the object (FCL's built-in GJK
-// solver; collision queries use FCL's default, libccd).
-//
-// Score of an accepted grasp (rejected ones score 0):
-//   score = topological_weight · T + shrink_weight · S + margin_weight · M
-//           + clearance_weight · C
-// with T = 1 for a non-separating ring (a topological cage), else 0;
-// S = (initial_length − length) / max over the input rings of
-// (initial_length − length), clamped to [0, 1] (the paper's ranking of
-// rings, normalised; 0 when no ring shrank); M = m / (m + length) for a
-// separating ring with escape margin m (negative or NaN → 0; non-separating
-// rings have M = 0, T covers them; a non-simple ring, whose sides the ring
-// planner could not compute, has T = M = 0); C = min(clearance / tau_g, 1).
-// With the default weights (3, 1, 1, 0.1) every accepted grasp on a
-// non-separating ring ranks above every grasp on a separating one
-// (3 > 1 + 1 + 0.1). Scores are
-// rounded to 1e-9 (so rounding noise cannot order equal grasps). Grasps are
-// sorted accepted first, then by score (descending), then ring and sample
-// index; every candidate is kept.
+// Ranking of the accepted grasps, lexicographic: Linked before Waist; waists
+// by slack (W − loop length, in whole millimetres, larger first); then the
+// paper's shrinkage normalised by size, (initial − final length) / initial
+// length of the ring (to 1e-6, larger first); then ring and sample index.
+// Non-maximum suppression walks
+// that order: a grasp whose hand position is within nms_distance of an
+// already kept grasp *and* whose orientation is within nms_angle_deg of it
+// is suppressed (stays accepted, rank −1, `suppressed_by` = the rank of the
+// grasp that suppressed it). Kept grasps get rank 0, 1, … and score
+// (K − rank)/K (K kept); suppressed and rejected ones score 0. The list:
+// kept by rank, then suppressed, then rejected by ring and sample.
 #pragma once
 
 #include <array>
@@ -66,90 +73,114 @@
 #include <vector>
 
 #include "ropecage/core/log.hpp"
+#include "ropecage/grasp/collision.hpp"
 #include "ropecage/grasp/frame.hpp"
 #include "ropecage/grasp/gripper.hpp"
+#include "ropecage/grasp/section.hpp"
 
 namespace ropecage::grasp {
 
 struct GraspOptions {
-  /// |n_next × n_r| below this: the normals are parallel and the hand frame
-  /// comes from the ring tangent (handFrame).
-  double parallel_tolerance = 1e-6;
   /// Rings not longer than this fraction of the mesh's bounding-box diagonal
-  /// are degenerate (e.g. all points equal) and rejected as a whole.
+  /// are degenerate (e.g. all points equal): no candidates.
   double min_ring_length = 1e-9;
-  /// Compute the clearance (FCL distance) of accepted grasps; else it stays NaN.
-  bool compute_clearance = true;
-  /// Fit the object BVH's OBBRSS volumes with a cheaper fitter than FCL's
-  /// default (principal axes of the triangle centroids by a closed-form
-  /// solver, extents from every vertex, RSS = the OBB's rectangle grown by
-  /// half its thickness): same collision and distance results (the volumes
-  /// still contain every triangle), ~2.8× faster to build on 89k faces,
-  /// distance queries ~20 % slower. false = FCL's default fitter.
-  bool fast_bvh_fit = true;
-  double topological_weight = 3.0;  ///< weight of T (non-separating ring) in the score
-  double shrink_weight = 1.0;       ///< weight of S (normalised initial − final length)
-  double margin_weight = 1.0;       ///< weight of M (relative escape margin of a separating ring)
-  double clearance_weight = 0.1;    ///< weight of C (clearance / tau_g, capped at 1)
+  /// |n_next × n_r| below this: parallel normals (the fallback frame from the normals, handFrame).
+  double parallel_tolerance = 1e-6;
+  /// Measure the clearance of the best `clearance_ranks` distinct grasps, in
+  /// [0, 4096] (0: none). A hand–mesh distance costs ~2 ms on 89k faces, so
+  /// not every accepted grasp gets one; the ranking does not use it.
+  int clearance_ranks = 16;
+  /// Clearances are measured up to this (metres, > 0; +inf: exactly): a hand
+  /// this far from the object counts as clear, and the search stops early.
+  double clearance_cap = 0.02;
+  /// Planar sections per side of a waist for its escape width, in [1, 256].
+  int sweep_levels = 16;
+  /// Collision back-end, by name (collisionCheckers()).
+  std::string collision_checker = "fcl";
+  CollisionOptions collision;
 };
 
 /// Throws core::InputError naming the first invalid option.
 void validateOptions(const GraspOptions& options);
 
+inline constexpr double kInf = std::numeric_limits<double>::infinity();
+inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
 struct Grasp {
   int ring = -1;    ///< index of the ring in the input list
-  int sample = -1;  ///< index of the sample on the ring; -1 for a ring rejected as a whole
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();       ///< hand position p_g (centre of the palm's front face)
-  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();   ///< hand orientation R_g = [x_p y_p z_p] (world from hand)
-  Eigen::Quaterniond quaternion = Eigen::Quaterniond::Identity();  ///< R_g as a unit quaternion
-  std::array<Eigen::Vector3d, 2> fingertips{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};  ///< f_0, f_1
-  Eigen::Vector3d approach = Eigen::Vector3d::UnitX();      ///< approach direction x_p (towards the object)
-  double score = 0;       ///< ranking score (header comment); 0 for rejected candidates
-  bool accepted = false;  ///< caging, no table collision, no object collision
-  std::string reason;     ///< "" when accepted, else why not ("object collision", "not caging: …", …)
-  /// Smallest distance from the gripper to the object (metres) for accepted
-  /// grasps; 0 for "object collision"; NaN when not computed.
-  double clearance = std::numeric_limits<double>::quiet_NaN();
-
+  int sample = -1;  ///< index of the sample on the ring
+  rings::CageKind cage = rings::CageKind::None;  ///< what the ring cages (Linked: topological, Waist: length)
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< hand position p_g: centre of the hand's front face
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  ///< hand orientation [x_p y_p z_p] (world from hand)
+  Eigen::Quaterniond quaternion = Eigen::Quaterniond::Identity();  ///< the same as a unit quaternion
+  Eigen::Vector3d approach = Eigen::Vector3d::UnitX();  ///< x_p, from the hand towards the ring
   Eigen::Vector3d ring_point = Eigen::Vector3d::Zero();  ///< p_r, the ring sample
-  std::array<Eigen::Vector3d, 2> finger_bases{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};  ///< where the fingers leave the palm
-  std::array<Eigen::Vector3d, 2> knuckles{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};      ///< where the curled part starts
-  double tip_gap = 0;         ///< |tau_0 − tau_1| (metres)
-  double ring_extent = 0;     ///< extent of the ring's samples along y_p (metres)
-  double opening_needed = 0;  ///< 2·max(max v, −min v) + 2·tau_g (metres)
-  double curl_needed = 0;     ///< max_i d_i, inward fingertip travel (metres)
-  bool degenerate_frame = false;  ///< n_next ∥ n_r: frame from the ring tangent
+  std::array<Eigen::Vector3d, 2> fingertips{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};  ///< Closure::tips
+  /// The closed hand loop, a polygon in the loop plane (last point joins the
+  /// first); empty when the hand did not close.
+  std::vector<Eigen::Vector3d> hand_loop;
+  double loop_length = kNaN;   ///< perimeter of hand_loop (metres)
+  /// Linked: +inf; Waist: W (metres) — NaN when none of the ring's candidates
+  /// got as far as needing it (it is computed on demand, once per ring).
+  double escape_width = kNaN;
+  double slack = kNaN;         ///< escape_width − loop_length (+inf for Linked) when both are known
+  int enclosed_pieces = -1;    ///< pieces of the section inside the loop (−1: not tested)
+  int crossed_pieces = -1;     ///< section curves the loop crosses (−1: not tested)
+  double standoff = kNaN;      ///< distance from p_r back to the hand's front face (metres)
+  double tip_depth = kNaN;     ///< how far past p_r along x_p the loop closes (metres)
+  double ring_depth = kNaN;    ///< the ring's depth along x_p (metres)
+  double approach_up_deg = kNaN;  ///< how far x_p points upward (degrees above the horizontal)
+  double shrink = 0;           ///< the ring's (initial − final length) / initial length
+  bool frame_from_normals = false;  ///< the ring's plane was degenerate: frame from the normals
+  bool accepted = false;       ///< caging, reachable, collision-free
+  std::string reason;          ///< "" when accepted, else "category: detail" (header comment)
+  /// Smallest distance from the hand (without the wrist) to the object
+  /// (metres, up to GraspOptions::clearance_cap) for the best
+  /// GraspOptions::clearance_ranks distinct grasps; NaN otherwise.
+  double clearance = kNaN;
+  int rank = -1;           ///< 0 = best distinct accepted grasp; −1 for suppressed and rejected ones
+  int suppressed_by = -1;  ///< for a suppressed grasp: the rank of the kept grasp it duplicates
+  double score = 0;        ///< (K − rank)/K for kept grasps, 0 otherwise
+  std::vector<Part> parts; ///< the hand's parts in world coordinates (with the wrist) once placed
+};
+
+/// What became of one ring.
+struct RingSummary {
+  int ring = -1;
+  rings::CageKind cage = rings::CageKind::None;
+  double length = 0;           ///< ring length (metres)
+  double escape_width = kNaN;  ///< as in Grasp
+  double loop_length = kNaN;   ///< the loop length the gripper chose (rope), NaN for fixed fingers
+  int candidates = 0;
+  int accepted = 0;
+  int best_rank = -1;          ///< best rank among its grasps, −1 when none is kept
+  /// One line: "ring 3 (waist, 0.126 m, escape width 0.251 m): 29 of 32 accepted, best rank 0",
+  /// "ring 4 (none, 0.2 m): no grasp: separating with no escape margin",
+  /// "ring 8 (linked, 0.04 m): 0 of 32 accepted: 12 approach from below, 20 hole too small (hole 9 × 11 mm …)".
+  std::string line;
 };
 
 struct GraspResult {
-  std::vector<Grasp> grasps;  ///< every candidate, best first (header comment)
-  /// What happened: "no rings: nothing to grasp", "ok: 12 of 64 candidates
-  /// accepted (…)", "no grasp accepted: 64 candidates rejected (…)".
+  std::vector<Grasp> grasps;        ///< every candidate (header comment: order)
+  std::vector<RingSummary> rings;   ///< one per input ring, in input order
+  /// "no rings: nothing to grasp", "ok: 12 of 64 candidates accepted, 5 distinct (rejected: …)",
+  /// "no grasp accepted: 64 candidates rejected (…)".
   std::string status;
-  int accepted = 0;           ///< number of accepted grasps (they come first in `grasps`)
-  core::Timings timings;      ///< bvh (one-shot only), candidates, table, collision, clearance, ranking (ms)
+  int accepted = 0;  ///< accepted candidates (kept and suppressed; they come first in `grasps`)
+  int distinct = 0;  ///< kept by the non-maximum suppression (ranks 0 … distinct − 1)
+  /// checker, slicer (builds; one-shot only), rings (sampling), candidates
+  /// (the waists' section sweeps included), ranking, clearance (ms).
+  core::Timings timings;
 };
 
-/// A box of the gripper in world coordinates.
-struct OrientedBox {
-  std::string part;  ///< "palm", "finger0.proximal", "finger0.distal", …
-  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  ///< world from box; box axes are its columns
-  Eigen::Vector3d size = Eigen::Vector3d::Zero();          ///< full side lengths along the box axes
-};
-
-/// The gripper's collision boxes for a candidate in its caging configuration
-/// (palm, then per finger its proximal and distal boxes; zero-length segments
-/// are left out). Meaningless for a ring rejected as a whole (sample −1).
-std::vector<OrientedBox> gripperBoxes(const GripperModel& gripper, const Grasp& grasp);
-
-/// Stateful planner: builds the object's FCL BVH once, then plans grasps for
-/// any number of ring sets on that mesh (for the pipeline's grasp stage).
+/// Stateful planner: builds the collision checker and the slicer once, then
+/// plans grasps for any number of ring sets on that mesh (the grasp stage).
 class GraspPlanner {
  public:
-  /// `up`: unit (or any non-zero) up direction; `ground_height`: height of the
-  /// support plane along `up`. Throws core::InputError on an invalid gripper,
-  /// options, up or ground height, or an empty mesh.
+  /// `up`: non-zero up direction; `ground_height`: height of the support
+  /// plane along `up` (the table). Keeps a copy of the mesh. Throws
+  /// core::InputError on an invalid gripper, options, up or ground height, an
+  /// unknown collision checker, or an empty mesh.
   GraspPlanner(const core::SurfaceMesh& mesh, const core::Vec3& up, double ground_height, const GripperModel& gripper,
                const GraspOptions& options = {});
   ~GraspPlanner();
@@ -158,12 +189,15 @@ class GraspPlanner {
 
   GraspResult plan(const std::vector<rings::PlannedRing>& rings) const;
 
-  /// FCL queries on the planner's scene for the grasp's gripperBoxes().
+  /// Queries on the planner's scene for a grasp's `parts`.
   bool collidesWithObject(const Grasp& grasp) const;
   bool collidesWithTable(const Grasp& grasp) const;
-  double clearance(const Grasp& grasp) const;  ///< smallest distance gripper–object (metres)
+  double clearance(const Grasp& grasp) const;  ///< smallest distance of its parts to the object (metres)
+  /// The object's section by the plane of a grasp's hand loop (whole mesh).
+  Section section(const Grasp& grasp) const;
 
-  double bvhBuildMs() const;  ///< time it took to build the BVH
+  double checkerBuildMs() const;
+  double slicerBuildMs() const;
   const GripperModel& gripper() const;
   const GraspOptions& options() const;
 
@@ -173,9 +207,7 @@ class GraspPlanner {
 };
 
 /// One shot: builds a GraspPlanner and plans. An empty ring list gives an
-/// empty, valid result with status "no rings: nothing to grasp"; a ring that
-/// cannot be sampled (degenerate, inconsistent) gives one rejected entry with
-/// sample −1 and the reason.
+/// empty, valid result with status "no rings: nothing to grasp".
 GraspResult planGrasps(const core::SurfaceMesh& mesh, const std::vector<rings::PlannedRing>& rings,
                        const core::Vec3& up, double ground_height, const GripperModel& gripper,
                        const GraspOptions& options = {});

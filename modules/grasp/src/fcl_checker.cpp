@@ -1,0 +1,224 @@
+// The "fcl" collision checker: the object as an fcl::BVHModel<OBBRSS>, the
+// table as an fcl::Halfspace, boxes and cylinders as FCL shapes. Collision
+// queries use FCL's default narrow phase (libccd); distances FCL's built-in
+// GJK (GST_INDEP): ~1.6× faster than libccd for mesh–box distances and within
+// 3e-5 m of it (the clearance only ranks grasps).
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Eigenvalues>
+#include <fcl/geometry/bvh/BVH_model.h>
+#include <fcl/geometry/bvh/detail/BV_fitter_base.h>
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/cylinder.h>
+#include <fcl/geometry/shape/halfspace.h>
+#include <fcl/math/bv/OBBRSS.h>
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/distance.h>
+
+#include "fcl_checker.hpp"
+#include "ropecage/core/log.hpp"
+
+namespace ropecage::grasp::detail {
+
+namespace {
+
+/// A cheaper OBBRSS fitter than FCL's default (which runs a Jacobi eigen
+/// solver on the covariance of every node's triangles and fits a tight RSS
+/// point by point; ~2.8× slower to build on 89k faces):
+///  * axes: for a single triangle (a leaf), its longest edge, the in-plane
+///    perpendicular and its normal; otherwise the principal axes of the
+///    covariance of the triangle centroids (Eigen's closed-form 3×3 solver),
+///    largest variance first (FCL's splitter cuts along axis 0);
+///  * OBB: the min/max of every vertex projected on the axes;
+///  * RSS: the rectangle of the OBB's two larger sides at mid-thickness,
+///    swept by a sphere of half the OBB's thickness — it contains the OBB.
+/// Both volumes contain every vertex, hence every triangle (convex), so
+/// collision and distance results are FCL's own; only pruning is looser
+/// (distance queries ~20 % slower).
+class FastOBBRSSFitter : public fcl::detail::BVFitterBase<fcl::OBBRSSd> {
+ public:
+  void set(fcl::Vector3d* vertices, fcl::Triangle* triangles, fcl::BVHModelType type) override {
+    v_ = vertices;
+    t_ = triangles;
+    type_ = type;
+  }
+  void set(fcl::Vector3d* vertices, fcl::Vector3d*, fcl::Triangle* triangles, fcl::BVHModelType type) override {
+    set(vertices, triangles, type);
+  }
+  void clear() override {
+    v_ = nullptr;
+    t_ = nullptr;
+  }
+
+  fcl::OBBRSSd fit(unsigned int* prim, int n) override {
+    const bool tris = type_ == fcl::BVH_MODEL_TRIANGLES;
+    Eigen::Matrix3d axis;
+    bool have_axes = false;
+    if (tris && n == 1) {
+      const fcl::Triangle& t = t_[prim[0]];
+      const fcl::Vector3d e[3] = {v_[t[1]] - v_[t[0]], v_[t[2]] - v_[t[1]], v_[t[0]] - v_[t[2]]};
+      int k = 0;
+      for (int i = 1; i < 3; ++i)
+        if (e[i].squaredNorm() > e[k].squaredNorm()) k = i;
+      const fcl::Vector3d normal = e[0].cross(e[1]);
+      if (normal.norm() > 0 && e[k].norm() > 0) {
+        axis.col(0) = e[k].normalized();
+        axis.col(2) = normal.normalized();
+        axis.col(1) = axis.col(2).cross(axis.col(0));
+        have_axes = true;
+      }
+    }
+    if (!have_axes) {
+      double sx = 0, sy = 0, sz = 0, sxx = 0, sxy = 0, sxz = 0, syy = 0, syz = 0, szz = 0;
+      auto add = [&](const fcl::Vector3d& p) {
+        sx += p[0], sy += p[1], sz += p[2];
+        sxx += p[0] * p[0], sxy += p[0] * p[1], sxz += p[0] * p[2];
+        syy += p[1] * p[1], syz += p[1] * p[2], szz += p[2] * p[2];
+      };
+      for (int i = 0; i < n; ++i) {
+        if (tris) {
+          const fcl::Triangle& t = t_[prim[i]];
+          add((v_[t[0]] + v_[t[1]] + v_[t[2]]) / 3);
+        } else {
+          add(v_[prim[i]]);
+        }
+      }
+      const Eigen::Vector3d mean = Eigen::Vector3d(sx, sy, sz) / n;
+      Eigen::Matrix3d cov;
+      cov << sxx, sxy, sxz, sxy, syy, syz, sxz, syz, szz;
+      cov = cov / n - mean * mean.transpose();
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+      es.computeDirect(cov);  // eigenvalues in increasing order
+      axis.col(0) = es.eigenvectors().col(2).normalized();
+      const Eigen::Vector3d a1 = es.eigenvectors().col(1);
+      axis.col(1) = (a1 - a1.dot(axis.col(0)) * axis.col(0)).normalized();
+      axis.col(2) = axis.col(0).cross(axis.col(1));
+    }
+    if (!axis.allFinite() || std::abs(axis.determinant() - 1) > 1e-6) axis.setIdentity();
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    auto extend = [&](const fcl::Vector3d& p) {
+      const Eigen::Vector3d q = axis.transpose() * p;
+      lo = lo.cwiseMin(q);
+      hi = hi.cwiseMax(q);
+    };
+    for (int i = 0; i < n; ++i) {
+      if (tris) {
+        const fcl::Triangle& t = t_[prim[i]];
+        extend(v_[t[0]]);
+        extend(v_[t[1]]);
+        extend(v_[t[2]]);
+      } else {
+        extend(v_[prim[i]]);
+      }
+    }
+    fcl::OBBRSSd bv;
+    bv.obb.axis = axis;
+    bv.obb.To = axis * (0.5 * (lo + hi));
+    bv.obb.extent = 0.5 * (hi - lo);
+    bv.rss.axis = axis;
+    bv.rss.r = 0.5 * (hi[2] - lo[2]);
+    bv.rss.l[0] = hi[0] - lo[0];
+    bv.rss.l[1] = hi[1] - lo[1];
+    bv.rss.To = axis * Eigen::Vector3d(lo[0], lo[1], 0.5 * (lo[2] + hi[2]));
+    return bv;
+  }
+
+ private:
+  fcl::Vector3d* v_ = nullptr;
+  fcl::Triangle* t_ = nullptr;
+  fcl::BVHModelType type_ = fcl::BVH_MODEL_TRIANGLES;
+};
+
+fcl::Transform3d transformOf(const Part& p) {
+  fcl::Transform3d tf = fcl::Transform3d::Identity();
+  tf.linear() = p.rotation;
+  tf.translation() = p.centre;
+  return tf;
+}
+
+std::shared_ptr<fcl::CollisionGeometryd> shapeOf(const Part& p) {
+  std::shared_ptr<fcl::CollisionGeometryd> g;
+  if (p.shape == Part::Shape::Cylinder)
+    g = std::make_shared<fcl::Cylinderd>(p.size.x(), p.size.z());
+  else
+    g = std::make_shared<fcl::Boxd>(p.size);
+  g->computeLocalAABB();
+  return g;
+}
+
+class FclChecker final : public CollisionChecker {
+ public:
+  FclChecker(const core::SurfaceMesh& mesh, const TablePlane& table, const CollisionOptions& options)
+      : ground_(table.up.normalized(), table.ground_height) {
+    core::Stopwatch sw;
+    if (options.fast_bvh_fit) object_.bv_fitter = std::make_shared<FastOBBRSSFitter>();
+    std::vector<fcl::Vector3d> points(mesh.positions().begin(), mesh.positions().end());
+    std::vector<fcl::Triangle> tris;
+    tris.reserve(mesh.numFaces());
+    for (const auto& f : mesh.faces()) tris.emplace_back(f[0], f[1], f[2]);
+    object_.beginModel(static_cast<int>(tris.size()), static_cast<int>(points.size()));
+    object_.addSubModel(points, tris);
+    object_.endModel();
+    object_.computeLocalAABB();
+    ground_.computeLocalAABB();
+    build_ms_ = sw.elapsedMs();
+  }
+
+  int firstObjectContact(const std::vector<Part>& parts) const override {
+    const fcl::CollisionRequestd request;  // one contact is enough
+    const fcl::Transform3d identity = fcl::Transform3d::Identity();
+    for (size_t i = 0; i < parts.size(); ++i) {
+      const auto shape = shapeOf(parts[i]);
+      fcl::CollisionResultd result;
+      if (fcl::collide(&object_, identity, shape.get(), transformOf(parts[i]), request, result) > 0)
+        return static_cast<int>(i);
+    }
+    return -1;
+  }
+
+  int firstTableContact(const std::vector<Part>& parts) const override {
+    const fcl::CollisionRequestd request;
+    const fcl::Transform3d identity = fcl::Transform3d::Identity();
+    for (size_t i = 0; i < parts.size(); ++i) {
+      const auto shape = shapeOf(parts[i]);
+      fcl::CollisionResultd result;
+      if (fcl::collide(shape.get(), transformOf(parts[i]), &ground_, identity, request, result) > 0)
+        return static_cast<int>(i);
+    }
+    return -1;
+  }
+
+  double objectClearance(const std::vector<Part>& parts, double cap) const override {
+    fcl::DistanceRequestd request;
+    request.gjk_solver_type = fcl::GST_INDEP;
+    const fcl::Transform3d identity = fcl::Transform3d::Identity();
+    double best = cap;
+    for (const Part& p : parts) {
+      const auto shape = shapeOf(p);
+      fcl::DistanceResultd result;
+      result.min_distance = best;  // FCL only looks for pairs closer than this
+      const double d = fcl::distance(&object_, identity, shape.get(), transformOf(p), request, result);
+      best = std::min(best, std::max(d, 0.0));
+    }
+    return best;
+  }
+
+  double buildMs() const override { return build_ms_; }
+
+ private:
+  fcl::BVHModel<fcl::OBBRSSd> object_;
+  fcl::Halfspaced ground_;
+  double build_ms_ = 0;
+};
+
+}  // namespace
+
+void addFclChecker(CollisionCheckerRegistry& registry) {
+  registry.add("fcl", [](const core::SurfaceMesh& mesh, const TablePlane& table, const CollisionOptions& options) {
+    return std::make_unique<FclChecker>(mesh, table, options);
+  });
+}
+
+}  // namespace ropecage::grasp::detail
