@@ -38,6 +38,8 @@ struct HandPose {
 
 /// Everything the planner knows about one ring before its samples.
 struct RingPrep {
+  rings::CageKind cage = rings::CageKind::None;  ///< what the ring cages (its own, or inferred)
+  bool inferred = false;          ///< unclassified ring: the kind came from its caging data
   std::string no_grasp;           ///< why the ring gets no candidates ("" = it does)
   std::vector<RingSample> samples;
   bool width_known = false;       ///< escape_width / loop_length computed (on demand: the sweep costs)
@@ -164,7 +166,18 @@ Section GraspPlanner::section(const Grasp& g) const {
 
 RingPrep GraspPlanner::Impl::prepare(const rings::PlannedRing& ring) const {
   RingPrep p;
-  if (ring.cage == rings::CageKind::None) {
+  p.cage = ring.cage;
+  if (ring.cage == rings::CageKind::None && ring.cage_reason.empty()) {
+    // Never classified (a ring_t carries no cage kind yet): the ring
+    // planner's rule on the caging data it does carry.
+    p.inferred = true;
+    const auto& c = ring.caging;
+    p.cage = !c.simple ? rings::CageKind::None
+             : !c.separating ? rings::CageKind::Linked
+             : c.escape_margin > 0 ? rings::CageKind::Waist
+                                   : rings::CageKind::None;
+  }
+  if (p.cage == rings::CageKind::None) {
     p.no_grasp = ring.cage_reason.empty() ? "not a cage" : ring.cage_reason;
     return p;
   }
@@ -178,7 +191,7 @@ RingPrep GraspPlanner::Impl::prepare(const rings::PlannedRing& ring) const {
 void GraspPlanner::Impl::escapeWidth(const rings::PlannedRing& ring, RingPrep& p) const {
   if (p.width_known) return;
   p.width_known = true;
-  if (ring.cage == rings::CageKind::Linked) {
+  if (p.cage == rings::CageKind::Linked) {
     p.escape_width = kInf;
   } else {
     double w = sweepWidth(p.samples);
@@ -423,11 +436,11 @@ void GraspPlanner::Impl::candidate(const rings::PlannedRing& ring, RingPrep& pre
   }
   // 6. A length cage needs a loop shorter than what slips off.
   escapeWidth(ring, prep);
-  if (ring.cage == rings::CageKind::Waist && !std::isfinite(prep.escape_width)) {
+  if (prep.cage == rings::CageKind::Waist && !std::isfinite(prep.escape_width)) {
     g.reason = "not caging: no escape width to check the length cage against";
     return;
   }
-  if (ring.cage == rings::CageKind::Waist && !(c.loop_length < prep.escape_width)) {
+  if (prep.cage == rings::CageKind::Waist && !(c.loop_length < prep.escape_width)) {
     g.reason = "loop too long: loop " + num3(c.loop_length) + " m ≥ escape width " + num3(prep.escape_width) + " m";
     return;
   }
@@ -437,7 +450,7 @@ void GraspPlanner::Impl::candidate(const rings::PlannedRing& ring, RingPrep& pre
     return;
   }
   if (const int o = checker->firstObjectContact(loop_parts); o >= 0) {
-    if (ring.cage == rings::CageKind::Linked) g.reason = holeReason(pose, c, section, ev, ball, radius);
+    if (prep.cage == rings::CageKind::Linked) g.reason = holeReason(pose, c, section, ev, ball, radius);
     if (g.reason.empty()) g.reason = "object collision: " + loop_parts[o].name + " hits the object";
     return;
   }
@@ -496,7 +509,7 @@ void GraspPlanner::Impl::summarise(const std::vector<rings::PlannedRing>& rings,
   for (size_t i = 0; i < rings.size(); ++i) {
     RingSummary& s = r.rings[i];
     s.ring = static_cast<int>(i);
-    s.cage = rings[i].cage;
+    s.cage = preps[i].cage;
     s.length = rings[i].length;
     s.escape_width = preps[i].escape_width;
     s.loop_length = preps[i].loop_length;
@@ -516,7 +529,8 @@ void GraspPlanner::Impl::summarise(const std::vector<rings::PlannedRing>& rings,
   int none = 0, defective = 0;
   for (size_t i = 0; i < rings.size(); ++i) {
     RingSummary& s = r.rings[i];
-    std::string head = "ring " + std::to_string(i) + " (" + rings::toString(s.cage) + ", " + num3(s.length) + " m";
+    std::string head = "ring " + std::to_string(i) + " (" + rings::toString(s.cage) +
+                       (preps[i].inferred ? " from its caging data" : "") + ", " + num3(s.length) + " m";
     if (s.cage == rings::CageKind::Waist && std::isfinite(s.escape_width))
       head += ", escape width " + num3(s.escape_width) + " m";
     if (std::isfinite(s.loop_length)) head += ", loop " + num3(s.loop_length) + " m";
@@ -564,7 +578,7 @@ GraspResult GraspPlanner::plan(const std::vector<rings::PlannedRing>& rings) con
       Grasp g;
       g.ring = static_cast<int>(i);
       g.sample = k;
-      g.cage = rings[i].cage;
+      g.cage = preps[i].cage;
       g.shrink = preps[i].shrink;
       I.candidate(rings[i], preps[i], k, g);
       r.accepted += g.accepted;
@@ -575,7 +589,7 @@ GraspResult GraspPlanner::plan(const std::vector<rings::PlannedRing>& rings) con
       Grasp& g = r.grasps[j];
       g.escape_width = preps[i].escape_width;
       if (std::isfinite(g.loop_length) && preps[i].width_known)
-        g.slack = rings[i].cage == rings::CageKind::Linked ? kInf : preps[i].escape_width - g.loop_length;
+        g.slack = preps[i].cage == rings::CageKind::Linked ? kInf : preps[i].escape_width - g.loop_length;
     }
   }
   r.timings.add("candidates", sw.elapsedMs());

@@ -476,6 +476,27 @@ TEST(Grasp, EveryRingSaysWhatBecameOfIt) {
   EXPECT_NE(res.status.find("1 ring no cage, 1 degenerate ring"), std::string::npos) << res.status;
 }
 
+// A ring that was never classified (as rings arrive in a ring_t today) is
+// classified by the ring planner's rule on its caging data, and says so.
+TEST(Grasp, UnclassifiedRingsGetTheirKindFromTheirCagingData) {
+  const auto& s = spool();
+  rings::PlannedRing neck;
+  for (const auto& ring : s.plan.rings)
+    if (isNeck(ring)) neck = ring;
+  ASSERT_EQ(neck.cage, rings::CageKind::Waist);
+  rings::PlannedRing unclassified = neck;
+  unclassified.cage = rings::CageKind::None;
+  unclassified.cage_reason.clear();
+  const auto res = grasp::planGrasps(s.mesh, {unclassified}, Vec3::UnitZ(), 0.0, grasp::GripperModel{});
+  EXPECT_GT(res.accepted, 0) << res.status;
+  EXPECT_EQ(res.rings[0].cage, rings::CageKind::Waist);
+  EXPECT_EQ(res.rings[0].line.rfind("ring 0 (waist from its caging data, ", 0), 0u) << res.rings[0].line;
+  for (const auto& g : res.grasps) EXPECT_EQ(g.cage, rings::CageKind::Waist);
+  // With a reason, None means no cage.
+  unclassified.cage_reason = "separating with no escape margin";
+  EXPECT_EQ(grasp::planGrasps(s.mesh, {unclassified}, Vec3::UnitZ(), 0.0, grasp::GripperModel{}).grasps.size(), 0u);
+}
+
 TEST(Grasp, EmptyRingListGivesAnEmptyValidResult) {
   const auto& s = spool();
   const auto res = grasp::planGrasps(s.mesh, {}, Vec3::UnitZ(), 0.0, grasp::GripperModel{});

@@ -5,7 +5,11 @@
 // the ring, reachability, and a ranking by what each ring cages.
 //
 // Per ring (rings::PlannedRing; its `cage` says what it can cage):
-//   * cage None: no candidates; the ring's summary line says why.
+//   * cage None: no candidates; the ring's summary line says why. A ring that
+//     was never classified (None with an empty cage_reason — a ring_t, which
+//     does not carry the kind yet) gets the ring planner's rule on its caging
+//     data (simple and non-separating: Linked; separating with an escape
+//     margin > 0: Waist), and its summary says "from its caging data".
 //   * Waist: its escape width W = min over its two sides of the ring
 //     planner's isocurve-sweep width (ring length + that side's escape
 //     margin) and of a planar-section sweep: sections parallel to the ring's
