@@ -22,11 +22,8 @@ std::string detailOf(const std::string& reason) {
   const auto at = reason.find(": ");
   return at == std::string::npos ? reason : reason.substr(at + 2);
 }
-std::string mm(double metres) {
-  std::ostringstream o;
-  o << std::llround(metres * 1000);
-  return o.str();
-}
+/// Millimetres, three significant digits ("19.7", "44").
+std::string mm(double metres) { return num3(metres * 1000); }
 std::string plural(int n, const std::string& word) { return std::to_string(n) + " " + word + (n == 1 ? "" : "s"); }
 
 /// The hand's coordinates (u, v, w) → world.
@@ -322,6 +319,7 @@ std::string GraspPlanner::Impl::searchStandoff(const RingOutline& ring, double l
     }
     if (const int o = checker->firstObjectContact(body); o >= 0) {
       blocked = "object collision: " + body[o].name + " hits the object";
+      if (body[o].grows) return blocked + " from stand-off " + num3(s) + " m on";  // and at every larger one
       continue;
     }
     out = std::move(c);

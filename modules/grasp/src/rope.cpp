@@ -1,7 +1,10 @@
 #include "ropecage/grasp/rope.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
+#include <map>
 
 #include <yaml-cpp/yaml.h>
 
@@ -71,35 +74,14 @@ class Rope final : public Gripper {
     Closure c;
     c.loop_width = d;
     c.loop_thickness = d;
-    const std::vector<Vec2> h0 = convexHull(ring.points);
-    // Loop length (centre line) with the knot at (−t, 0): the hull of the
-    // outline and the knot, grown by the rope's radius.
-    auto loopAt = [&](double t) {
-      std::vector<Vec2> q = h0;
-      q.emplace_back(-t, 0);
-      return convexHull(q);
-    };
-    auto lengthAt = [&](double t) { return polylineLength(loopAt(t), true) + 2 * M_PI * rho; };
-    const double target = std::max(loop_length, lengthAt(0));
-    double lo = 0, hi = target;
-    for (int it = 0; it < 60 && hi - lo > 1e-7; ++it) {  // 0.1 µm
-      const double mid = 0.5 * (lo + hi);
-      (lengthAt(mid) < target ? lo : hi) = mid;
-    }
-    const double t = 0.5 * (lo + hi);
-    const std::vector<Vec2> hull = loopAt(t);
-    c.loop = grow(hull, rho);
-    c.loop_length = polylineLength(c.loop, true);
-    c.standoff = t + rho + s;
+    const Loop& loop = tightened(ring, loop_length);
+    c.loop = loop.points;
+    c.loop_length = loop.length;
+    c.tips = loop.tips;
+    c.tip_depth = loop.depth;
+    c.standoff = loop.knot + rho + s;
     c.back = -c.standoff - p_.hand.x;
-    c.tip_depth = -std::numeric_limits<double>::infinity();
-    for (const Vec2& q : c.loop) c.tip_depth = std::max(c.tip_depth, q.x());
-    // The rope leaves the ring towards the knot at the knot's two hull neighbours.
-    for (size_t i = 0; i < hull.size(); ++i)
-      if (hull[i] == Vec2(-t, 0)) {
-        c.tips = {hull[(i + 1) % hull.size()], hull[(i + hull.size() - 1) % hull.size()]};
-        break;
-      }
+    const double target = loop.target, t = loop.knot;
     const double used = target + s + rho;
     if (used > p_.rope.length) {
       c.failure = "gripper cannot close: rope too short: loop " + num3(target) + " m + tail " + num3(s + rho) +
@@ -119,12 +101,86 @@ class Rope final : public Gripper {
       tail.body = true;
       tail.centre = core::Vec3(-t - rho - 0.5 * s, 0, 0);
       tail.size = core::Vec3(s, d, d);
+      tail.grows = true;  // starts at the knot whatever the stand-off: once it meets the object it always does
       c.parts.push_back(tail);
     }
     return c;
   }
 
  private:
+  /// The tightened loop around an outline (it does not depend on the stand-off).
+  struct Loop {
+    std::vector<Vec2> outline;  ///< the key: the outline's points …
+    double asked = -1;          ///< … and the loop length asked for
+    std::vector<Vec2> points;   ///< the rope's centre line
+    double length = 0, target = 0, knot = 0, depth = 0;
+    std::array<Vec2, 2> tips{Vec2::Zero(), Vec2::Zero()};
+  };
+
+  /// Perimeter of the hull of the convex polygon h (counter-clockwise) and the point q, in O(n).
+  static double hullPerimeterWith(const std::vector<Vec2>& h, const Vec2& q, double perimeter) {
+    const size_t n = h.size();
+    if (n < 3) {
+      std::vector<Vec2> all = h;
+      all.push_back(q);
+      return polylineLength(convexHull(all), true);
+    }
+    double visible = 0;
+    int first = -1, last = -1;  // the visible chain runs over edges first … last (cyclically)
+    for (size_t i = 0; i < n; ++i) {
+      const Vec2 &a = h[i], &b = h[(i + 1) % n];
+      const bool seen = (b.x() - a.x()) * (q.y() - a.y()) - (b.y() - a.y()) * (q.x() - a.x()) < 0;
+      if (!seen) continue;
+      visible += (b - a).norm();
+      const size_t prev = (i + n - 1) % n;
+      const Vec2 &pa = h[prev], &pb = h[i];
+      const bool prev_seen = (pb.x() - pa.x()) * (q.y() - pa.y()) - (pb.y() - pa.y()) * (q.x() - pa.x()) < 0;
+      if (!prev_seen) first = static_cast<int>(i);
+      const Vec2 &na = h[(i + 1) % n], &nb = h[(i + 2) % n];
+      const bool next_seen = (nb.x() - na.x()) * (q.y() - na.y()) - (nb.y() - na.y()) * (q.x() - na.x()) < 0;
+      if (!next_seen) last = static_cast<int>((i + 1) % n);
+    }
+    if (first < 0) return perimeter;  // q inside
+    return perimeter - visible + (q - h[first]).norm() + (h[last] - q).norm();
+  }
+
+  const Loop& tightened(const RingOutline& ring, double loop_length) const {
+    // One per thread: the planner asks for the same loop at every stand-off it tries.
+    thread_local std::map<const Rope*, Loop> memo;
+    Loop& m = memo[this];
+    if (m.asked == loop_length && m.outline == ring.points) return m;
+    m.outline = ring.points;
+    m.asked = loop_length;
+    const double rho = 0.5 * p_.rope.diameter;
+    const std::vector<Vec2> h0 = convexHull(ring.points);
+    const double p0 = polylineLength(h0, true);
+    // Loop length (centre line) with the knot at (−t, 0): the hull of the
+    // outline and the knot, grown by the rope's radius.
+    auto lengthAt = [&](double t) { return hullPerimeterWith(h0, Vec2(-t, 0), p0) + 2 * M_PI * rho; };
+    m.target = std::max(loop_length, lengthAt(0));
+    double lo = 0, hi = m.target;
+    for (int it = 0; it < 60 && hi - lo > 1e-7; ++it) {  // 0.1 µm
+      const double mid = 0.5 * (lo + hi);
+      (lengthAt(mid) < m.target ? lo : hi) = mid;
+    }
+    m.knot = 0.5 * (lo + hi);
+    std::vector<Vec2> q = h0;
+    q.emplace_back(-m.knot, 0);
+    const std::vector<Vec2> hull = convexHull(q);
+    m.points = grow(hull, rho);
+    m.length = polylineLength(m.points, true);
+    m.depth = -std::numeric_limits<double>::infinity();
+    for (const Vec2& p : m.points) m.depth = std::max(m.depth, p.x());
+    // The rope leaves the ring towards the knot at the knot's two hull neighbours.
+    m.tips = {Vec2::Zero(), Vec2::Zero()};
+    for (size_t i = 0; i < hull.size(); ++i)
+      if (hull[i] == Vec2(-m.knot, 0)) {
+        m.tips = {hull[(i + 1) % hull.size()], hull[(i + hull.size() - 1) % hull.size()]};
+        break;
+      }
+    return m;
+  }
+
   RopeParams p_;
 };
 

@@ -336,11 +336,19 @@ bool crosses(const std::vector<Vec2>& loop, const Eigen::AlignedBox2d& loop_box,
   for (size_t j = 0; j < edges; ++j) {
     const Vec2& c = chain.points[j];
     const Vec2& d = chain.points[(j + 1) % n];
-    Eigen::AlignedBox2d sb(c);
-    sb.extend(d);
-    if (!sb.intersects(loop_box)) continue;
-    for (size_t i = 0; i < m; ++i)
-      if (segmentsMeet(loop[i], loop[(i + 1) % m], c, d)) return true;
+    const double xmin = std::min(c.x(), d.x()), xmax = std::max(c.x(), d.x());
+    const double ymin = std::min(c.y(), d.y()), ymax = std::max(c.y(), d.y());
+    if (xmax < loop_box.min().x() || xmin > loop_box.max().x() || ymax < loop_box.min().y() ||
+        ymin > loop_box.max().y())
+      continue;
+    for (size_t i = 0; i < m; ++i) {
+      const Vec2& a = loop[i];
+      const Vec2& b = loop[i + 1 == m ? 0 : i + 1];
+      if (std::max(a.x(), b.x()) < xmin || std::min(a.x(), b.x()) > xmax || std::max(a.y(), b.y()) < ymin ||
+          std::min(a.y(), b.y()) > ymax)
+        continue;
+      if (segmentsMeet(a, b, c, d)) return true;
+    }
   }
   return false;
 }

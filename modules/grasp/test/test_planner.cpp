@@ -224,8 +224,8 @@ TEST(Grasp, FingersWiderThanTheTorusHoleGiveNoneAndSayWhy) {
     if (g.reason.rfind("hole too small: ", 0) != 0) continue;
     ++hole;
     // "hole too small: hole N × 50 mm < finger width 60 mm", N < 60.
-    int extent = 0, gap = 0;
-    ASSERT_EQ(std::sscanf(g.reason.c_str(), "hole too small: hole %d × %d mm < finger width 60 mm", &extent, &gap), 2)
+    double extent = 0, gap = 0;
+    ASSERT_EQ(std::sscanf(g.reason.c_str(), "hole too small: hole %lf × %lf mm < finger width 60 mm", &extent, &gap), 2)
         << g.reason;
     EXPECT_LT(extent, 60) << g.reason;
     EXPECT_NEAR(gap, 50, 1) << g.reason;

@@ -33,6 +33,9 @@ struct Part {
   /// stand-off is searched. Otherwise part of the closed loop (fingers),
   /// checked once the loop has been shown to cage.
   bool body = false;
+  /// It only grows with the stand-off from a fixed start (a rope's tail from
+  /// its knot): once it meets the object it meets it at every larger stand-off.
+  bool grows = false;
 };
 
 /// `part` moved by the rigid motion x ↦ origin + rotation·x.
