@@ -42,6 +42,8 @@ rc_plan_test(config_empty_section config_empty_section)
 rc_plan_test(config_defaults config_defaults ${PROJECT_SOURCE_DIR}/configs/rings.yaml)  # configs/rings.yaml
 rc_plan_test(help help)                                     # (p)
 rc_plan_test(mesh_out mesh_out)                             # (q)
+rc_plan_test(grasps grasps ${PROJECT_SOURCE_DIR}/configs/gripper/rope.yaml)  # caging grasps, hand loops, reasons
+rc_plan_test(gripper_errors gripper_errors ${PROJECT_SOURCE_DIR}/configs/gripper/rope.yaml)  # bad gripper files
 
 # The LCM pipeline end to end, in a private network namespace (skipped when
 # one cannot be made, e.g. without root).

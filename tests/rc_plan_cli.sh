@@ -309,6 +309,51 @@ case "$CASE" in
     check 2 stderr "cannot save with extension '.stl'" -- "$RC_PLAN" "$MESHES/spool.off" --out result.json \
       --mesh-out out.stl
     ;;
+  grasps)  # grasps that cage: the true 8 cm spool of the simulated log with the rope (issue 11)
+    GRIPPERS=$(dirname "$CONFIG")  # CONFIG: a file in configs/gripper/
+    plan "$DATA/logs/sim_spool.truth.off" --up z --gripper "$GRIPPERS/rope.yaml" --grasps-ply grasps.ply
+    grep -qF "32 grasp candidate(s), 32 accepted" stdout.txt || fail "the rope does not cage the spool's neck"
+    has result.json '"grasp_status": "ok: 32 of 32 candidates accepted, [0-9]+ distinct"'
+    has result.json '"summary": "ring 0 \(waist, 0.126 m, escape width 0.25[0-9] m, loop 0.157 m\): 32 of 32 accepted, best rank 0"'
+    if [ "$HAVE_PYTHON" = 1 ]; then
+      python3 -c '
+import json, math, sys
+j = json.load(open(sys.argv[1]))
+assert j["gripper"]["type"] == "rope", j["gripper"]
+c = j["components"][0]
+g = c["grasps"]
+assert [x["rank"] for x in g[:c["grasps_distinct"]]] == list(range(c["grasps_distinct"]))
+for x in g:
+    assert x["accepted"] and x["cage"] == "waist" and x["enclosed_pieces"] == 1 and x["crossed_pieces"] == 0, x
+    assert x["loop_length"] < x["escape_width"] and abs(x["slack"] - (x["escape_width"] - x["loop_length"])) < 1e-9
+    assert len(x["hand_loop"]) >= 8 and x["approach_up_deg"] <= 10
+    L = sum(math.dist(a, b) for a, b in zip(x["hand_loop"], x["hand_loop"][1:] + x["hand_loop"][:1]))
+    assert abs(L - x["loop_length"]) < 1e-9, (L, x["loop_length"])
+' result.json || fail "grasps in result.json are wrong"
+    fi
+    [ "$(head -n 1 grasps.ply)" = "ply" ] || fail "grasps.ply does not start with 'ply'"
+    has grasps.ply '^element edge [1-9]'
+    has grasps.ply '^property int grasp$'
+    # The soft gripper's closed hand is longer than what slips over the flanges: none, and why.
+    plan "$DATA/logs/sim_spool.truth.off" --up z --gripper "$GRIPPERS/soft_two_finger.yaml"
+    grep -qF "32 grasp candidate(s), 0 accepted" stdout.txt || fail "the soft hand should not cage this neck"
+    has result.json '"grasp_status": "no grasp accepted: 32 candidates rejected \(32 loop too long\)"'
+    has result.json '"reason": "loop too long: loop 0.2[0-9]* m ≥ escape width 0.25[0-9]* m"'
+    ;;
+  gripper_errors)  # bad gripper files: exit 2 naming the file's key
+    GRIPPERS=$(dirname "$CONFIG")  # CONFIG: a file in configs/gripper/
+    sed 's/^type: rope/type: lasso/' "$GRIPPERS/rope.yaml" > lasso.yaml
+    reject "gripper: unknown type 'lasso' (known: rope, soft_two_finger)" "$MESHES/spool.off" --up x --gripper lasso.yaml
+    sed 's/^  play: 0.25 /  play: 3 /' "$GRIPPERS/rope.yaml" > loose.yaml
+    reject "gripper: 'rope.play' must be in [0, 2] (got 3)" "$MESHES/spool.off" --up x --gripper loose.yaml
+    sed 's/^  curl:/  curls:/' "$GRIPPERS/soft_two_finger.yaml" > typo.yaml
+    reject "gripper: unknown key 'finger.curls' (known: curl, length, max_opening, thickness, tip_margin, width)" \
+      "$MESHES/spool.off" --up x --gripper typo.yaml
+    sed 's/^  samples_per_ring: 32 /  samples_per_ring: 5000 /' "$GRIPPERS/soft_two_finger.yaml" > many.yaml
+    reject "gripper: 'placement.samples_per_ring' must be in [3, 1024] (got 5000)" "$MESHES/spool.off" --up x \
+      --gripper many.yaml
+    reject "gripper: cannot read 'nonexistent.yaml'" "$MESHES/spool.off" --up x --gripper nonexistent.yaml
+    ;;
   *)
     echo "unknown case '$CASE'" >&2
     exit 1
