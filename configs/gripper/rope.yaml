@@ -8,15 +8,17 @@
 # ring's local plane) and the knot where the tail leaves it, grown by the
 # rope's radius, with the knot placed so that the loop has the length
 # L + play × (W − L) for a ring of length L caging loops shorter than W
-# (its escape width), L × (1 + play) for a linked ring (any length cages). The tail runs straight
-# from the knot to the hand; the stand-off is measured from the knot.
+# (its escape width), L × (1 + play) for a linked ring (any length cages).
+# The tail runs straight from the knot to the hand; the stand-off is measured
+# from the knot.
 type: rope
 name: rope
 
 rope:
   length: 0.56     # whole rope, loop and tail; > 0
   diameter: 0.006  # > 0
-  play: 0.25       # tightened this far from the ring's length (0) towards its escape width (1); in [0, 2] (>= 1: a loose loop)
+  play: 0.25       # tightened this far from the ring's length (0) towards its escape width (1);
+                   # in [0, 2] (>= 1: a loose loop that does not cage)
 
 hand:              # the hand that holds the tail: a box whose front face is centred on p_g
   x: 0.03          # depth along x_p; > 0
