@@ -110,8 +110,9 @@ class Rope final : public Gripper {
  private:
   /// The tightened loop around an outline (it does not depend on the stand-off).
   struct Loop {
-    std::vector<Vec2> outline;  ///< the key: the outline's points …
-    double asked = -1;          ///< … and the loop length asked for
+    std::vector<Vec2> outline;  ///< the key: the outline's points, …
+    double asked = -1;          ///< … the loop length asked for …
+    double diameter = -1;       ///< … and the rope's diameter
     std::vector<Vec2> points;   ///< the rope's centre line
     double length = 0, target = 0, knot = 0, depth = 0;
     std::array<Vec2, 2> tips{Vec2::Zero(), Vec2::Zero()};
@@ -148,9 +149,10 @@ class Rope final : public Gripper {
     // One per thread: the planner asks for the same loop at every stand-off it tries.
     thread_local std::map<const Rope*, Loop> memo;
     Loop& m = memo[this];
-    if (m.asked == loop_length && m.outline == ring.points) return m;
+    if (m.asked == loop_length && m.diameter == p_.rope.diameter && m.outline == ring.points) return m;
     m.outline = ring.points;
     m.asked = loop_length;
+    m.diameter = p_.rope.diameter;
     const double rho = 0.5 * p_.rope.diameter;
     const std::vector<Vec2> h0 = convexHull(ring.points);
     const double p0 = polylineLength(h0, true);
