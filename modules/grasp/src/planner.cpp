@@ -258,21 +258,9 @@ double GraspPlanner::Impl::sweepWidth(const std::vector<RingSample>& P) const {
   return width;
 }
 
-RingOutline GraspPlanner::Impl::outline(const std::vector<RingSample>& P, const HandPose& pose) const {
-  RingOutline o;
-  for (const auto& s : P) {
-    const Vec3 d = s.position - pose.origin;
-    o.points.emplace_back(d.dot(pose.R.col(0)), d.dot(pose.R.col(1)));
-  }
-  // The object's own section around the ring (the piece the ring lies on):
-  // the hand closes around that, not only around the ring's samples.
-  Eigen::AlignedBox2d b;
-  for (const Vec2& q : o.points) b.extend(q);
-  const Vec3 centre = pose.world(b.center());
-  const double radius = 0.75 * b.diagonal().norm() + 1e-3 * diagonal;
-  const Section s = slicer->slice(pose.origin, pose.R.col(0), pose.R.col(1), centre, radius);
-  const int piece = pieceAt(s, Vec2::Zero());
-  if (piece >= 0) o.points.insert(o.points.end(), s.chains[piece].points.begin(), s.chains[piece].points.end());
+namespace {
+
+void measure(RingOutline& o) {
   o.depth = -kInf;
   o.v_min = kInf;
   o.v_max = -kInf;
@@ -281,6 +269,17 @@ RingOutline GraspPlanner::Impl::outline(const std::vector<RingSample>& P, const 
     o.v_min = std::min(o.v_min, q.y());
     o.v_max = std::max(o.v_max, q.y());
   }
+}
+
+}  // namespace
+
+RingOutline GraspPlanner::Impl::outline(const std::vector<RingSample>& P, const HandPose& pose) const {
+  RingOutline o;
+  for (const auto& s : P) {
+    const Vec3 d = s.position - pose.origin;
+    o.points.emplace_back(d.dot(pose.R.col(0)), d.dot(pose.R.col(1)));
+  }
+  measure(o);
   return o;
 }
 
@@ -336,6 +335,7 @@ std::string GraspPlanner::Impl::holeReason(const HandPose& pose, const Closure& 
   for (size_t j = 0; j < section.chains.size(); ++j) {
     const SectionChain& other = section.chains[j];
     if (static_cast<int>(j) == ev.ring_piece || static_cast<int>(j) == ev.ring_chain || other.points.size() < 2) continue;
+    if (piece.box.exteriorDistance(other.box) >= gap) continue;
     if (insidePolygon(piece.points, other.points[0])) continue;  // a hole in the ring's own piece
     gap = std::min(gap, distanceBetween(piece.points, true, other.points, other.closed));
   }
@@ -355,7 +355,7 @@ std::string GraspPlanner::Impl::holeReason(const HandPose& pose, const Closure& 
       continue;
     }
     double lo = 0, hi = half;
-    for (int it = 0; it < 6; ++it) {
+    for (int it = 0; it < 5; ++it) {  // to half a finger width / 32
       const double mid = 0.5 * (lo + hi);
       (clean(sigma * mid) ? lo : hi) = mid;
     }
@@ -388,12 +388,44 @@ void GraspPlanner::Impl::candidate(const rings::PlannedRing& ring, RingPrep& pre
   }
   // 3–4. Close around the ring's outline; search the stand-off.
   if (adjustable_loop) escapeWidth(ring, prep);  // the rope's loop length depends on it
-  const RingOutline ro = outline(P, pose);
+  RingOutline ro = outline(P, pose);
   g.ring_depth = ro.depth;
   Closure c;
   std::vector<Part> body;
   g.reason = searchStandoff(ro, prep.loop_length, pose, c, body);
   if (!g.reason.empty()) return;
+  // 5. Caging evidence from the section in the loop plane (inside a ball around the loop).
+  Section section;
+  LoopEvidence ev;
+  Vec3 ball;
+  double radius = 0;
+  auto sliceAndClassify = [&] {
+    Eigen::AlignedBox2d lb;
+    for (const Vec2& q : c.loop) lb.extend(q);
+    ball = pose.world(lb.center());
+    radius = 0.5 * lb.diagonal().norm() + 2 * c.loop_thickness + 1e-3 * diagonal;
+    section = slicer->slice(pose.origin, x, frame.rotation.col(1), ball, radius);
+    ev = classifyLoop(section, c.loop, Vec2::Zero());
+  };
+  sliceAndClassify();
+  // Where the object's own section around the ring reaches beyond the ring's
+  // samples (a ring off its plane, a bulge next to it), the hand closes around
+  // that section instead: once more, with the piece in the outline.
+  if (ev.ring_piece >= 0 && ev.ring_piece_closed) {
+    const SectionChain& piece = section.chains[ev.ring_piece];
+    Eigen::AlignedBox2d rb;
+    for (const Vec2& q : ro.points) rb.extend(q);
+    rb.min().array() -= 5e-4;
+    rb.max().array() += 5e-4;
+    if (!rb.contains(piece.box)) {
+      ro.points.insert(ro.points.end(), piece.points.begin(), piece.points.end());
+      measure(ro);
+      g.ring_depth = ro.depth;
+      g.reason = searchStandoff(ro, prep.loop_length, pose, c, body);
+      if (!g.reason.empty()) return;
+      sliceAndClassify();
+    }
+  }
   g.standoff = c.standoff;
   g.tip_depth = c.tip_depth;
   g.loop_length = c.loop_length;
@@ -405,13 +437,6 @@ void GraspPlanner::Impl::candidate(const rings::PlannedRing& ring, RingPrep& pre
     if (!p.body) loop_parts.push_back(transformed(p, pose.origin, pose.R));
   g.parts = body;
   g.parts.insert(g.parts.end(), loop_parts.begin(), loop_parts.end());
-  // 5. Caging evidence from the section in the loop plane.
-  Eigen::AlignedBox2d lb;
-  for (const Vec2& q : c.loop) lb.extend(q);
-  const Vec3 ball = pose.world(lb.center());
-  const double radius = 0.5 * lb.diagonal().norm() + 2 * c.loop_thickness + 1e-3 * diagonal;
-  const Section section = slicer->slice(pose.origin, x, frame.rotation.col(1), ball, radius);
-  const LoopEvidence ev = classifyLoop(section, c.loop, Vec2::Zero());
   g.enclosed_pieces = ev.enclosed_pieces;
   g.crossed_pieces = ev.crossed;
   if (ev.ring_piece < 0 || !ev.ring_piece_closed) {

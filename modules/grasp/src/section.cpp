@@ -316,11 +316,20 @@ double distanceToPolyline(const std::vector<Vec2>& p, bool closed, const Vec2& q
 double distanceBetween(const std::vector<Vec2>& a, bool a_closed, const std::vector<Vec2>& b, bool b_closed) {
   double best = std::numeric_limits<double>::infinity();
   const size_t na = a.size(), nb = b.size();
-  const size_t ea = a_closed ? na : na - 1, eb = b_closed ? nb : nb - 1;
   if (na < 2 || nb < 2) return best;
+  const size_t ea = a_closed ? na : na - 1, eb = b_closed ? nb : nb - 1;
+  // Segment boxes of b, to skip pairs whose boxes are already farther apart than the best so far.
+  std::vector<Eigen::AlignedBox2d> boxes(eb);
+  for (size_t j = 0; j < eb; ++j) {
+    boxes[j] = Eigen::AlignedBox2d(b[j]);
+    boxes[j].extend(b[(j + 1) % nb]);
+  }
   for (size_t i = 0; i < ea; ++i) {
     const Vec2 &p = a[i], &q = a[(i + 1) % na];
+    Eigen::AlignedBox2d pb(p);
+    pb.extend(q);
     for (size_t j = 0; j < eb; ++j) {
+      if (pb.exteriorDistance(boxes[j]) >= best) continue;
       const Vec2 &r = b[j], &s = b[(j + 1) % nb];
       if (segmentsMeet(p, q, r, s)) return 0;
       best = std::min({best, pointSegment(p, r, s), pointSegment(q, r, s), pointSegment(r, p, q), pointSegment(s, p, q)});
