@@ -623,9 +623,11 @@ GraspResult GraspPlanner::plan(const std::vector<rings::PlannedRing>& rings) con
   sw.reset();
   for (Grasp& g : r.grasps) {
     if (g.rank < 0 || g.rank >= I.options.clearance_ranks) continue;
+    // The hand's clearance: not the arm (far behind), nor a rope's tail (it
+    // leaves the knot next to the object by design).
     std::vector<Part> hand;
     for (const Part& p : g.parts)
-      if (p.name != "wrist") hand.push_back(p);  // the hand's clearance; the arm is far behind
+      if (p.name != "wrist" && !p.grows) hand.push_back(p);
     g.clearance = I.checker->objectClearance(hand, I.options.clearance_cap);
   }
   r.timings.add("clearance", sw.elapsedMs());

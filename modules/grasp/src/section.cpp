@@ -338,28 +338,82 @@ double distanceBetween(const std::vector<Vec2>& a, bool a_closed, const std::vec
   return best;
 }
 
-bool crosses(const std::vector<Vec2>& loop, const Eigen::AlignedBox2d& loop_box, const SectionChain& chain) {
-  if (!loop_box.intersects(chain.box)) return false;
-  const size_t n = chain.points.size(), m = loop.size();
-  const size_t edges = chain.closed ? n : n - 1;
-  for (size_t j = 0; j < edges; ++j) {
-    const Vec2& c = chain.points[j];
-    const Vec2& d = chain.points[(j + 1) % n];
-    const double xmin = std::min(c.x(), d.x()), xmax = std::max(c.x(), d.x());
-    const double ymin = std::min(c.y(), d.y()), ymax = std::max(c.y(), d.y());
-    if (xmax < loop_box.min().x() || xmin > loop_box.max().x() || ymax < loop_box.min().y() ||
-        ymin > loop_box.max().y())
-      continue;
+namespace {
+
+/// The edges of a closed polygon in a uniform grid over its box, so that a
+/// segment is tested only against the edges near it.
+class EdgeGrid {
+ public:
+  explicit EdgeGrid(const std::vector<Vec2>& loop) : loop_(loop) {
+    for (const Vec2& p : loop) box_.extend(p);
+    const size_t m = loop.size();
+    n_ = std::clamp(static_cast<int>(std::sqrt(static_cast<double>(m))), 1, 32);
+    const Vec2 size = (box_.max() - box_.min()).cwiseMax(1e-12);
+    inv_ = Vec2(n_ / size.x(), n_ / size.y());
+    cells_.resize(static_cast<size_t>(n_) * n_);
     for (size_t i = 0; i < m; ++i) {
-      const Vec2& a = loop[i];
-      const Vec2& b = loop[i + 1 == m ? 0 : i + 1];
-      if (std::max(a.x(), b.x()) < xmin || std::min(a.x(), b.x()) > xmax || std::max(a.y(), b.y()) < ymin ||
-          std::min(a.y(), b.y()) > ymax)
-        continue;
-      if (segmentsMeet(a, b, c, d)) return true;
+      Eigen::AlignedBox2d e(loop[i]);
+      e.extend(loop[(i + 1) % m]);
+      int x0, x1, y0, y1;
+      range(e, x0, x1, y0, y1);
+      for (int y = y0; y <= y1; ++y)
+        for (int x = x0; x <= x1; ++x) cells_[static_cast<size_t>(y) * n_ + x].push_back(static_cast<int>(i));
     }
   }
+  const Eigen::AlignedBox2d& box() const { return box_; }
+  /// Whether segment cd meets an edge of the polygon.
+  bool meets(const Vec2& c, const Vec2& d) const {
+    Eigen::AlignedBox2d sb(c);
+    sb.extend(d);
+    if (!sb.intersects(box_)) return false;
+    const size_t m = loop_.size();
+    int x0, x1, y0, y1;
+    range(sb, x0, x1, y0, y1);
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x)
+        for (int i : cells_[static_cast<size_t>(y) * n_ + x]) {
+          const Vec2& a = loop_[i];
+          const Vec2& b = loop_[(i + 1) % m];
+          if (std::max(a.x(), b.x()) < sb.min().x() || std::min(a.x(), b.x()) > sb.max().x() ||
+              std::max(a.y(), b.y()) < sb.min().y() || std::min(a.y(), b.y()) > sb.max().y())
+            continue;
+          if (segmentsMeet(a, b, c, d)) return true;
+        }
+    return false;
+  }
+
+ private:
+  /// The cells a box overlaps (clamped to the grid).
+  void range(const Eigen::AlignedBox2d& b, int& x0, int& x1, int& y0, int& y1) const {
+    auto cell = [&](double v, double lo, double inv) {
+      return std::clamp(static_cast<int>(std::floor((v - lo) * inv)), 0, n_ - 1);
+    };
+    x0 = cell(b.min().x(), box_.min().x(), inv_.x());
+    x1 = cell(b.max().x(), box_.min().x(), inv_.x());
+    y0 = cell(b.min().y(), box_.min().y(), inv_.y());
+    y1 = cell(b.max().y(), box_.min().y(), inv_.y());
+  }
+  const std::vector<Vec2>& loop_;
+  Eigen::AlignedBox2d box_;
+  int n_ = 1;
+  Vec2 inv_ = Vec2::Ones();
+  std::vector<std::vector<int>> cells_;
+};
+
+bool crossesIndexed(const EdgeGrid& grid, const SectionChain& chain) {
+  if (!grid.box().intersects(chain.box)) return false;
+  const size_t n = chain.points.size();
+  const size_t edges = chain.closed ? n : n - 1;
+  for (size_t j = 0; j < edges; ++j)
+    if (grid.meets(chain.points[j], chain.points[(j + 1) % n])) return true;
   return false;
+}
+
+}  // namespace
+
+bool crosses(const std::vector<Vec2>& loop, const SectionChain& chain) {
+  if (loop.size() < 2 || chain.points.size() < 2) return false;
+  return crossesIndexed(EdgeGrid(loop), chain);
 }
 
 LoopEvidence classifyLoop(const Section& section, const std::vector<Vec2>& loop, const Vec2& ring_point) {
@@ -392,12 +446,12 @@ LoopEvidence classifyLoop(const Section& section, const std::vector<Vec2>& loop,
     }
   }
   if (loop.size() < 3) return ev;
-  Eigen::AlignedBox2d lb;
-  for (const Vec2& p : loop) lb.extend(p);
+  const EdgeGrid grid(loop);
+  const Eigen::AlignedBox2d& lb = grid.box();
   for (size_t i = 0; i < ch.size(); ++i) {
     const SectionChain& c = ch[i];
     if (c.points.size() < 2) continue;
-    if (crosses(loop, lb, c)) {
+    if (crossesIndexed(grid, c)) {
       ++ev.crossed;
       continue;
     }

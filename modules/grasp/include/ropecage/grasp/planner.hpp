@@ -55,7 +55,7 @@
 //        width 20 mm";
 //     8. accepted. The best `clearance_ranks` distinct grasps (below) also get
 //        their clearance: the smallest distance from the hand's parts (the
-//        wrist excluded) to the object, up to `clearance_cap`.
+//        wrist and a rope's tail excluded) to the object, up to `clearance_cap`.
 //
 // Ranking of the accepted grasps, lexicographic: Linked before Waist; waists
 // by slack (W − loop length, in whole millimetres, larger first); then the
@@ -138,7 +138,7 @@ struct Grasp {
   bool frame_from_normals = false;  ///< the ring's plane was degenerate: frame from the normals
   bool accepted = false;       ///< caging, reachable, collision-free
   std::string reason;          ///< "" when accepted, else "category: detail" (header comment)
-  /// Smallest distance from the hand (without the wrist) to the object
+  /// Smallest distance from the hand (without the wrist or a rope's tail) to the object
   /// (metres, up to GraspOptions::clearance_cap) for the best
   /// GraspOptions::clearance_ranks distinct grasps; NaN otherwise.
   double clearance = kNaN;

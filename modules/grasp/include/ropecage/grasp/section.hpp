@@ -83,8 +83,9 @@ std::vector<Vec2> convexHull(std::vector<Vec2> points);
 double distanceToPolyline(const std::vector<Vec2>& points, bool closed, const Vec2& q);
 /// Smallest distance between two polylines (0 when they cross).
 double distanceBetween(const std::vector<Vec2>& a, bool a_closed, const std::vector<Vec2>& b, bool b_closed);
-/// Whether any edge of the closed polygon `loop` meets any edge of `chain`.
-bool crosses(const std::vector<Vec2>& loop, const Eigen::AlignedBox2d& loop_box, const SectionChain& chain);
+/// Whether any edge of the closed polygon `loop` meets any edge of `chain`
+/// (the loop's edges in a uniform grid: each chain segment meets only those near it).
+bool crosses(const std::vector<Vec2>& loop, const SectionChain& chain);
 
 /// What a closed hand loop holds in a section.
 struct LoopEvidence {
