@@ -10,7 +10,8 @@
 //     does not carry the kind yet) gets the ring planner's rule on its caging
 //     data (simple and non-separating: Linked; separating with an escape
 //     margin > 0: Waist), and its summary says "from its caging data".
-//   * Waist: its escape width W = min over its two sides of the ring
+//   * Waist: its escape width W (computed once, when a candidate first needs
+//     it: the rope's loop length, or step 6) = min over its two sides of the ring
 //     planner's isocurve-sweep width (ring length + that side's escape
 //     margin) and of a planar-section sweep: sections parallel to the ring's
 //     plane, stepped away from the ring on each side (GraspOptions::
@@ -23,10 +24,11 @@
 //        the ring's local plane, z_p its normal;
 //     2. approach cone: x_p·up ≤ sin(max_approach_up_deg) — else
 //        "approach from below: 34° upward > 10°";
-//     3. the ring's outline in the hand plane; the gripper closes around it
-//        (Gripper::close: fingertips at the ring's depth along x_p plus the
-//        tip margin; the rope tightened to Gripper::loopLength) — else the
-//        gripper's reason ("gripper cannot close: needs opening …");
+//     3. the ring's outline in the hand plane (its samples projected); the
+//        gripper closes around it (Gripper::close: fingertips at the ring's
+//        depth along x_p plus the tip margin; the rope tightened to
+//        Gripper::loopLength) — else the gripper's reason ("gripper cannot
+//        close: needs opening …");
 //     4. stand-off search: min_standoff, + standoff_step, … ≤ max_standoff,
 //        until the hand's body parts (palm / hand, rope tail) and the wrist —
 //        a cylinder of wrist_radius × wrist_length behind the hand along
@@ -35,11 +37,17 @@
 //        stand-off from 0.003 to 0.05 m" / "table collision: wrist under the
 //        table …", or, when the fingers stop reaching past the ring first,
 //        "object collision: palm hits the object up to stand-off 0.011 m, and
-//        from 0.015 m the gripper cannot close: …";
+//        from 0.015 m gripper cannot close: …"; a part that only grows with
+//        the stand-off (a rope's tail) ends the search when it meets the
+//        object ("object collision: rope.tail hits the object from stand-off
+//        0.07 m on");
 //     5. caging evidence: the mesh sliced by the loop plane (MeshSlicer,
 //        inside a ball around the loop) and the hand loop classified
-//        (classifyLoop): it must enclose the piece the ring lies on, and no
-//        other, and cross nothing — else "not caging: the ring's part leaves
+//        (classifyLoop). Where the section of the ring's own piece reaches
+//        beyond the ring's samples (by more than 0.5 mm), the piece joins the
+//        outline and steps 3–5 run once more, so that the hand closes around
+//        the object's actual section. The loop must enclose the piece the
+//        ring lies on, and no other, and cross nothing — else "not caging: the ring's part leaves
 //        the hand's reach" / "not caging: crosses 1 part of the object" /
 //        "not caging: does not enclose the ring's part" / "not caging:
 //        encloses 2 other parts of the object";
@@ -51,8 +59,8 @@
 //        the loop passes between the ring's part and another one, the hole is
 //        measured (its extent along z_p where the loop stays clean in
 //        sections offset along z_p, and the in-plane gap) and a hole smaller
-//        than the finger is said so: "hole too small: hole 16 × 50 mm < finger
-//        width 20 mm";
+//        than the finger is said so: "hole too small: hole 16.2 × 50 mm <
+//        finger width 20 mm";
 //     8. accepted. The best `clearance_ranks` distinct grasps (below) also get
 //        their clearance: the smallest distance from the hand's parts (the
 //        wrist and a rope's tail excluded) to the object, up to `clearance_cap`.
@@ -61,10 +69,9 @@
 // by slack (W − loop length, in whole millimetres, larger first); then the
 // paper's shrinkage normalised by size, (initial − final length) / initial
 // length of the ring (to 1e-6, larger first); then ring and sample index.
-// Non-maximum suppression walks
-// that order: a grasp whose hand position is within nms_distance of an
-// already kept grasp *and* whose orientation is within nms_angle_deg of it
-// is suppressed (stays accepted, rank −1, `suppressed_by` = the rank of the
+// Non-maximum suppression walks that order: a grasp whose hand position is
+// within nms_distance of an already kept grasp *and* whose orientation is
+// within nms_angle_deg of it is suppressed (stays accepted, rank −1, `suppressed_by` = the rank of the
 // grasp that suppressed it). Kept grasps get rank 0, 1, … and score
 // (K − rank)/K (K kept); suppressed and rejected ones score 0. The list:
 // kept by rank, then suppressed, then rejected by ring and sample.
