@@ -71,8 +71,9 @@
 // length of the ring (to 1e-6, larger first); then ring and sample index.
 // Non-maximum suppression walks that order: a grasp whose hand position is
 // within nms_distance of an already kept grasp *and* whose orientation is
-// within nms_angle_deg of it is suppressed (stays accepted, rank −1, `suppressed_by` = the rank of the
-// grasp that suppressed it). Kept grasps get rank 0, 1, … and score
+// within nms_angle_deg of it is suppressed (stays accepted, rank −1,
+// `suppressed_by` = the rank of the grasp that suppressed it). Kept grasps
+// get rank 0, 1, … and score
 // (K − rank)/K (K kept); suppressed and rejected ones score 0. The list:
 // kept by rank, then suppressed, then rejected by ring and sample.
 #pragma once
