@@ -29,8 +29,9 @@ namespace {
 /// point by point; ~2.8× slower to build on 89k faces):
 ///  * axes: for a single triangle (a leaf), its longest edge, the in-plane
 ///    perpendicular and its normal; otherwise the principal axes of the
-///    covariance of the triangle centroids (Eigen's closed-form 3×3 solver),
-///    largest variance first (FCL's splitter cuts along axis 0);
+///    covariance of the triangle centroids (Eigen's closed-form 3×3 solver;
+///    of at most 256 of them, evenly strided, for large nodes), largest
+///    variance first (FCL's splitter cuts along axis 0);
 ///  * OBB: the min/max of every vertex projected on the axes;
 ///  * RSS: the rectangle of the OBB's two larger sides at mid-thickness,
 ///    swept by a sphere of half the OBB's thickness — it contains the OBB.
@@ -39,6 +40,10 @@ namespace {
 /// (distance queries ~20 % slower).
 class FastOBBRSSFitter : public fcl::detail::BVFitterBase<fcl::OBBRSSd> {
  public:
+  /// `faces`: the model's triangles in the order they were added (FCL's own
+  /// fcl::Triangle::operator[] is an out-of-line call, too slow per access).
+  explicit FastOBBRSSFitter(const std::vector<core::Tri>& faces) : faces_(faces) {}
+
   void set(fcl::Vector3d* vertices, fcl::Triangle* triangles, fcl::BVHModelType type) override {
     v_ = vertices;
     t_ = triangles;
@@ -54,10 +59,11 @@ class FastOBBRSSFitter : public fcl::detail::BVFitterBase<fcl::OBBRSSd> {
 
   fcl::OBBRSSd fit(unsigned int* prim, int n) override {
     const bool tris = type_ == fcl::BVH_MODEL_TRIANGLES;
+    if (n > kAxisAligned) return axisAligned(prim, n, tris);
     Eigen::Matrix3d axis;
     bool have_axes = false;
     if (tris && n == 1) {
-      const fcl::Triangle& t = t_[prim[0]];
+      const core::Tri& t = faces_[prim[0]];
       const fcl::Vector3d e[3] = {v_[t[1]] - v_[t[0]], v_[t[2]] - v_[t[1]], v_[t[0]] - v_[t[2]]};
       int k = 0;
       for (int i = 1; i < 3; ++i)
@@ -77,18 +83,23 @@ class FastOBBRSSFitter : public fcl::detail::BVFitterBase<fcl::OBBRSSd> {
         sxx += p[0] * p[0], sxy += p[0] * p[1], sxz += p[0] * p[2];
         syy += p[1] * p[1], syz += p[1] * p[2], szz += p[2] * p[2];
       };
-      for (int i = 0; i < n; ++i) {
+      // The axes only orient the box (its extents below come from every
+      // vertex, so it always contains them): a strided sample of at most 256
+      // primitives is enough for them.
+      const int stride = std::max(1, n / 256);
+      int m = 0;
+      for (int i = 0; i < n; i += stride, ++m) {
         if (tris) {
-          const fcl::Triangle& t = t_[prim[i]];
+          const core::Tri& t = faces_[prim[i]];
           add((v_[t[0]] + v_[t[1]] + v_[t[2]]) / 3);
         } else {
           add(v_[prim[i]]);
         }
       }
-      const Eigen::Vector3d mean = Eigen::Vector3d(sx, sy, sz) / n;
+      const Eigen::Vector3d mean = Eigen::Vector3d(sx, sy, sz) / m;
       Eigen::Matrix3d cov;
       cov << sxx, sxy, sxz, sxy, syy, syz, sxz, syz, szz;
-      cov = cov / n - mean * mean.transpose();
+      cov = cov / m - mean * mean.transpose();
       Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
       es.computeDirect(cov);  // eigenvalues in increasing order
       axis.col(0) = es.eigenvectors().col(2).normalized();
@@ -105,7 +116,7 @@ class FastOBBRSSFitter : public fcl::detail::BVFitterBase<fcl::OBBRSSd> {
     };
     for (int i = 0; i < n; ++i) {
       if (tris) {
-        const fcl::Triangle& t = t_[prim[i]];
+        const core::Tri& t = faces_[prim[i]];
         extend(v_[t[0]]);
         extend(v_[t[1]]);
         extend(v_[t[2]]);
@@ -126,8 +137,49 @@ class FastOBBRSSFitter : public fcl::detail::BVFitterBase<fcl::OBBRSSd> {
   }
 
  private:
+  /// Nodes with more primitives than this get world-axis boxes: no
+  /// covariance, no rotation of every vertex (they are the costly ones to
+  /// fit, and their volumes prune little anyway).
+  static constexpr int kAxisAligned = 16;
+
+  /// The box of every vertex, its axes the world's ordered longest first
+  /// (FCL's splitter cuts along axis 0), right-handed.
+  fcl::OBBRSSd axisAligned(const unsigned int* prim, int n, bool tris) const {
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    for (int i = 0; i < n; ++i) {
+      if (tris) {
+        const core::Tri& t = faces_[prim[i]];
+        for (int k = 0; k < 3; ++k) {
+          lo = lo.cwiseMin(v_[t[k]]);
+          hi = hi.cwiseMax(v_[t[k]]);
+        }
+      } else {
+        lo = lo.cwiseMin(v_[prim[i]]);
+        hi = hi.cwiseMax(v_[prim[i]]);
+      }
+    }
+    const Eigen::Vector3d ext = hi - lo;
+    int a0 = 0;
+    ext.maxCoeff(&a0);
+    const int a1 = (a0 + 1) % 3, a2 = (a0 + 2) % 3;  // cyclic: right-handed
+    Eigen::Matrix3d axis = Eigen::Matrix3d::Zero();
+    axis(a0, 0) = axis(a1, 1) = axis(a2, 2) = 1;
+    const Eigen::Vector3d l(lo[a0], lo[a1], lo[a2]), h(hi[a0], hi[a1], hi[a2]);
+    fcl::OBBRSSd bv;
+    bv.obb.axis = axis;
+    bv.obb.To = 0.5 * (lo + hi);
+    bv.obb.extent = 0.5 * (h - l);
+    bv.rss.axis = axis;
+    bv.rss.r = 0.5 * (h[2] - l[2]);
+    bv.rss.l[0] = h[0] - l[0];
+    bv.rss.l[1] = h[1] - l[1];
+    bv.rss.To = axis * Eigen::Vector3d(l[0], l[1], 0.5 * (l[2] + h[2]));
+    return bv;
+  }
+
   fcl::Vector3d* v_ = nullptr;
   fcl::Triangle* t_ = nullptr;
+  const std::vector<core::Tri>& faces_;
   fcl::BVHModelType type_ = fcl::BVH_MODEL_TRIANGLES;
 };
 
@@ -153,7 +205,7 @@ class FclChecker final : public CollisionChecker {
   FclChecker(const core::SurfaceMesh& mesh, const TablePlane& table, const CollisionOptions& options)
       : ground_(table.up.normalized(), table.ground_height) {
     core::Stopwatch sw;
-    if (options.fast_bvh_fit) object_.bv_fitter = std::make_shared<FastOBBRSSFitter>();
+    if (options.fast_bvh_fit) object_.bv_fitter = std::make_shared<FastOBBRSSFitter>(mesh.faces());
     std::vector<fcl::Vector3d> points(mesh.positions().begin(), mesh.positions().end());
     std::vector<fcl::Triangle> tris;
     tris.reserve(mesh.numFaces());

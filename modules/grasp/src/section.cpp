@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <numeric>
 
 #include "ropecage/core/log.hpp"
@@ -36,12 +37,23 @@ struct Segment {
 
 }  // namespace
 
+namespace {
+/// Spreads the low 10 bits of x to every third bit (Morton code).
+std::uint32_t spread(std::uint32_t x) {
+  x &= 0x3ff;
+  x = (x | (x << 16)) & 0x030000ff;
+  x = (x | (x << 8)) & 0x0300f00f;
+  x = (x | (x << 4)) & 0x030c30c3;
+  x = (x | (x << 2)) & 0x09249249;
+  return x;
+}
+}  // namespace
+
 struct MeshSlicer::Impl {
   const core::SurfaceMesh& mesh;
   std::vector<Node> nodes;
-  std::vector<int> order;
-  std::vector<Eigen::AlignedBox3d> face_box;
-  /// Per face in `order`: its corners, its box, its edges (contiguous for the traversal).
+  /// Per face, in the hierarchy's order: its corners, its box, its edges
+  /// (contiguous for the traversal).
   struct Leaf {
     Vec3 p[3];
     Vec3 centre, half;
@@ -52,64 +64,97 @@ struct MeshSlicer::Impl {
   std::vector<Leaf> leaves;
   double build_ms = 0;
 
+  // A linear BVH: faces sorted along a Morton curve of their centroids, the
+  // ranges halved recursively, boxes united bottom-up.
   explicit Impl(const core::SurfaceMesh& m) : mesh(m) {
     const int F = m.numFaces();
-    order.resize(F);
-    std::iota(order.begin(), order.end(), 0);
-    face_box.resize(F);
+    if (F == 0) return;
     std::vector<Vec3> centroid(F);
+    Eigen::AlignedBox3d all;
     for (int f = 0; f < F; ++f) {
       const auto& t = m.face(f);
-      Eigen::AlignedBox3d b(m.position(t[0]));
-      b.extend(m.position(t[1]));
-      b.extend(m.position(t[2]));
-      face_box[f] = b;
-      centroid[f] = b.center();
+      centroid[f] = (m.position(t[0]) + m.position(t[1]) + m.position(t[2])) / 3;
+      all.extend(centroid[f]);
     }
-    nodes.reserve(2 * F / kLeafSize + 2);
-    if (F > 0) build(0, F, centroid);
-    leaves.resize(F);
+    const Vec3 lo = all.min(), scale = (1023.0 / (all.max() - all.min()).array().max(1e-300)).matrix();
+    std::vector<std::pair<std::uint32_t, int>> code(F);
+    for (int f = 0; f < F; ++f) {
+      const Vec3 q = (centroid[f] - lo).cwiseProduct(scale);
+      code[f] = {spread(static_cast<std::uint32_t>(q.x())) | spread(static_cast<std::uint32_t>(q.y())) << 1 |
+                     spread(static_cast<std::uint32_t>(q.z())) << 2,
+                 f};
+    }
+    std::sort(code.begin(), code.end());
+    codes.resize(F);
+    for (int i = 0; i < F; ++i) codes[i] = code[i].first;
+    leaves.reserve(F);
     for (int i = 0; i < F; ++i) {
-      const int f = order[i];
-      Leaf& l = leaves[i];
+      const int f = code[i].second;
+      Leaf l;
       l.face = f;
+      Eigen::AlignedBox3d b;
       for (int k = 0; k < 3; ++k) {
         l.v[k] = m.face(f)[k];
         l.p[k] = m.position(l.v[k]);
         l.edge[k] = m.edge(3 * f + k);
+        b.extend(l.p[k]);
       }
-      l.centre = face_box[f].center();
-      l.half = 0.5 * (face_box[f].max() - face_box[f].min());
+      l.centre = b.center();
+      l.half = 0.5 * (b.max() - b.min());
+      leaves.push_back(l);
     }
-    face_box.clear();
-    face_box.shrink_to_fit();
+    nodes.reserve(2 * F + 2);
+    build(0, F);
+    codes.clear();
+    codes.shrink_to_fit();
   }
 
-  int build(int first, int count, const std::vector<Vec3>& centroid) {
+  std::vector<std::uint32_t> codes;  ///< sorted Morton codes while building
+
+  /// Where to split leaves [first, first + count): at the highest bit in
+  /// which their (sorted) codes differ, so that each half is one octree
+  /// cell; the middle when they are all equal.
+  int split(int first, int count) const {
+    const std::uint32_t a = codes[first], b = codes[first + count - 1];
+    if (a == b) return count / 2;
+    const int bit = 31 - __builtin_clz(a ^ b);
+    // The first code with that bit set.
+    int lo = first, hi = first + count - 1;
+    while (lo < hi) {
+      const int mid = (lo + hi) / 2;
+      if ((codes[mid] >> bit) & 1u)
+        hi = mid;
+      else
+        lo = mid + 1;
+    }
+    return lo - first;
+  }
+
+  /// Builds the node of leaves [first, first + count); returns its index.
+  int build(int first, int count) {
     const int id = static_cast<int>(nodes.size());
     nodes.emplace_back();
     Eigen::AlignedBox3d box;
-    Eigen::AlignedBox3d cbox;
-    for (int i = first; i < first + count; ++i) {
-      box.extend(face_box[order[i]]);
-      cbox.extend(centroid[order[i]]);
+    if (count <= kLeafSize) {
+      for (int i = first; i < first + count; ++i) {
+        box.extend(leaves[i].centre - leaves[i].half);
+        box.extend(leaves[i].centre + leaves[i].half);
+      }
+      nodes[id].first = first;
+      nodes[id].count = count;
+    } else {
+      const int half = split(first, count);
+      const int l = build(first, half);
+      const int r = build(first + half, count - half);
+      for (const int c : {l, r}) {
+        box.extend(nodes[c].centre - nodes[c].half);
+        box.extend(nodes[c].centre + nodes[c].half);
+      }
+      nodes[id].left = l;
+      nodes[id].right = r;
     }
     nodes[id].centre = box.center();
     nodes[id].half = 0.5 * (box.max() - box.min());
-    if (count <= kLeafSize) {
-      nodes[id].first = first;
-      nodes[id].count = count;
-      return id;
-    }
-    int axis = 0;
-    (cbox.max() - cbox.min()).maxCoeff(&axis);
-    const int half = count / 2;
-    std::nth_element(order.begin() + first, order.begin() + first + half, order.begin() + first + count,
-                     [&](int a, int b) { return centroid[a][axis] < centroid[b][axis]; });
-    const int l = build(first, half, centroid);
-    const int r = build(first + half, count - half, centroid);
-    nodes[id].left = l;
-    nodes[id].right = r;
     return id;
   }
 };
