@@ -26,7 +26,9 @@ namespace {
 
 /// A cheaper OBBRSS fitter than FCL's default (which runs a Jacobi eigen
 /// solver on the covariance of every node's triangles and fits a tight RSS
-/// point by point; ~2.8× slower to build on 89k faces):
+/// point by point; ~3.5× the instructions to build on 89k faces):
+///  * nodes of more than 16 triangles: the box of their vertices along the
+///    world axes (longest first);
 ///  * axes: for a single triangle (a leaf), its longest edge, the in-plane
 ///    perpendicular and its normal; otherwise the principal axes of the
 ///    covariance of the triangle centroids (Eigen's closed-form 3×3 solver;
@@ -37,7 +39,7 @@ namespace {
 ///    swept by a sphere of half the OBB's thickness — it contains the OBB.
 /// Both volumes contain every vertex, hence every triangle (convex), so
 /// collision and distance results are FCL's own; only pruning is looser
-/// (distance queries ~20 % slower).
+/// (queries a few per cent slower).
 class FastOBBRSSFitter : public fcl::detail::BVFitterBase<fcl::OBBRSSd> {
  public:
   /// `faces`: the model's triangles in the order they were added (FCL's own

@@ -196,8 +196,8 @@ TEST(Grasp, TorusHandleSizedForTheFingersIsCagedAroundItsTubeOnly) {
     EXPECT_EQ(ev.crossed, 0) << what;
     EXPECT_FALSE(fcl_object.contact(g.parts)) << what;
     EXPECT_FALSE(planner.collidesWithTable(g)) << what;
-    if (g.rank >= 0)
-      EXPECT_GT(g.clearance, 0) << what;  // measured for the distinct grasps
+    if (g.rank >= 0 && g.rank < grasp::GraspOptions{}.clearance_ranks)
+      EXPECT_GT(g.clearance, 0) << what;  // measured for the best distinct grasps
     else
       EXPECT_TRUE(std::isnan(g.clearance)) << what;
     expectReachable(g, gripper.reach.max_approach_up_deg, w.ground, what);
@@ -363,7 +363,7 @@ TEST(Grasp, SpoolNeckGraspsAreCollisionFreeLengthCages) {
     EXPECT_TRUE(loopEncloses(g, Vec3(0, 0, kh / 2))) << what;
     EXPECT_LT(g.loop_length, 2 * M_PI * kR) << what;
     EXPECT_FALSE(fcl_object.contact(g.parts)) << what;
-    if (g.rank >= 0) EXPECT_GT(g.clearance, 0) << what;
+    if (g.rank >= 0 && g.rank < grasp::GraspOptions{}.clearance_ranks) EXPECT_GT(g.clearance, 0) << what;
     EXPECT_TRUE(g.reason.empty()) << what;
   }
   EXPECT_EQ(res.status.rfind("ok: ", 0), 0u) << res.status;

@@ -50,8 +50,8 @@ struct TablePlane {
 /// Options every checker understands.
 struct CollisionOptions {
   /// "fcl": fit the object BVH's OBBRSS volumes with a cheaper fitter than
-  /// FCL's default (same collision and distance answers; ~2.8× faster to
-  /// build on 89k faces, distance queries ~20 % slower). false = FCL's fitter.
+  /// FCL's default (same collision and distance answers; a third of the
+  /// build time on 89k faces, queries a few per cent slower). false = FCL's fitter.
   bool fast_bvh_fit = true;
 };
 

@@ -101,7 +101,7 @@ struct GraspOptions {
   /// Measure the clearance of the best `clearance_ranks` distinct grasps, in
   /// [0, 4096] (0: none). A hand–mesh distance costs ~2 ms on 89k faces, so
   /// not every accepted grasp gets one; the ranking does not use it.
-  int clearance_ranks = 16;
+  int clearance_ranks = 8;
   /// Clearances are measured up to this (metres, > 0; +inf: exactly): a hand
   /// this far from the object counts as clear, and the search stops early.
   double clearance_cap = 0.02;
