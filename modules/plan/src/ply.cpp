@@ -50,24 +50,38 @@ void writeRingsPly(const std::string& path, const MeshPlan& r) {
 }
 
 void writeGraspsPly(const std::string& path, const MeshPlan& r) {
-  size_t n = 0;
-  for (const auto& cp : r.components) n += cp.grasps.grasps.size();
-  std::ofstream out(path);
-  if (!out) throw InputError(path + ": cannot open the file for writing");
-  out << "ply\nformat ascii 1.0\ncomment ropecage grasps: hand position p_g to fingertips f_0, f_1 and ring point "
-         "p_r; green = accepted, red = rejected\nelement vertex "
-      << 4 * n << "\nproperty double x\nproperty double y\nproperty double z\nproperty uchar red\nproperty uchar "
-                  "green\nproperty uchar blue\nelement edge "
-      << 3 * n << "\nproperty int vertex1\nproperty int vertex2\nend_header\n";
-  out.precision(17);
+  // Per candidate: its hand loop (a closed polyline) and the approach line
+  // from the hand position p_g to the ring point p_r.
+  size_t nv = 0, ne = 0;
   for (const auto& cp : r.components)
     for (const auto& g : cp.grasps.grasps) {
-      const char* c = g.accepted ? " 40 200 60\n" : " 220 40 40\n";
-      for (const Vec3& p : {g.position, g.fingertips[0], g.fingertips[1], g.ring_point})
-        out << p.x() << ' ' << p.y() << ' ' << p.z() << c;
+      nv += g.hand_loop.size() + 2;
+      ne += g.hand_loop.size() + 1;
     }
-  for (size_t i = 0; i < n; ++i)
-    out << 4 * i << ' ' << 4 * i + 1 << '\n' << 4 * i << ' ' << 4 * i + 2 << '\n' << 4 * i << ' ' << 4 * i + 3 << '\n';
+  std::ofstream out(path);
+  if (!out) throw InputError(path + ": cannot open the file for writing");
+  out << "ply\nformat ascii 1.0\ncomment ropecage grasps: per candidate its closed hand loop and the approach line "
+         "p_g -> p_r; green = accepted and distinct, yellow = accepted but suppressed, red = rejected\nelement vertex "
+      << nv << "\nproperty double x\nproperty double y\nproperty double z\nproperty uchar red\nproperty uchar "
+               "green\nproperty uchar blue\nproperty int grasp\nelement edge "
+      << ne << "\nproperty int vertex1\nproperty int vertex2\nend_header\n";
+  out.precision(17);
+  int id = 0;
+  for (const auto& cp : r.components)
+    for (const auto& g : cp.grasps.grasps) {
+      const char* c = g.rank >= 0 ? " 40 200 60 " : g.accepted ? " 230 200 40 " : " 220 40 40 ";
+      for (const Vec3& p : g.hand_loop) out << p.x() << ' ' << p.y() << ' ' << p.z() << c << id << '\n';
+      for (const Vec3& p : {g.position, g.ring_point}) out << p.x() << ' ' << p.y() << ' ' << p.z() << c << id << '\n';
+      ++id;
+    }
+  size_t base = 0;
+  for (const auto& cp : r.components)
+    for (const auto& g : cp.grasps.grasps) {
+      const size_t n = g.hand_loop.size();
+      for (size_t i = 0; i < n; ++i) out << base + i << ' ' << base + (i + 1) % n << '\n';
+      out << base + n << ' ' << base + n + 1 << '\n';
+      base += n + 2;
+    }
   if (!out) throw InputError(path + ": write failed");
 }
 

@@ -127,19 +127,48 @@ json ringJson(const rings::PlannedRing& ring, const std::vector<int>& vertex_ids
 json graspJson(const grasp::Grasp& g) {
   json rot = json::array();
   for (int r = 0; r < 3; ++r) rot.push_back({g.rotation(r, 0), g.rotation(r, 1), g.rotation(r, 2)});
+  json loop = json::array();
+  for (const Vec3& p : g.hand_loop) loop.push_back(vec(p));
   json j{{"ring", g.ring},
          {"sample", g.sample},
+         {"cage", rings::toString(g.cage)},
+         {"rank", g.rank},
+         {"score", g.score},
+         {"accepted", g.accepted},
          {"position", vec(g.position)},
          {"rotation", rot},
          {"quaternion", {g.quaternion.w(), g.quaternion.x(), g.quaternion.y(), g.quaternion.z()}},
          {"fingertips", {vec(g.fingertips[0]), vec(g.fingertips[1])}},
          {"approach", vec(g.approach)},
+         {"approach_up_deg", number(g.approach_up_deg)},
          {"ring_point", vec(g.ring_point)},
-         {"score", g.score},
-         {"accepted", g.accepted},
+         {"ring_depth", number(g.ring_depth)},
+         {"standoff", number(g.standoff)},
+         {"tip_depth", number(g.tip_depth)},
+         {"hand_loop", loop},
+         {"loop_length", number(g.loop_length)},
+         {"escape_width", number(g.escape_width)},
+         {"slack", number(g.slack)},
+         {"enclosed_pieces", g.enclosed_pieces},
+         {"crossed_pieces", g.crossed_pieces},
+         {"shrink", g.shrink},
+         {"frame_from_normals", g.frame_from_normals},
          {"clearance", number(g.clearance)}};
+  if (g.suppressed_by >= 0) j["suppressed_by"] = g.suppressed_by;
   if (!g.accepted) j["reason"] = g.reason;
   return j;
+}
+
+json graspRingJson(const grasp::RingSummary& s) {
+  return {{"ring", s.ring},
+          {"cage", rings::toString(s.cage)},
+          {"length", s.length},
+          {"escape_width", number(s.escape_width)},
+          {"loop_length", number(s.loop_length)},
+          {"candidates", s.candidates},
+          {"accepted", s.accepted},
+          {"best_rank", s.best_rank},
+          {"summary", s.line}};
 }
 
 json resultJson(const PlanReport& r, const PlanConfig& config) {
@@ -187,7 +216,7 @@ json resultJson(const PlanReport& r, const PlanConfig& config) {
     j["indices"] = "input";
   }
   j["up"] = vec(r.plan.up);
-  if (config.grasps) j["gripper"] = gripperJson(config.gripper);
+  if (config.grasps) j["gripper"] = gripperJson(config.gripper, config.grasp);
   const auto& p = config.planner;
   j["options"] = {{"load", {{"weld", config.load.weld}, {"weld_tolerance", config.load.weld_tolerance}}},
                   {"repair", {{"fill_holes", config.repair.fill_holes},
@@ -294,8 +323,15 @@ json resultJson(const PlanReport& r, const PlanConfig& config) {
       json gs = json::array();
       for (const auto& g : cp.grasps.grasps) gs.push_back(graspJson(g));
       c["grasps"] = gs;
+      json gr = json::array();
+      for (const auto& s : cp.grasps.rings) gr.push_back(graspRingJson(s));
+      c["grasp_rings"] = gr;
       c["grasp_status"] = cp.grasps.status;
       c["grasps_accepted"] = cp.grasps.accepted;
+      c["grasps_distinct"] = cp.grasps.distinct;
+      json gt = json::object();
+      for (const auto& st : cp.grasps.timings.steps) gt[st.first] = st.second;
+      c["grasp_timings_ms"] = gt;
       t["grasps"] = cp.grasps.timings.total();
     }
     c["timings_ms"] = t;
@@ -308,18 +344,22 @@ json resultJson(const PlanReport& r, const PlanConfig& config) {
   return j;
 }
 
-json gripperJson(const grasp::GripperModel& gm) {
-  return {{"name", gm.name},
-                    {"palm", {gm.palm.x, gm.palm.y, gm.palm.z}},
-                    {"finger", {{"length", gm.finger.length},
-                                {"width", gm.finger.width},
-                                {"thickness", gm.finger.thickness},
-                                {"max_opening", gm.finger.max_opening},
-                                {"curl", gm.finger.curl}}},
-                    {"thresholds", {{"tau_g", gm.thresholds.tau_g},
-                                    {"tau_f", gm.thresholds.tau_f},
-                                    {"tau_tip", gm.thresholds.tau_tip},
-                                    {"samples_per_ring", gm.thresholds.samples_per_ring}}}};
+json gripperJson(const grasp::GripperModel& gm, const grasp::GraspOptions& options) {
+  json dims = json::object();
+  for (const auto& [key, value] : gm.hand->parameters()) dims[key] = value;
+  return {{"type", gm.type()},
+          {"name", gm.name},
+          {"dimensions", dims},
+          {"reach", gm.hand->reach()},
+          {"placement", {{"samples_per_ring", gm.placement.samples_per_ring},
+                         {"min_standoff", gm.placement.min_standoff},
+                         {"standoff_step", gm.placement.standoff_step},
+                         {"max_standoff", gm.placement.max_standoff}}},
+          {"approach", {{"max_approach_up_deg", gm.reach.max_approach_up_deg},
+                        {"wrist_radius", gm.reach.wrist_radius},
+                        {"wrist_length", gm.reach.wrist_length}}},
+          {"ranking", {{"nms_distance", gm.ranking.nms_distance}, {"nms_angle_deg", gm.ranking.nms_angle_deg}}},
+          {"options", {{"collision_checker", options.collision_checker}, {"sweep_levels", options.sweep_levels}}}};
 }
 
 }  // namespace ropecage::plan

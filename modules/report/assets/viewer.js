@@ -235,20 +235,11 @@
     var tips = [v3(gr.fingertips[0]), v3(gr.fingertips[1])];
     var mat = graspMaterials[state], lmat = lineMaterials[state];
     var back = pg.clone();
-    if (gripper) {
-      var palm = gripper.palm, fin = gripper.finger, th = gripper.thresholds;
+    if (gripper && gripper.palm) {  // a two-finger hand: its palm; the fingers are the hand loop
+      var palm = gripper.palm;
       var pc = pg.clone().sub(x.clone().multiplyScalar(0.5 * palm[0]));
       solids.push(boxMesh(pc, x, y, z, palm[0], palm[1], palm[2], mat));
       back = pg.clone().sub(x.clone().multiplyScalar(palm[0]));
-      var B = [0.5 * (fin.max_opening + fin.thickness), -0.5 * (fin.max_opening + fin.thickness)];
-      for (var i = 0; i < 2; ++i) {
-        var rel = tips[i].clone().sub(pr), tau = rel.dot(y), tauF = rel.dot(x);
-        var uk = Math.max(-th.tau_g, tauF - Math.abs(B[i] - tau));
-        var base = pr.clone().add(x.clone().multiplyScalar(-th.tau_g)).add(y.clone().multiplyScalar(B[i]));
-        var knuckle = pr.clone().add(x.clone().multiplyScalar(uk)).add(y.clone().multiplyScalar(B[i]));
-        [segmentBox(base, knuckle, z, fin.thickness, fin.width, mat), segmentBox(knuckle, tips[i], z, fin.thickness, fin.width, mat)]
-          .forEach(function (b) { if (b) solids.push(b); });
-      }
     }
     if (gr.hand_loop && gr.hand_loop.length > 1) {
       lines.push(polyline(gr.hand_loop.map(function (p) { return v3(p); }), true, lmat));
@@ -256,7 +247,8 @@
       lines.push(polyline([tips[0], pg, tips[1]], false, lmat));
       lines.push(polyline([pg, pr], false, lmat));
     }
-    var arrowLength = gripper ? gripper.finger.length * 0.6 : radius * 0.12;
+    var arrowLength = gripper && gripper.finger_length ? gripper.finger_length * 0.6
+                      : gripper && gripper.reach ? gripper.reach * 0.6 : radius * 0.12;
     var arrow = new THREE.ArrowHelper(x, back.clone().sub(x.clone().multiplyScalar(arrowLength)), arrowLength,
                                       state === 'accepted' ? COLORS.accepted : COLORS.rejected, arrowLength * 0.35, arrowLength * 0.2);
     solids.forEach(function (s) { group.add(s); });

@@ -200,32 +200,35 @@ std::vector<Vec3> simplifyClosed(const std::vector<Vec3>& p, double tol) {
 
 struct Gripper {
   bool known = false;
-  double tau_g = 0;
 };
 
+/// result.json's "gripper" (plan::gripperJson): its kind, name and the
+/// dimensions the page draws — the palm box of a two-finger hand (keys
+/// palm.x, palm.y, palm.z) and the finger length (the approach arrow); the
+/// fingers themselves are drawn by each grasp's hand_loop.
 json readGripper(const json& result, Gripper& g) {
   const auto it = result.find("gripper");
   if (it == result.end() || it->is_null()) return nullptr;
   const json& j = *it;
   const std::string p = "gripper";
   if (!j.is_object()) bad(p, "expected an object");
-  const json& fin = member(j, p, "finger");
-  const json& th = member(j, p, "thresholds");
+  const json& dims = member(j, p, "dimensions");
+  if (!dims.is_object()) bad(p + ".dimensions", "expected an object");
   g.known = true;
-  g.tau_g = number(member(th, p + ".thresholds", "tau_g"), p + ".thresholds.tau_g");
-  const Vec3 palm = vec3(member(j, p, "palm"), p + ".palm");
-  auto f = [&](const char* k) { return number(member(fin, p + ".finger", k), p + ".finger." + k); };
-  auto t = [&](const char* k) { return number(member(th, p + ".thresholds", k), p + ".thresholds." + k); };
-  return {{"name", j.contains("name") ? text(j["name"], p + ".name") : std::string()},
-          {"palm", {palm.x(), palm.y(), palm.z()}},
-          {"finger",
-           {{"length", f("length")}, {"width", f("width")}, {"thickness", f("thickness")},
-            {"max_opening", f("max_opening")}}},
-          {"thresholds", {{"tau_g", t("tau_g")}, {"tau_f", t("tau_f")}}}};
+  auto dim = [&](const char* k) -> json {
+    return dims.contains(k) ? json(number(dims[k], p + ".dimensions." + k)) : json(nullptr);
+  };
+  json out{{"name", j.contains("name") ? text(j["name"], p + ".name") : std::string()},
+           {"type", j.contains("type") ? text(j["type"], p + ".type") : std::string()},
+           {"reach", j.contains("reach") ? json(number(j["reach"], p + ".reach")) : json(nullptr)},
+           {"finger_length", dim("finger.length")}};
+  if (dims.contains("palm.x") && dims.contains("palm.y") && dims.contains("palm.z"))
+    out["palm"] = {dim("palm.x"), dim("palm.y"), dim("palm.z")};
+  return out;
 }
 
 // Columns x_p, y_p, z_p of the hand rotation: from `rotation` (rows of
-// [x_p y_p z_p]) or, failing that, from `quaternion` [x, y, z, w].
+// [x_p y_p z_p]) or, failing that, from `quaternion` [w, x, y, z].
 std::array<Vec3, 3> handAxes(const json& g, const std::string& path) {
   Eigen::Matrix3d R;
   if (g.contains("rotation")) {
@@ -234,9 +237,9 @@ std::array<Vec3, 3> handAxes(const json& g, const std::string& path) {
     for (int i = 0; i < 3; ++i) R.row(i) = vec3(r[i], path + ".rotation[" + std::to_string(i) + "]").transpose();
   } else if (g.contains("quaternion")) {
     const json& q = g["quaternion"];
-    if (!q.is_array() || q.size() != 4) bad(path + ".quaternion", "expected [x, y, z, w]");
-    Eigen::Quaterniond quat(number(q[3], path + ".quaternion[3]"), number(q[0], path + ".quaternion[0]"),
-                            number(q[1], path + ".quaternion[1]"), number(q[2], path + ".quaternion[2]"));
+    if (!q.is_array() || q.size() != 4) bad(path + ".quaternion", "expected [w, x, y, z]");
+    Eigen::Quaterniond quat(number(q[0], path + ".quaternion[0]"), number(q[1], path + ".quaternion[1]"),
+                            number(q[2], path + ".quaternion[2]"), number(q[3], path + ".quaternion[3]"));
     if (!(quat.norm() > 1e-9)) bad(path + ".quaternion", "zero quaternion");
     R = quat.normalized().toRotationMatrix();
   } else {
@@ -276,8 +279,7 @@ json readGrasp(const json& g, const std::string& path, int nrings, const Gripper
   const json& tips = member(g, path, "fingertips");
   if (!tips.is_array() || tips.size() != 2) bad(path + ".fingertips", "expected two [x, y, z]");
   const Vec3 f0 = vec3(tips[0], path + ".fingertips[0]"), f1 = vec3(tips[1], path + ".fingertips[1]");
-  const Vec3 pr = g.contains("ring_point") ? vec3(g["ring_point"], path + ".ring_point")
-                                           : Vec3(p + (gripper.known ? gripper.tau_g : 0.0) * axes[0]);
+  const Vec3 pr = g.contains("ring_point") ? vec3(g["ring_point"], path + ".ring_point") : p;
   o["position"] = q.vec(p);
   o["axes"] = {rounded(axes[0].x()), rounded(axes[0].y()), rounded(axes[0].z()), rounded(axes[1].x()),
                rounded(axes[1].y()), rounded(axes[1].z()), rounded(axes[2].x()), rounded(axes[2].y()),

@@ -73,7 +73,7 @@ json torusResult() {
       {{{"ring", 0}, {"sample", 0}, {"position", {0.5, 0.005, 0}}, {"rotation", rot},
         {"fingertips", {{0.55, -0.06, 0}, {0.45, -0.06, 0}}}, {"approach", {0, -1, 0}}, {"ring_point", {0.5, 0, 0}},
         {"score", 3.95}, {"accepted", true}, {"clearance", 0.004}},
-       {{"ring", 1}, {"sample", 3}, {"position", {0, 0.505, 0}}, {"quaternion", {0, 0, 0, 1}},
+       {{"ring", 1}, {"sample", 3}, {"position", {0, 0.505, 0}}, {"quaternion", {1, 0, 0, 0}},
         {"fingertips", {{0.05, 0.44, 0}, {-0.05, 0.44, 0}}}, {"approach", {1, 0, 0}}, {"score", 0},
         {"accepted", false}, {"reason", "object collision </script><b>x</b>"}, {"clearance", nullptr}},
        {{"ring", 1}, {"sample", -1}, {"accepted", false}, {"reason", "degenerate ring: all points equal"}}});
@@ -83,9 +83,10 @@ json torusResult() {
   json comp{{"index", 0}, {"status", "ok"}, {"mesh", {{"ground_height", -0.1}}}, {"rings", json::array({ring0, ring1})},
             {"grasps", grasps}};
   json gripper{{"name", "soft"},
-               {"palm", {0.03, 0.1, 0.04}},
-               {"finger", {{"length", 0.09}, {"width", 0.02}, {"thickness", 0.01}, {"max_opening", 0.08}, {"curl", 0.05}}},
-               {"thresholds", {{"tau_g", 0.005}, {"tau_f", 0.06}, {"tau_tip", 0.005}, {"samples_per_ring", 32}}}};
+               {"type", "soft_two_finger"},
+               {"reach", 0.09},
+               {"dimensions", {{"palm.x", 0.03}, {"palm.y", 0.1}, {"palm.z", 0.04}, {"finger.length", 0.09},
+                               {"finger.width", 0.02}, {"finger.thickness", 0.01}, {"finger.max_opening", 0.08}}}};
   json r;
   r["input"] = {{"path", "torus & <co>.off"}};
   r["up"] = {0, 0, 1};
@@ -135,11 +136,11 @@ TEST(Page, DrawsEveryRingAndGraspOfTheResult) {
   EXPECT_EQ(d["meshes"][0]["triangles"], 48 * 24 * 2);
   EXPECT_EQ(d["meshes"][0]["index_bytes"], 2);
   EXPECT_EQ(decodeFloats(d["meshes"][0]["positions"]).size(), 3 * mesh.points.size());
-  // Grasps: hand axes from rotation (rows) or quaternion; the ring point derived when absent.
+  // Grasps: hand axes from rotation (rows) or quaternion (w, x, y, z); the ring point = p_g when absent.
   const json& g = d["components"][0]["grasps"];
   EXPECT_EQ(g[0]["axes"], json({0, -1, 0, 1, 0, 0, 0, 0, 1}));
   EXPECT_EQ(g[1]["axes"], json({1, 0, 0, 0, 1, 0, 0, 0, 1}));
-  EXPECT_NEAR(g[1]["ring_point"][0].get<double>(), 0.005, 1e-12);  // p_g + tau_g·x_p
+  EXPECT_NEAR(g[1]["ring_point"][1].get<double>(), 0.505, 1e-12);  // p_g
   EXPECT_FALSE(g[2].contains("position"));                           // sample −1: listed, not drawn
   EXPECT_EQ(d["ground"], -0.1);
   EXPECT_EQ(d["title"], "torus & <co>.off");
@@ -267,8 +268,11 @@ TEST(Page, RejectsAResultNotInTheFormatNamingTheKey) {
   EXPECT_EQ(message([&] { report::makePage(r, none); }),
             "result: components[0].rings[0].points: a ring needs at least 2 points (got 1)");
   r = torusResult();
-  r["gripper"]["finger"].erase("width");
-  EXPECT_EQ(message([&] { report::makePage(r, none); }), "result: gripper.finger: missing key 'width'");
+  r["gripper"].erase("dimensions");
+  EXPECT_EQ(message([&] { report::makePage(r, none); }), "result: gripper: missing key 'dimensions'");
+  r = torusResult();
+  r["gripper"]["dimensions"]["palm.x"] = "wide";
+  EXPECT_NE(message([&] { report::makePage(r, none); }).find("gripper.dimensions.palm.x"), std::string::npos);
 }
 
 TEST(Page, RejectsBadMeshesAndOptions) {

@@ -21,8 +21,11 @@ nlohmann::json ringJson(const rings::PlannedRing& ring, const std::vector<int>& 
 /// A grasp candidate.
 nlohmann::json graspJson(const grasp::Grasp& grasp);
 
-/// The gripper model as result.json's "gripper".
-nlohmann::json gripperJson(const grasp::GripperModel& gripper);
+/// One ring's line of the grasp summary ("grasp_rings": why it got its grasps, or none).
+nlohmann::json graspRingJson(const grasp::RingSummary& summary);
+
+/// The gripper model (and the grasp options that shape it) as result.json's "gripper".
+nlohmann::json gripperJson(const grasp::GripperModel& gripper, const grasp::GraspOptions& options);
 
 /// The whole result.json.
 nlohmann::json resultJson(const PlanReport& report, const PlanConfig& config);
