@@ -2,8 +2,6 @@
 
 #include <stdexcept>
 
-#include "fcl_checker.hpp"
-
 namespace ropecage::grasp {
 
 Part transformed(const Part& part, const core::Vec3& origin, const Eigen::Matrix3d& rotation) {
@@ -13,37 +11,15 @@ Part transformed(const Part& part, const core::Vec3& origin, const Eigen::Matrix
   return p;
 }
 
-void CollisionCheckerRegistry::add(const std::string& name, Factory factory) {
-  if (!factories_.emplace(name, std::move(factory)).second)
-    throw std::logic_error("collision checker '" + name + "' registered twice");
-}
-
-std::unique_ptr<CollisionChecker> CollisionCheckerRegistry::create(const std::string& name,
-                                                                   const core::SurfaceMesh& mesh,
-                                                                   const TablePlane& table,
-                                                                   const CollisionOptions& options) const {
-  const auto it = factories_.find(name);
-  if (it == factories_.end()) {
-    std::string known;
-    for (const auto& kv : factories_) known += (known.empty() ? "" : ", ") + kv.first;
-    throw core::InputError("grasp: unknown collision checker '" + name + "' (known: " + known + ")");
-  }
-  return it->second(mesh, table, options);
-}
-
-std::vector<std::string> CollisionCheckerRegistry::names() const {
-  std::vector<std::string> n;
-  for (const auto& kv : factories_) n.push_back(kv.first);
-  return n;
-}
-
-CollisionCheckerRegistry& collisionCheckers() {
-  static CollisionCheckerRegistry* registry = [] {
-    auto* r = new CollisionCheckerRegistry();
-    detail::addFclChecker(*r);
-    return r;
-  }();
+core::Registry<CollisionBackend>& collisionCheckers() {
+  // Never destroyed: plugins' factories live in it until the process ends.
+  static auto* registry = new core::Registry<CollisionBackend>("collision_checker", {{"fcl", "ropecage_fcl_checker.so"}});
   return *registry;
+}
+
+std::unique_ptr<CollisionChecker> makeCollisionChecker(const std::string& name, const core::SurfaceMesh& mesh,
+                                                       const TablePlane& table, const CollisionOptions& options) {
+  return collisionCheckers().create(name, YAML::Node(), "grasp")->build(mesh, table, options);
 }
 
 }  // namespace ropecage::grasp

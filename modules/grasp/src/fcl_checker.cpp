@@ -17,7 +17,8 @@
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/distance.h>
 
-#include "fcl_checker.hpp"
+#include "ropecage/core/plugin.hpp"
+#include "ropecage/grasp/collision.hpp"
 #include "ropecage/core/log.hpp"
 
 namespace ropecage::grasp::detail {
@@ -269,10 +270,19 @@ class FclChecker final : public CollisionChecker {
 
 }  // namespace
 
-void addFclChecker(CollisionCheckerRegistry& registry) {
-  registry.add("fcl", [](const core::SurfaceMesh& mesh, const TablePlane& table, const CollisionOptions& options) {
+/// The "fcl" back-end (no options of its own).
+class FclBackend final : public CollisionBackend {
+ public:
+  explicit FclBackend(const YAML::Node& options) { core::OptionReader(options).finish(); }
+  std::unique_ptr<CollisionChecker> build(const core::SurfaceMesh& mesh, const TablePlane& table,
+                                          const CollisionOptions& options) const override {
     return std::make_unique<FclChecker>(mesh, table, options);
-  });
-}
+  }
+};
 
 }  // namespace ropecage::grasp::detail
+
+ROPECAGE_PLUGIN(registrar) {
+  registrar.add(ropecage::grasp::collisionCheckers(), "fcl",
+                [](const YAML::Node& o) { return std::make_unique<ropecage::grasp::detail::FclBackend>(o); });
+}

@@ -95,13 +95,8 @@ void requireRange(double x, double lo, double hi, const std::string& key) {
 
 }  // namespace detail
 
-namespace detail {
-// Defined with the kinds (soft_two_finger.cpp, rope.cpp).
-void addSoftTwoFinger(GripperKindRegistry& registry);
-void addRope(GripperKindRegistry& registry);
-}  // namespace detail
-
-GripperModel::GripperModel() : hand(makeSoftTwoFinger({})) {}
+GripperModel::GripperModel()
+    : hand(gripperModels().createWithOwnErrors("soft_two_finger", detail::softTwoFingerYaml(SoftTwoFingerParams{}))) {}
 
 void validateGripper(const GripperModel& g) {
   using namespace detail;
@@ -128,41 +123,16 @@ void validateGripper(const GripperModel& g) {
   requireRange(g.ranking.nms_angle_deg, 0, 180, "ranking.nms_angle_deg");
 }
 
-void GripperKindRegistry::add(const std::string& type, std::vector<std::string> keys, Factory factory) {
-  if (!kinds_.emplace(type, Entry{std::move(keys), std::move(factory)}).second)
-    throw std::logic_error("gripper kind '" + type + "' registered twice");
-}
-
-const GripperKindRegistry::Entry& GripperKindRegistry::at(const std::string& type) const {
-  const auto it = kinds_.find(type);
-  if (it == kinds_.end()) {
-    std::string known;
-    for (const auto& kv : kinds_) known += (known.empty() ? "" : ", ") + kv.first;
-    throw InputError("gripper: unknown type '" + type + "' (known: " + known + ")");
-  }
-  return it->second;
-}
-
-const std::vector<std::string>& GripperKindRegistry::keys(const std::string& type) const { return at(type).keys; }
-
-std::shared_ptr<const Gripper> GripperKindRegistry::create(const std::string& type, const YAML::Node& root) const {
-  return at(type).factory(root);
-}
-
-std::vector<std::string> GripperKindRegistry::names() const {
-  std::vector<std::string> n;
-  for (const auto& kv : kinds_) n.push_back(kv.first);
-  return n;
-}
-
-GripperKindRegistry& gripperKinds() {
-  static GripperKindRegistry* registry = [] {
-    auto* r = new GripperKindRegistry();
-    detail::addSoftTwoFinger(*r);
-    detail::addRope(*r);
-    return r;
-  }();
+core::Registry<Gripper>& gripperModels() {
+  // Never destroyed: plugins' factories live in it until the process ends.
+  static auto* registry = new core::Registry<Gripper>(
+      "gripper_model", {{"soft_two_finger", "ropecage_grippers.so"}, {"rope", "ropecage_grippers.so"}});
   return *registry;
+}
+
+const std::set<std::string>& gripperCommonKeys() {
+  static const std::set<std::string> keys{"type", "name", "placement", "reach", "ranking"};
+  return keys;
 }
 
 namespace {
@@ -172,17 +142,22 @@ GripperModel fromNode(const YAML::Node& root, const std::string& source) {
   if (!root || root.IsNull()) throw InputError("gripper: '" + source + "' is empty");
   if (!root.IsMap())
     throw InputError("gripper: '" + source + "' must be a mapping (type, name, placement, reach, ranking, …)");
+  auto kinds = [] {
+    std::string list;
+    for (const auto& e : gripperModels().entries()) list += (list.empty() ? "" : ", ") + e.name;
+    return list;
+  };
   const YAML::Node type = root["type"];
-  if (!type) {
-    std::string kinds;
-    for (const auto& n : gripperKinds().names()) kinds += (kinds.empty() ? "" : ", ") + n;
-    throw InputError("gripper: missing key 'type' (one of: " + kinds + ")");
-  }
+  if (!type) throw InputError("gripper: missing key 'type' (one of: " + kinds() + ")");
   if (!type.IsScalar()) throw InputError("gripper: 'type' must be a string (got " + describe(type) + ")");
-  const std::vector<std::string>& kind_keys = gripperKinds().keys(type.Scalar());
-  std::set<std::string> known{"type", "name", "placement", "reach", "ranking"};
-  known.insert(kind_keys.begin(), kind_keys.end());
-  rejectUnknown(root, known, "");
+  if (!gripperModels().contains(type.Scalar()))
+    throw InputError("gripper: unknown type '" + type.Scalar() + "' (known: " + kinds() + ")");
+  // The kind's own keys (it rejects the ones it does not know).
+  YAML::Node own(YAML::NodeType::Map);
+  for (const auto& kv : root) {
+    const std::string k = kv.first.as<std::string>();
+    if (!gripperCommonKeys().count(k)) own[k] = kv.second;
+  }
   GripperModel g;
   const YAML::Node name = root["name"];
   if (!name) throw InputError("gripper: missing key 'name'");
@@ -200,7 +175,7 @@ GripperModel fromNode(const YAML::Node& root, const std::string& source) {
   const Keys ranking(root, "ranking", {"nms_distance", "nms_angle_deg"});
   g.ranking.nms_distance = ranking.number("nms_distance");
   g.ranking.nms_angle_deg = ranking.number("nms_angle_deg");
-  g.hand = gripperKinds().create(type.Scalar(), root);
+  g.hand = gripperModels().createWithOwnErrors(type.Scalar(), own);
   validateGripper(g);
   return g;
 }

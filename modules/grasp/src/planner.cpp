@@ -138,7 +138,7 @@ GraspPlanner::GraspPlanner(const core::SurfaceMesh& mesh, const core::Vec3& up, 
   I.up = up.normalized();
   I.ground = ground_height;
   I.diagonal = mesh.bbox().diagonal();
-  I.checker = collisionCheckers().create(options.collision_checker, I.mesh, TablePlane{I.up, ground_height},
+  I.checker = makeCollisionChecker(options.collision_checker, I.mesh, TablePlane{I.up, ground_height},
                                          options.collision);
   I.slicer = std::make_unique<MeshSlicer>(I.mesh);
   I.adjustable_loop = !std::isnan(gripper.hand->loopLength(1.0, 2.0));

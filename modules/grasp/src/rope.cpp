@@ -192,19 +192,20 @@ std::shared_ptr<const Gripper> makeRope(const RopeParams& params) { return std::
 
 namespace detail {
 
-void addRope(GripperKindRegistry& registry) {
-  registry.add("rope", {"rope", "hand"}, [](const YAML::Node& root) {
-    RopeParams p;
-    const Keys rope(root, "rope", {"length", "diameter", "play"});
-    p.rope.length = rope.number("length");
-    p.rope.diameter = rope.number("diameter");
-    p.rope.play = rope.number("play");
-    const Keys hand(root, "hand", {"x", "y", "z"});
-    p.hand.x = hand.number("x");
-    p.hand.y = hand.number("y");
-    p.hand.z = hand.number("z");
-    return makeRope(p);
-  });
+std::unique_ptr<Gripper> ropeFromYaml(const YAML::Node& own) {
+  std::set<std::string> known{"rope", "hand"};
+  known.insert(gripperCommonKeys().begin(), gripperCommonKeys().end());
+  rejectUnknown(own, known, "");
+  RopeParams p;
+  const Keys rope(own, "rope", {"length", "diameter", "play"});
+  p.rope.length = rope.number("length");
+  p.rope.diameter = rope.number("diameter");
+  p.rope.play = rope.number("play");
+  const Keys hand(own, "hand", {"x", "y", "z"});
+  p.hand.x = hand.number("x");
+  p.hand.y = hand.number("y");
+  p.hand.z = hand.number("z");
+  return std::make_unique<Rope>(p);
 }
 
 }  // namespace detail

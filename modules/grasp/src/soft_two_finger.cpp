@@ -156,22 +156,37 @@ std::shared_ptr<const Gripper> makeSoftTwoFinger(const SoftTwoFingerParams& para
 
 namespace detail {
 
-void addSoftTwoFinger(GripperKindRegistry& registry) {
-  registry.add("soft_two_finger", {"palm", "finger"}, [](const YAML::Node& root) {
-    SoftTwoFingerParams p;
-    const Keys palm(root, "palm", {"x", "y", "z"});
-    p.palm.x = palm.number("x");
-    p.palm.y = palm.number("y");
-    p.palm.z = palm.number("z");
-    const Keys finger(root, "finger", {"length", "width", "thickness", "max_opening", "curl", "tip_margin"});
-    p.finger.length = finger.number("length");
-    p.finger.width = finger.number("width");
-    p.finger.thickness = finger.number("thickness");
-    p.finger.max_opening = finger.number("max_opening");
-    p.finger.curl = finger.number("curl");
-    p.finger.tip_margin = finger.number("tip_margin");
-    return makeSoftTwoFinger(p);
-  });
+std::unique_ptr<Gripper> softTwoFingerFromYaml(const YAML::Node& own) {
+  std::set<std::string> known{"palm", "finger"};
+  known.insert(gripperCommonKeys().begin(), gripperCommonKeys().end());
+  rejectUnknown(own, known, "");
+  SoftTwoFingerParams p;
+  const Keys palm(own, "palm", {"x", "y", "z"});
+  p.palm.x = palm.number("x");
+  p.palm.y = palm.number("y");
+  p.palm.z = palm.number("z");
+  const Keys finger(own, "finger", {"length", "width", "thickness", "max_opening", "curl", "tip_margin"});
+  p.finger.length = finger.number("length");
+  p.finger.width = finger.number("width");
+  p.finger.thickness = finger.number("thickness");
+  p.finger.max_opening = finger.number("max_opening");
+  p.finger.curl = finger.number("curl");
+  p.finger.tip_margin = finger.number("tip_margin");
+  return std::make_unique<SoftTwoFinger>(p);
+}
+
+YAML::Node softTwoFingerYaml(const SoftTwoFingerParams& p) {
+  YAML::Node n(YAML::NodeType::Map);
+  n["palm"]["x"] = p.palm.x;
+  n["palm"]["y"] = p.palm.y;
+  n["palm"]["z"] = p.palm.z;
+  n["finger"]["length"] = p.finger.length;
+  n["finger"]["width"] = p.finger.width;
+  n["finger"]["thickness"] = p.finger.thickness;
+  n["finger"]["max_opening"] = p.finger.max_opening;
+  n["finger"]["curl"] = p.finger.curl;
+  n["finger"]["tip_margin"] = p.finger.tip_margin;
+  return n;
 }
 
 }  // namespace detail

@@ -82,7 +82,12 @@ TEST(Gripper, DefaultFilesAreTheDefaultModels) {
 }
 
 TEST(Gripper, KindsAreMadeByName) {
-  EXPECT_EQ(grasp::gripperKinds().names(), (std::vector<std::string>{"rope", "soft_two_finger"}));
+  std::vector<std::string> kinds;
+  for (const auto& e : grasp::gripperModels().entries()) {
+    kinds.push_back(e.name);
+    EXPECT_NE(e.origin.find("ropecage_grippers.so"), std::string::npos) << e.origin << ": an in-tree plugin";
+  }
+  EXPECT_EQ(kinds, (std::vector<std::string>{"rope", "soft_two_finger"}));
   const auto soft = grasp::gripperFromYaml(kSoft);
   EXPECT_EQ(soft.type(), "soft_two_finger");
   EXPECT_EQ(soft.name, "test");

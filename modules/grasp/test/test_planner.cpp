@@ -14,6 +14,7 @@
 
 #include "ropecage/core/io.hpp"
 #include "ropecage/core/shapes.hpp"
+#include "ropecage/core/plugin.hpp"
 #include "ropecage/grasp/planner.hpp"
 #include "ropecage/grasp/rope.hpp"
 #include "ropecage/grasp/soft_two_finger.hpp"
@@ -532,7 +533,9 @@ TEST(Grasp, RejectsBadArguments) {
   EXPECT_EQ(message(Vec3::UnitZ(), 0, g, bo), "grasp.sweep_levels must be in [1, 256] (got 0)");
   bo = {};
   bo.collision_checker = "bullet";
-  EXPECT_EQ(message(Vec3::UnitZ(), 0, g, bo), "grasp: unknown collision checker 'bullet' (known: fcl)");
+  EXPECT_EQ(message(Vec3::UnitZ(), 0, g, bo),
+            "collision_checker: unknown back-end 'bullet' (known: fcl (from " + core::inTreePluginDir() +
+                "/ropecage_fcl_checker.so))");
 }
 
 // The checker's fast BVH fit must not change any FCL answer: random hand
@@ -562,8 +565,8 @@ TEST(Grasp, FastBvhFitGivesFclsAnswers) {
   const grasp::Closure closure = gripper.hand->close(ring, 0.005, NAN);
   ASSERT_EQ(closure.failure, "");
   for (const auto& m : meshes) {
-    const auto fast = grasp::collisionCheckers().create("fcl", m, table, {});
-    const auto ref = grasp::collisionCheckers().create("fcl", m, table, fcl_fit);
+    const auto fast = grasp::makeCollisionChecker("fcl", m, table, {});
+    const auto ref = grasp::makeCollisionChecker("fcl", m, table, fcl_fit);
     std::uniform_int_distribution<int> vertex(0, m.numVertices() - 1);
     const auto normals = m.vertexNormals();
     for (int k = 0; k < 150; ++k) {

@@ -125,6 +125,15 @@ class Registry : public RegistryBase {
     if (!made) throw std::logic_error(family() + " '" + name + "': the factory returned no back-end");
     return made;
   }
+  /// The same, but the factory's InputError passes through unchanged: for
+  /// families whose factories word their messages in the terms of the file
+  /// they read (a gripper file's "gripper: 'finger.width' must be > 0").
+  std::unique_ptr<Interface> createWithOwnErrors(const std::string& name, const YAML::Node& options) const {
+    const auto factory = std::static_pointer_cast<const Factory>(find(name));
+    std::unique_ptr<Interface> made = (*factory)(options);
+    if (!made) throw std::logic_error(family() + " '" + name + "': the factory returned no back-end");
+    return made;
+  }
 };
 
 /// Strict reader of a back-end's own options, for factories: typed keys;

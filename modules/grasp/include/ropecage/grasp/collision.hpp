@@ -17,6 +17,7 @@
 #include <Eigen/Geometry>
 
 #include "ropecage/core/mesh.hpp"
+#include "ropecage/core/registry.hpp"
 
 namespace ropecage::grasp {
 
@@ -72,24 +73,24 @@ class CollisionChecker {
   virtual double buildMs() const = 0;
 };
 
-/// Named factories of collision checkers ("fcl" built in). No central enum:
-/// a back-end registers itself under its name.
-class CollisionCheckerRegistry {
+/// A collision back-end: makes the checker of one object and table. A plugin
+/// family ("collision_checker", core/registry.hpp): the in-tree "fcl"
+/// (ropecage_fcl_checker.so, the only code that links FCL) is loaded the
+/// first time a checker is made; a plugin may register others. The factory
+/// gets the back-end's own YAML options (none for "fcl").
+class CollisionBackend {
  public:
-  using Factory = std::function<std::unique_ptr<CollisionChecker>(const core::SurfaceMesh& mesh, const TablePlane& table,
-                                                                  const CollisionOptions& options)>;
-  /// Throws std::logic_error on a duplicate name.
-  void add(const std::string& name, Factory factory);
-  /// Throws core::InputError "grasp: unknown collision checker 'x' (known: fcl)".
-  std::unique_ptr<CollisionChecker> create(const std::string& name, const core::SurfaceMesh& mesh,
-                                           const TablePlane& table, const CollisionOptions& options) const;
-  std::vector<std::string> names() const;
-
- private:
-  std::map<std::string, Factory> factories_;
+  virtual ~CollisionBackend() = default;
+  virtual std::unique_ptr<CollisionChecker> build(const core::SurfaceMesh& mesh, const TablePlane& table,
+                                                  const CollisionOptions& options) const = 0;
 };
 
-/// The process-wide registry, with the built-in "fcl" back-end.
-CollisionCheckerRegistry& collisionCheckers();
+/// The registry of collision back-ends.
+core::Registry<CollisionBackend>& collisionCheckers();
+
+/// collisionCheckers().create(name)->build(…); throws core::InputError for an
+/// unknown name (listing the known ones and where they came from).
+std::unique_ptr<CollisionChecker> makeCollisionChecker(const std::string& name, const core::SurfaceMesh& mesh,
+                                                       const TablePlane& table, const CollisionOptions& options);
 
 }  // namespace ropecage::grasp

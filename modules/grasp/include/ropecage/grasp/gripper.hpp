@@ -8,8 +8,8 @@
 // touching tips; or the rope's loop pulled tight towards the hand), the
 // loop's length, and its collision parts — or says why it cannot. Kinds are
 // made by name from a gripper YAML file (`type: soft_two_finger | rope`)
-// through `gripperKinds()`; no central enum, so a new kind (later a plugin)
-// only registers itself.
+// through the plugin registry `gripperModels()`; no central enum: a new kind
+// is a plugin that registers itself (docs/plugins.md).
 //
 // Hand frame (u, v, w) = coordinates along (x_p, y_p, z_p) with the ring
 // sample p_r at the origin: x_p the approach (towards the ring, in the ring's
@@ -29,6 +29,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -137,30 +138,17 @@ GripperModel loadGripper(const std::string& path);
 /// The same from YAML text; `source` names it in messages about the text itself.
 GripperModel gripperFromYaml(const std::string& text, const std::string& source = "<string>");
 
-/// Named gripper kinds (built in: "soft_two_finger", "rope").
-class GripperKindRegistry {
- public:
-  /// Makes the kind's model from the file's root mapping, reading only its
-  /// own top-level `keys` (the loader has rejected every other key).
-  using Factory = std::function<std::shared_ptr<const Gripper>(const YAML::Node& root)>;
-  /// Throws std::logic_error on a duplicate type.
-  void add(const std::string& type, std::vector<std::string> keys, Factory factory);
-  /// The kind's top-level keys; throws core::InputError "gripper: unknown
-  /// type 'x' (known: rope, soft_two_finger)".
-  const std::vector<std::string>& keys(const std::string& type) const;
-  std::shared_ptr<const Gripper> create(const std::string& type, const YAML::Node& root) const;
-  std::vector<std::string> names() const;
+/// The gripper kinds: a plugin family ("gripper_model", core/registry.hpp).
+/// The in-tree kinds "soft_two_finger" and "rope" live in the plugin
+/// ropecage_grippers.so, loaded the first time a gripper is made. A kind's
+/// factory gets the gripper file's mapping without the common keys
+/// (gripperCommonKeys()) and reads its own keys strictly, with messages in
+/// the file's terms ("gripper: 'finger.width' must be > 0 (got 0)").
+core::Registry<Gripper>& gripperModels();
 
- private:
-  struct Entry {
-    std::vector<std::string> keys;
-    Factory factory;
-  };
-  const Entry& at(const std::string& type) const;
-  std::map<std::string, Entry> kinds_;
-};
-
-/// The process-wide registry of gripper kinds.
-GripperKindRegistry& gripperKinds();
+/// The keys every gripper file has, whatever its kind: type, name,
+/// placement, reach, ranking (a kind lists them with its own when it rejects
+/// an unknown key).
+const std::set<std::string>& gripperCommonKeys();
 
 }  // namespace ropecage::grasp

@@ -19,6 +19,8 @@
 
 #include <memory>
 
+#include <yaml-cpp/yaml.h>
+
 #include "ropecage/grasp/gripper.hpp"
 
 namespace ropecage::grasp {
@@ -41,5 +43,11 @@ struct RopeParams {
 
 /// Throws core::InputError naming the first invalid value by its key.
 std::shared_ptr<const Gripper> makeRope(const RopeParams& params);
+
+namespace detail {
+/// The kind's factory (registered by the in-tree plugin ropecage_grippers.so):
+/// the gripper file's mapping without the common keys; every key required.
+std::unique_ptr<Gripper> ropeFromYaml(const YAML::Node& own);
+}  // namespace detail
 
 }  // namespace ropecage::grasp

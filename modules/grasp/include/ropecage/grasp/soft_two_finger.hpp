@@ -30,6 +30,8 @@
 
 #include <memory>
 
+#include <yaml-cpp/yaml.h>
+
 #include "ropecage/grasp/gripper.hpp"
 
 namespace ropecage::grasp {
@@ -54,5 +56,13 @@ struct SoftTwoFingerParams {
 /// Throws core::InputError naming the first invalid value by its key
 /// ("gripper: 'finger.width' must be > 0 (got 0)").
 std::shared_ptr<const Gripper> makeSoftTwoFinger(const SoftTwoFingerParams& params);
+
+namespace detail {
+/// The kind's factory (registered by the in-tree plugin ropecage_grippers.so):
+/// the gripper file's mapping without the common keys; every key required.
+std::unique_ptr<Gripper> softTwoFingerFromYaml(const YAML::Node& own);
+/// The kind's own keys for `params` (what softTwoFingerFromYaml reads).
+YAML::Node softTwoFingerYaml(const SoftTwoFingerParams& params);
+}  // namespace detail
 
 }  // namespace ropecage::grasp
