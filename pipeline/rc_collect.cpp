@@ -160,7 +160,8 @@ int main(int argc, char** argv) {
         [&](const ropecage::ring_set_t& m, const transport::RawMessage& raw) {
           // Each ring's result.json entry, as rc-plan writes it (plan::ringJson), with its component.
           json rings = json::array();
-          for (const auto& r : m.rings) rings.push_back(entry(r.details_json, r.component));
+          for (const auto& r : m.rings)  // an alternate is inside its ring's entry already
+            if (r.alternate_of < 0) rings.push_back(entry(r.details_json, r.component));
           auto& f = frames[m.header.seq];
           f.rings = {{"seq", m.header.seq}, {"rings", rings}, {"mesh_triangles", m.mesh.num_triangles}};
           if (!html.empty()) try {

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Runs the LCM pipeline on bundled datasets and prints where the results are:
-# 1. the recorded 16-view depth log datasets/logs/sim_spool.lcmlog, replayed
-#    with lcm-logplayer through rc-reconstruct -> rc-rings -> rc-grasp
-#    (configs/pipeline_multiview.yaml fuses the 16 views into one mesh);
+# 1. the recorded 16-view depth logs datasets/logs/sim_mug.lcmlog (soft
+#    two-finger gripper) and sim_spool.lcmlog (rope), replayed with
+#    lcm-logplayer through rc-reconstruct -> rc-rings -> rc-grasp
+#    (configs/pipeline_multiview*.yaml fuse the 16 views into one mesh);
 # 2. the bundled meshes (or MESH ...), published by rc-source on the mesh channel.
 # Results are collected by rc-collect, all traffic logged by lcm-logger.
 # With root it runs inside a private network namespace (no packet leaves the
@@ -27,18 +28,24 @@ meshes=("$@")
 mkdir -p "$OUT"
 wait_for() { for _ in $(seq 1 300); do [ "$(grep -c -- "$2" "$1" 2>/dev/null || true)" -ge "$3" ] && return 0; sleep 0.1; done; return 1; }
 
-# 1. A recorded depth log through the whole pipeline.
-MV="$ROOT/configs/pipeline_multiview.yaml"
-"$BIN/rc-launch" "$MV" > "$OUT/pipeline_log.log" 2>&1 & launch=$!
-trap 'kill -INT $launch 2>/dev/null || true; wait $launch 2>/dev/null || true' EXIT
-wait_for "$OUT/pipeline_log.log" "listening on" 3
-"$BIN/rc-collect" --config "$MV" --input depth --final grasps --expect 16 --timeout 240 \
-  --out "$OUT/sim_spool_results.json" > "$OUT/sim_spool_collect.log" & collect=$!
-wait_for "$OUT/sim_spool_collect.log" "rc-collect: listening" 1
-lcm-logplayer --lcm-url="udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304" "$ROOT/datasets/logs/sim_spool.lcmlog" >/dev/null
-wait $collect || true
-tail -2 "$OUT/sim_spool_collect.log"
-kill -INT $launch; wait $launch || true
+# 1. Recorded depth logs through the whole pipeline: the mug with the soft
+#    two-finger gripper (fingers through the handle: topological cages), the
+#    spool with the rope (a tightened loop around its neck: a length cage).
+replay() {  # replay NAME PIPELINE_CONFIG
+  local name="$1" cfg="$2"
+  "$BIN/rc-launch" "$cfg" > "$OUT/${name}_pipeline.log" 2>&1 & launch=$!
+  trap 'kill -INT $launch 2>/dev/null || true; wait $launch 2>/dev/null || true' EXIT
+  wait_for "$OUT/${name}_pipeline.log" "listening on" 3
+  "$BIN/rc-collect" --config "$cfg" --input depth --final grasps --expect 16 --timeout 240 \
+    --out "$OUT/${name}_results.json" --html "$OUT/${name}.html" > "$OUT/${name}_collect.log" & collect=$!
+  wait_for "$OUT/${name}_collect.log" "rc-collect: listening" 1
+  lcm-logplayer --lcm-url="udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304" "$ROOT/datasets/logs/$name.lcmlog" >/dev/null
+  wait $collect || true
+  tail -2 "$OUT/${name}_collect.log"
+  kill -INT $launch; wait $launch || true
+}
+replay sim_mug "$ROOT/configs/pipeline_multiview.yaml"
+replay sim_spool "$ROOT/configs/pipeline_multiview_rope.yaml"
 
 # 2. Meshes through rc-rings -> rc-grasp.
 "$BIN/rc-launch" "$CFG" > "$OUT/pipeline.log" 2>&1 & launch=$!
@@ -51,7 +58,8 @@ wait_for "$OUT/pipeline_collect.log" "rc-collect: listening" 1
 wait $collect || true
 cat "$OUT/pipeline_collect.log"
 kill -INT $logger; wait $logger || true
-echo "pipeline results: $OUT/sim_spool_results.json (recorded 16-view depth log: reconstruct, rings, grasps)"
+echo "pipeline results: $OUT/sim_mug_results.json, $OUT/sim_spool_results.json (recorded 16-view depth logs:"
+echo "                  reconstruct, rings, grasps; soft gripper on the mug, rope on the spool; pages: sim_mug.html, sim_spool.html)"
 echo "                  $OUT/pipeline_results.json (bundled meshes: every grasp set / error per frame)"
 echo "LCM log of all channels: $OUT/pipeline.lcmlog (replay: lcm-logplayer; watch: scripts/lcm-spy.sh)"
 echo "stage logs: $OUT/pipeline.log"

@@ -90,6 +90,8 @@ void validateOptions(const GraspOptions& o) {
     throw InputError("grasp.clearance_ranks must be in [0, 4096] (got " + std::to_string(o.clearance_ranks) + ")");
   if (o.sweep_levels < 1 || o.sweep_levels > 256)
     throw InputError("grasp.sweep_levels must be in [1, 256] (got " + std::to_string(o.sweep_levels) + ")");
+  if (o.alternates < 0 || o.alternates > 64)
+    throw InputError("grasp.alternates must be in [0, 64] (got " + std::to_string(o.alternates) + ")");
   if (o.collision_checker.empty()) throw InputError("grasp.collision_checker must not be empty");
 }
 
@@ -105,7 +107,9 @@ struct GraspPlanner::Impl {
   bool adjustable_loop = false;  ///< the gripper chooses its loop length per ring (the rope)
 
   // ---- per ring ----
-  RingPrep prepare(const rings::PlannedRing& ring) const;
+  /// `cage`: what the ring cages (an alternate's is its ring's).
+  RingPrep prepare(const rings::PlannedRing& ring, rings::CageKind cage) const;
+  RingPrep prepare(const rings::PlannedRing& ring) const { return prepare(ring, ring.cage); }
   /// Fills prep.escape_width and prep.loop_length once.
   void escapeWidth(const rings::PlannedRing& ring, RingPrep& prep) const;
   double sweepWidth(const std::vector<RingSample>& P) const;
@@ -160,9 +164,9 @@ Section GraspPlanner::section(const Grasp& g) const {
   return impl_->slicer->slice(g.ring_point, g.rotation.col(0), g.rotation.col(1), g.ring_point);
 }
 
-RingPrep GraspPlanner::Impl::prepare(const rings::PlannedRing& ring) const {
+RingPrep GraspPlanner::Impl::prepare(const rings::PlannedRing& ring, rings::CageKind cage) const {
   RingPrep p;
-  p.cage = ring.cage;
+  p.cage = cage;
   if (p.cage == rings::CageKind::None) {
     p.no_grasp = ring.cage_reason.empty() ? "not a cage" : ring.cage_reason;
     return p;
@@ -475,11 +479,12 @@ void GraspPlanner::Impl::rank(GraspResult& r) const {
   auto key = [](const Grasp& g) {
     const double slack = g.cage == rings::CageKind::Linked ? 0.0 : std::floor(g.slack * 1000);
     return std::make_tuple(g.cage == rings::CageKind::Linked ? 0 : 1, -slack, -std::round(g.shrink * 1e6), g.ring,
-                           g.sample);
+                           g.alternate, g.sample);
   };
   std::stable_sort(out.begin(), out.end(), [&](const Grasp& a, const Grasp& b) {
     if (a.accepted != b.accepted) return a.accepted;
-    if (!a.accepted) return std::make_pair(a.ring, a.sample) < std::make_pair(b.ring, b.sample);
+    if (!a.accepted)
+      return std::make_tuple(a.ring, a.alternate, a.sample) < std::make_tuple(b.ring, b.alternate, b.sample);
     return key(a) < key(b);
   });
   const double cos_half = std::cos(0.5 * gripper.ranking.nms_angle_deg * M_PI / 180);
@@ -529,6 +534,7 @@ void GraspPlanner::Impl::summarise(const std::vector<rings::PlannedRing>& rings,
   for (const Grasp& g : r.grasps) {
     RingSummary& s = r.rings[g.ring];
     ++s.candidates;
+    s.alternates_tried = std::max(s.alternates_tried, g.alternate + 1);
     if (g.accepted) {
       ++s.accepted;
       if (g.rank >= 0 && (s.best_rank < 0 || g.rank < s.best_rank)) s.best_rank = g.rank;
@@ -553,6 +559,7 @@ void GraspPlanner::Impl::summarise(const std::vector<rings::PlannedRing>& rings,
       continue;
     }
     s.line = head + std::to_string(s.accepted) + " of " + std::to_string(s.candidates) + " accepted";
+    if (s.alternates_tried > 0) s.line += " (" + plural(s.alternates_tried, "alternate") + " tried)";
     if (s.best_rank >= 0) s.line += ", best rank " + std::to_string(s.best_rank);
     std::string list;
     for (const auto& [cat, c] : why[i])
@@ -583,25 +590,40 @@ GraspResult GraspPlanner::plan(const std::vector<rings::PlannedRing>& rings) con
   for (const auto& ring : rings) preps.push_back(I.prepare(ring));
   r.timings.add("rings", sw.elapsedMs());
   sw.reset();
-  for (size_t i = 0; i < rings.size(); ++i) {
-    if (!preps[i].no_grasp.empty()) continue;
+  // Candidates on one ring (the ring i itself, alt = −1, or its alternate alt); how many were accepted.
+  auto plant = [&](const rings::PlannedRing& ring, RingPrep& prep, int i, int alt) {
     const size_t first = r.grasps.size();
-    for (int k = 0; k < static_cast<int>(preps[i].samples.size()); ++k) {
+    int accepted = 0;
+    for (int k = 0; k < static_cast<int>(prep.samples.size()); ++k) {
       Grasp g;
-      g.ring = static_cast<int>(i);
+      g.ring = i;
+      g.alternate = alt;
       g.sample = k;
-      g.cage = preps[i].cage;
-      g.shrink = preps[i].shrink;
-      I.candidate(rings[i], preps[i], k, g);
-      r.accepted += g.accepted;
+      g.cage = prep.cage;
+      g.shrink = prep.shrink;
+      I.candidate(ring, prep, k, g);
+      accepted += g.accepted;
       r.grasps.push_back(std::move(g));
     }
     // What the ring's escape width is (when some candidate needed it), on all of its candidates.
     for (size_t j = first; j < r.grasps.size(); ++j) {
       Grasp& g = r.grasps[j];
-      g.escape_width = preps[i].escape_width;
-      if (std::isfinite(g.loop_length) && preps[i].width_known)
-        g.slack = preps[i].cage == rings::CageKind::Linked ? kInf : preps[i].escape_width - g.loop_length;
+      g.escape_width = prep.escape_width;
+      if (std::isfinite(g.loop_length) && prep.width_known)
+        g.slack = prep.cage == rings::CageKind::Linked ? kInf : prep.escape_width - g.loop_length;
+    }
+    r.accepted += accepted;
+    return accepted;
+  };
+  for (size_t i = 0; i < rings.size(); ++i) {
+    if (!preps[i].no_grasp.empty()) continue;
+    if (plant(rings[i], preps[i], static_cast<int>(i), -1) > 0) continue;
+    const int n_alt = std::min<int>(I.options.alternates, static_cast<int>(rings[i].alternates.size()));
+    for (int a = 0; a < n_alt; ++a) {
+      const rings::PlannedRing& alt = rings[i].alternates[static_cast<size_t>(a)];
+      RingPrep prep = I.prepare(alt, preps[i].cage);
+      if (!prep.no_grasp.empty()) continue;
+      if (plant(alt, prep, static_cast<int>(i), a) > 0) break;
     }
   }
   r.timings.add("candidates", sw.elapsedMs());

@@ -532,6 +532,9 @@ TEST(Grasp, RejectsBadArguments) {
   bo.sweep_levels = 0;
   EXPECT_EQ(message(Vec3::UnitZ(), 0, g, bo), "grasp.sweep_levels must be in [1, 256] (got 0)");
   bo = {};
+  bo.alternates = 65;
+  EXPECT_EQ(message(Vec3::UnitZ(), 0, g, bo), "grasp.alternates must be in [0, 64] (got 65)");
+  bo = {};
   bo.collision_checker = "bullet";
   EXPECT_EQ(message(Vec3::UnitZ(), 0, g, bo),
             "collision_checker: unknown back-end 'bullet' (known: fcl (from " + core::inTreePluginDir() +
@@ -606,4 +609,41 @@ TEST(Grasp, RingsThatCageNothingGetNoGrasps) {
   res = grasp::planGrasps(s.mesh, {none}, Vec3::UnitZ(), 0.0, grasp::GripperModel{});
   EXPECT_EQ(res.grasps.size(), 0u);
   EXPECT_NE(res.rings[0].line.find("no grasp: separating with no escape margin"), std::string::npos) << res.rings[0].line;
+}
+
+// A cage whose shortest ring no hand can reach (the wheel's meridian at its
+// bottom, against the table) gets its grasps from an alternate of the same
+// cage (the meridian at the top), and says so; with alternates off it gets none.
+TEST(Grasp, AnUnreachableRingFallsBackToAnAlternateOfItsCage) {
+  const auto& w = wheel();
+  rings::PlannedRing bottom = w.ring;
+  bottom.points.clear();
+  bottom.normals.clear();
+  const auto vn = w.mesh.vertexNormals();
+  for (int j = 0; j < 32; ++j) {  // major angle 0: the bottom of the wheel, touching the table
+    bottom.points.push_back(rings::vertexPoint(w.mesh, j));
+    bottom.normals.push_back(-vn[j]);
+  }
+  bottom.alternates = {w.ring};
+  const grasp::GripperModel gripper;
+  grasp::GraspOptions off;
+  off.alternates = 0;
+  const auto none = grasp::planGrasps(w.mesh, {bottom}, Vec3::UnitZ(), w.ground, gripper, off);
+  EXPECT_EQ(none.accepted, 0) << none.status;
+  EXPECT_EQ(none.grasps.size(), 32u);
+  EXPECT_EQ(none.rings[0].alternates_tried, 0);
+
+  const auto res = grasp::planGrasps(w.mesh, {bottom}, Vec3::UnitZ(), w.ground, gripper);
+  ASSERT_GT(res.accepted, 0) << res.status << "\n" << res.rings[0].line;
+  EXPECT_EQ(res.grasps.size(), 64u);  // the ring's 32 candidates, then the alternate's
+  EXPECT_EQ(res.rings[0].alternates_tried, 1);
+  EXPECT_EQ(res.rings[0].candidates, 64);
+  EXPECT_NE(res.rings[0].line.find(" accepted (1 alternate tried)"), std::string::npos) << res.rings[0].line;
+  for (const auto& g : res.grasps) {
+    EXPECT_EQ(g.ring, 0);
+    if (!g.accepted) continue;
+    EXPECT_EQ(g.alternate, 0);  // only the top meridian is reachable
+    EXPECT_GT(g.ring_point.z(), 0.0);
+    expectReachable(g, gripper.reach.max_approach_up_deg, w.ground, "sample " + std::to_string(g.sample));
+  }
 }

@@ -130,6 +130,7 @@ json graspJson(const grasp::Grasp& g) {
   json loop = json::array();
   for (const Vec3& p : g.hand_loop) loop.push_back(vec(p));
   json j{{"ring", g.ring},
+         {"alternate", g.alternate},
          {"sample", g.sample},
          {"cage", rings::toString(g.cage)},
          {"rank", g.rank},
@@ -167,6 +168,7 @@ json graspRingJson(const grasp::RingSummary& s) {
           {"loop_length", number(s.loop_length)},
           {"candidates", s.candidates},
           {"accepted", s.accepted},
+          {"alternates_tried", s.alternates_tried},
           {"best_rank", s.best_rank},
           {"summary", s.line}};
 }

@@ -78,9 +78,10 @@ ropecage::ring_set_t toRingSetMessage(const ropecage::header_t& header, const ro
   for (size_t c = 0; c < plan.components.size(); ++c) {
     const plan::ComponentPlan& cp = plan.components[c];
     const auto& gid = cp.component.vertex_ids;  // component vertex -> mesh vertex
-    for (const auto& r : cp.plan.rings) {
+    auto encode = [&](const rings::PlannedRing& r, int32_t alternate_of) {
       ropecage::ring_t m;
       m.component = static_cast<int32_t>(c);
+      m.alternate_of = alternate_of;
       m.num_points = static_cast<int32_t>(r.points.size());
       for (size_t i = 0; i < r.points.size(); ++i) {
         const auto& q = r.points[i];
@@ -108,8 +109,13 @@ ropecage::ring_set_t toRingSetMessage(const ropecage::header_t& header, const ro
       }
       const double res = r.certificate.residual();
       m.residual = std::isfinite(res) ? res : -1.0;
-      m.details_json = plan::ringJson(r, gid).dump();
+      m.details_json = plan::ringJson(r, gid, alternate_of < 0).dump();
       s.rings.push_back(std::move(m));
+    };
+    for (size_t k = 0; k < cp.plan.rings.size(); ++k) {
+      const auto& r = cp.plan.rings[k];
+      encode(r, -1);
+      for (const auto& alt : r.alternates) encode(alt, static_cast<int32_t>(k));
     }
   }
   s.num_rings = static_cast<int32_t>(s.rings.size());
@@ -197,7 +203,14 @@ plan::MeshPlan meshPlanFromMessage(const ropecage::ring_set_t& msg, core::Triang
       pr.caging.sides[k].width = r.side_width[k] >= 0 ? r.side_width[k] : std::numeric_limits<double>::quiet_NaN();
       pr.caging.sides[k].margin = pr.caging.sides[k].width - pr.length;
     }
-    out.components[r.component].plan.rings.push_back(std::move(pr));
+    auto& own = out.components[r.component].plan.rings;
+    if (r.alternate_of < -1 || r.alternate_of >= static_cast<int32_t>(own.size()))
+      throw InputError(where + ": alternate_of " + std::to_string(r.alternate_of) + " is not a ring before it (component " +
+                       std::to_string(r.component) + " has " + std::to_string(own.size()) + " so far)");
+    if (r.alternate_of >= 0)
+      own[static_cast<size_t>(r.alternate_of)].alternates.push_back(std::move(pr));
+    else
+      own.push_back(std::move(pr));
   }
   if (soup) *soup = in.soup;
   return out;

@@ -188,3 +188,38 @@ TEST(Messages, RingSetRoundTripKeepsWhatGraspingNeeds) {
   bad.rings[0].cage = "maybe";
   EXPECT_THROW(transport::meshPlanFromMessage(bad, nullptr), core::InputError);
 }
+
+// Alternates travel after their ring (alternate_of) and come back inside it,
+// so rc-grasp can fall back on them as rc-plan does.
+TEST(Messages, RingSetCarriesAlternatesAfterTheirRing) {
+  const auto spool = core::shapes::spool(0.05, 0.02, 0.1, 32, 64);
+  const auto msg = transport::toMeshMessage(transport::makeHeader(4, "world"), spool, core::Vec3::UnitZ(), 0.0, true, "", 0);
+  plan::MeshPlan plan = plan::planRingsOnMesh(spool, core::Vec3::UnitZ(), 0.0, {});
+  auto& rings = plan.components.at(0).plan.rings;
+  ASSERT_FALSE(rings.empty());
+  rings::PlannedRing alt = rings[0];
+  alt.length *= 1.5;
+  rings[0].alternates = {alt, alt};
+  const auto set = transport::toRingSetMessage(msg.header, msg, plan);
+  ASSERT_EQ(set.num_rings, static_cast<int32_t>(rings.size() + 2));
+  EXPECT_EQ(set.rings[0].alternate_of, -1);
+  EXPECT_EQ(set.rings[1].alternate_of, 0);
+  EXPECT_EQ(set.rings[2].alternate_of, 0);
+  // The ring's details_json holds its alternates; an alternate's holds none.
+  EXPECT_EQ(nlohmann::json::parse(set.rings[0].details_json)["alternates"]["count"].get<int>(), 2);
+  EXPECT_FALSE(nlohmann::json::parse(set.rings[1].details_json).contains("alternates"));
+  const plan::MeshPlan back = transport::meshPlanFromMessage(set, nullptr);
+  const auto& b = back.components.at(0).plan.rings;
+  ASSERT_EQ(b.size(), rings.size());
+  ASSERT_EQ(b[0].alternates.size(), 2u);
+  EXPECT_EQ(b[0].alternates[1].length, alt.length);
+  EXPECT_EQ(b[0].alternates[1].points.size(), alt.points.size());
+  auto bad = set;
+  bad.rings[1].alternate_of = 3;
+  try {
+    transport::meshPlanFromMessage(bad, nullptr);
+    FAIL();
+  } catch (const core::InputError& e) {
+    EXPECT_STREQ(e.what(), "ring_set_t: ring 1: alternate_of 3 is not a ring before it (component 0 has 1 so far)");
+  }
+}

@@ -65,7 +65,8 @@
 // Ranking of the accepted grasps, lexicographic: Linked before Waist; waists
 // by slack (W − loop length, in whole millimetres, larger first); then the
 // paper's shrinkage normalised by size, (initial − final length) / initial
-// length of the ring (to 1e-6, larger first); then ring and sample index.
+// length of the ring (to 1e-6, larger first); then ring, alternate and sample
+// index.
 // Non-maximum suppression walks that order: a grasp whose hand position is
 // within nms_distance of an already kept grasp *and* whose orientation is
 // within nms_angle_deg of it is suppressed (stays accepted, rank −1,
@@ -104,6 +105,12 @@ struct GraspOptions {
   double clearance_cap = 0.02;
   /// Planar sections per side of a waist for its escape width, in [1, 256].
   int sweep_levels = 16;
+  /// When none of a cage's candidates is accepted, the candidates of up to
+  /// this many of its alternates (PlannedRing::alternates: other rings of the
+  /// same cage, shortest first) are tried too, in [0, 64] (0: never). A mug
+  /// handle's shortest ring can lie next to the table where no hand fits,
+  /// while a longer ring of the same handle is reachable.
+  int alternates = 3;
   /// Collision back-end, by name (collisionCheckers()).
   std::string collision_checker = "fcl";
   CollisionOptions collision;
@@ -117,7 +124,9 @@ inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 struct Grasp {
   int ring = -1;    ///< index of the ring in the input list
-  int sample = -1;  ///< index of the sample on the ring
+  /// −1: on the ring itself; k ≥ 0: on its alternate k (GraspOptions::alternates).
+  int alternate = -1;
+  int sample = -1;  ///< index of the sample on the ring (or on its alternate)
   rings::CageKind cage = rings::CageKind::None;  ///< what the ring cages (Linked: topological, Waist: length)
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< hand position p_g: centre of the hand's front face
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  ///< hand orientation [x_p y_p z_p] (world from hand)
@@ -160,12 +169,14 @@ struct RingSummary {
   double length = 0;           ///< ring length (metres)
   double escape_width = kNaN;  ///< as in Grasp
   double loop_length = kNaN;   ///< the loop length the gripper chose (rope), NaN for fixed fingers
-  int candidates = 0;
+  int candidates = 0;           ///< on the ring and on the alternates tried
   int accepted = 0;
+  int alternates_tried = 0;     ///< alternates planned because the ring itself got none accepted
   int best_rank = -1;          ///< best rank among its grasps, −1 when none is kept
   /// One line: "ring 3 (waist, 0.126 m, escape width 0.251 m): 29 of 32 accepted, best rank 0",
   /// "ring 4 (none, 0.2 m): no grasp: separating with no escape margin",
-  /// "ring 8 (linked, 0.04 m): 0 of 32 accepted: 12 approach from below, 20 hole too small (hole 9 × 11 mm …)".
+  /// "ring 8 (linked, 0.04 m): 0 of 32 accepted: 12 approach from below, 20 hole too small (hole 9 × 11 mm …)",
+  /// "ring 0 (linked, 0.048 m): 14 of 96 accepted (2 alternates tried), best rank 0".
   std::string line;
 };
 
