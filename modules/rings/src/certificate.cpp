@@ -54,15 +54,7 @@ double angularCoordinate(const SurfaceMesh& m, int v, const SurfacePoint& p) {
 
 }  // namespace
 
-int findHalfedge(const SurfaceMesh& m, int a, int b) {
-  const int h0 = m.vertexHalfedge(a);
-  int h = h0;
-  do {
-    if (m.head(h) == b) return h;
-    h = m.rotateCCW(h);
-  } while (h != h0);
-  return -1;
-}
+int findHalfedge(const SurfaceMesh& m, int a, int b) { return m.halfedgeFromTo(a, b); }
 
 int commonFace(const SurfaceMesh& m, const SurfacePoint& p, const SurfacePoint& q) {
   std::vector<int> fp, fq;

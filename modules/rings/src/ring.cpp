@@ -67,16 +67,6 @@ std::vector<int> chain(const SurfaceMesh& mesh, const Sleeve& s, bool left) {
   return c;
 }
 
-int halfedgeFromTo(const SurfaceMesh& m, int a, int b) {
-  const int h0 = m.vertexHalfedge(a);
-  int h = h0;
-  do {
-    if (m.head(h) == b) return h;
-    h = m.rotateCCW(h);
-  } while (h != h0);
-  return -1;
-}
-
 /// Removes repeats (a, a) and back-and-forth steps (a, b, a), cyclically.
 void cancelBacktracks(std::vector<int>& loop) {
   std::vector<int> st;
@@ -121,7 +111,7 @@ Sleeve pushedSleeve(const SurfaceMesh& m, std::vector<int> loop, bool left) {
   if (n < 3) return out;
   std::vector<int> hout(n);
   for (int i = 0; i < n; ++i) {
-    hout[i] = halfedgeFromTo(m, loop[i], loop[(i + 1) % n]);
+    hout[i] = m.halfedgeFromTo(loop[i], loop[(i + 1) % n]);
     if (hout[i] < 0) return out;
   }
   // Around loop[i], from hout[i] counter-clockwise to the edge back to

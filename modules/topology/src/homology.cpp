@@ -19,16 +19,6 @@ using core::Vec3;
 
 namespace {
 
-int halfedgeBetween(const SurfaceMesh& m, int a, int b) {
-  const int h0 = m.vertexHalfedge(a);
-  int h = h0;
-  do {
-    if (m.head(h) == b) return h;
-    h = m.rotateCCW(h);
-  } while (h != h0);
-  return -1;
-}
-
 /// Shortest-path tree of the edge graph from `root` (Dijkstra, ties by vertex index).
 void shortestPathTree(const SurfaceMesh& m, int root, HomologyBasis& b) {
   const int nv = m.numVertices();
@@ -126,7 +116,7 @@ std::vector<int> HomologyBasis::classOfWalk(const SurfaceMesh& m, const std::vec
   for (size_t i = 0; i < n; ++i) {
     const int a = walk[i], b = walk[(i + 1) % n];
     if (a == b) continue;
-    const int h = halfedgeBetween(m, a, b);
+    const int h = m.halfedgeFromTo(a, b);
     if (h < 0)
       throw std::invalid_argument("classOfWalk: vertices " + std::to_string(a) + " and " + std::to_string(b) +
                                   " are not adjacent");

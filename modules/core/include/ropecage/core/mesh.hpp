@@ -77,6 +77,16 @@ class SurfaceMesh {
   /// The next halfedge leaving tail(h), turning counter-clockwise (seen
   /// from outside on an outward-oriented mesh).
   int rotateCCW(int h) const { return twin_[prev(h)]; }
+  /// The halfedge from vertex a to vertex b, −1 when a and b share no edge.
+  int halfedgeFromTo(int a, int b) const {
+    const int h0 = vertexHalfedge(a);
+    int h = h0;
+    do {
+      if (head(h) == b) return h;
+      h = rotateCCW(h);
+    } while (h != h0);
+    return -1;
+  }
   /// Vertex-valence (number of edges at v).
   int valence(int v) const;
 
