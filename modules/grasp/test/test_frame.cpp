@@ -162,12 +162,12 @@ TEST(RingFrame, OrthonormalAndAlongTheRingOnRealMeshes) {
     double ground = std::numeric_limits<double>::infinity();
     for (const Vec3& p : mesh.positions()) ground = std::min(ground, p.z());
     const auto res = grasp::planGrasps(mesh, plan.rings, Vec3::UnitZ(), ground, gripper);
-    std::vector<std::vector<grasp::RingSample>> samples;
-    for (const auto& ring : plan.rings) samples.push_back(grasp::sampleRing(ring, S));
     int checked = 0;
     for (const auto& g : res.grasps) {
-      const std::string what = name + " ring " + std::to_string(g.ring) + " sample " + std::to_string(g.sample);
-      const auto& P = samples[g.ring];
+      const std::string what = name + " ring " + std::to_string(g.ring) + " alternate " +
+                               std::to_string(g.alternate) + " sample " + std::to_string(g.sample);
+      const auto& ring = plan.rings[g.ring];
+      const auto P = grasp::sampleRing(g.alternate < 0 ? ring : ring.alternates.at(g.alternate), S);
       const auto f = grasp::ringFrame(P, g.sample);
       EXPECT_LT((f.rotation - g.rotation).norm(), 1e-12) << what;
       expectRightHandedOrthonormal(g.rotation, what);
