@@ -10,7 +10,7 @@
 # PCL's CMake config pulls in VTK, whose VTK::mpi target fails to configure on
 # Debian 12; nothing here needs VTK (no visualization), so it is disabled.
 set(CMAKE_DISABLE_FIND_PACKAGE_VTK ON)
-find_package(PCL 1.13 REQUIRED COMPONENTS common io filters sample_consensus segmentation features search kdtree)
+find_package(PCL 1.13 REQUIRED COMPONENTS common io filters sample_consensus segmentation features search kdtree surface)
 find_package(OpenCV REQUIRED COMPONENTS core imgcodecs rgbd)
 find_package(OpenMP)
 

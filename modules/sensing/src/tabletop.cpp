@@ -21,7 +21,9 @@
 #include <pcl/sample_consensus/model_types.h>
 #include <pcl/search/kdtree.h>
 #include <pcl/segmentation/extract_clusters.h>
+#include <pcl/segmentation/extract_polygonal_prism_data.h>
 #include <pcl/segmentation/sac_segmentation.h>
+#include <pcl/surface/convex_hull.h>
 
 #include "ropecage/sensing/tabletop.hpp"
 
@@ -85,6 +87,326 @@ std::string fmtPercent(double x) {
   return s.str();
 }
 
+std::string fmtLength(double metres) {
+  std::ostringstream s;
+  s.precision(3);
+  if (metres < 1.0)
+    s << 100.0 * metres << " cm";
+  else
+    s << metres << " m";
+  return s.str();
+}
+
+/// Signed height of `p` above the oriented plane (n, d): n·p + d.
+double height(const Eigen::Vector4d& plane, const pcl::PointXYZ& p) {
+  return plane[0] * p.x + plane[1] * p.y + plane[2] * p.z + plane[3];
+}
+
+/// Mean sensor position of the views.
+Eigen::Vector3d meanSensor(const std::vector<View>& views) {
+  Eigen::Vector3d s = Eigen::Vector3d::Zero();
+  for (const View& v : views) s += v.sensorOrigin();
+  return views.empty() ? s : Eigen::Vector3d(s / static_cast<double>(views.size()));
+}
+
+/// Euclidean clusters of `cloud`, sorted largest first (ties: lowest first index), indices sorted.
+std::vector<pcl::PointIndices> euclideanClusters(const Cloud::ConstPtr& cloud, double tolerance, int min_size,
+                                                 int max_size) {
+  std::vector<pcl::PointIndices> clusters;
+  if (cloud->empty()) return clusters;
+  pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
+  tree->setInputCloud(cloud);
+  pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;
+  ec.setClusterTolerance(tolerance);
+  ec.setMinClusterSize(min_size);
+  ec.setMaxClusterSize(max_size);
+  ec.setSearchMethod(tree);
+  ec.setInputCloud(cloud);
+  ec.extract(clusters);
+  for (auto& c : clusters) std::sort(c.indices.begin(), c.indices.end());
+  std::stable_sort(clusters.begin(), clusters.end(), [](const pcl::PointIndices& a, const pcl::PointIndices& b) {
+    if (a.indices.size() != b.indices.size()) return a.indices.size() > b.indices.size();
+    return a.indices.front() < b.indices.front();
+  });
+  return clusters;
+}
+
+/// The 2-D convex hull (pcl::ConvexHull) of `indices` of `cloud` projected onto `plane`.
+Cloud::Ptr footprintHull(const Cloud::ConstPtr& cloud, const std::vector<int>& indices, const Eigen::Vector4d& plane) {
+  Cloud::Ptr projected(new Cloud);
+  projected->reserve(indices.size());
+  const Eigen::Vector3d n = plane.head<3>();
+  for (int i : indices) {
+    const Eigen::Vector3d p = (*cloud)[i].getVector3fMap().cast<double>();
+    const Eigen::Vector3d q = p - (n.dot(p) + plane[3]) * n;
+    projected->push_back(pcl::PointXYZ(static_cast<float>(q.x()), static_cast<float>(q.y()), static_cast<float>(q.z())));
+  }
+  Cloud::Ptr hull(new Cloud);
+  if (projected->size() < 3) return hull;
+  pcl::ConvexHull<pcl::PointXYZ> ch;
+  ch.setInputCloud(projected);
+  ch.setDimension(2);
+  ch.reconstruct(*hull);
+  return hull;
+}
+
+/// Indices of `cloud` inside the prism over `hull` (pcl::ExtractPolygonalPrismData), at any
+/// height in [-max_height, max_height] (the sign is taken from the oriented plane afterwards).
+std::vector<int> prism(const Cloud::ConstPtr& cloud, const Cloud::ConstPtr& hull, double max_height) {
+  std::vector<int> out;
+  if (hull->size() < 3) return out;
+  pcl::ExtractPolygonalPrismData<pcl::PointXYZ> ex;
+  ex.setInputCloud(cloud);
+  ex.setInputPlanarHull(hull);
+  ex.setHeightLimits(-max_height, max_height);
+  pcl::PointIndices idx;
+  ex.segment(idx);
+  out.assign(idx.indices.begin(), idx.indices.end());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+struct SupportSearch {
+  std::vector<PlaneCandidate> candidates;
+  std::vector<std::vector<int>> inliers;  ///< per candidate, into the merged cloud
+  int chosen = -1;
+  std::string note;                       ///< why none was chosen
+};
+
+/// The largest planes, one after the other, and the one that carries objects.
+SupportSearch findSupportPlane(const Cloud::Ptr& merged, const std::vector<View>& views, const CloudOptions& options) {
+  const PlaneOptions& po = options.plane;
+  SupportSearch out;
+  const double thr = po.distance_threshold;
+  const double leaf = std::max(po.search_leaf, options.voxel_leaf);
+  Cloud::Ptr coarse = po.search_leaf > 0 && po.search_leaf > options.voxel_leaf ? Cloud::Ptr(new Cloud(voxelGrid(merged, leaf)))
+                                                                                : Cloud::Ptr(new Cloud(*merged));
+  const Eigen::Vector3d sensor = meanSensor(views);
+  const int n_merged = static_cast<int>(merged->size());
+  const int need = std::max(po.min_inliers, static_cast<int>(std::ceil(po.min_inlier_fraction * n_merged)));
+  const bool constrained = options.up_given && po.max_angle_deg < 90;
+  std::vector<char> taken(n_merged, 0);  // inlier of an earlier candidate
+  for (int k = 0; k < po.max_planes && coarse->size() >= 3; ++k) {
+    pcl::SACSegmentation<pcl::PointXYZ> seg;
+    seg.setOptimizeCoefficients(true);
+    seg.setModelType(constrained ? pcl::SACMODEL_PERPENDICULAR_PLANE : pcl::SACMODEL_PLANE);
+    seg.setMethodType(pcl::SAC_RANSAC);
+    seg.setDistanceThreshold(std::max(thr, 0.5 * leaf));
+    seg.setMaxIterations(po.max_iterations);
+    if (constrained) {
+      seg.setAxis(options.up.normalized().cast<float>());
+      seg.setEpsAngle(po.max_angle_deg * kPi / 180.0);
+    }
+    seg.setInputCloud(coarse);
+    pcl::PointIndices coarse_inl;
+    pcl::ModelCoefficients coeff;
+    seg.segment(coarse_inl, coeff);
+    if (coeff.values.size() != 4 || coarse_inl.indices.size() < 3) break;
+    Eigen::Vector3d n(coeff.values[0], coeff.values[1], coeff.values[2]);
+    double d = coeff.values[3];
+    const double len = n.norm();
+    if (!(len > 0)) break;
+    n /= len;
+    d /= len;
+    if (n.dot(sensor) + d < 0) {  // towards the sensors
+      n = -n;
+      d = -d;
+    }
+    PlaneCandidate pc;
+    pc.plane = Eigen::Vector4d(n.x(), n.y(), n.z(), d);
+    std::vector<int> inl;
+    for (int i = 0; i < n_merged; ++i)
+      if (!taken[i] && std::abs(height(pc.plane, (*merged)[i])) <= thr) inl.push_back(i);
+    pc.inliers = static_cast<int>(inl.size());
+    {  // the next candidate from what is left
+      std::vector<char> drop(coarse->size(), 0);
+      for (int i : coarse_inl.indices) drop[i] = 1;
+      Cloud::Ptr left(new Cloud);
+      for (std::size_t i = 0; i < coarse->size(); ++i)
+        if (!drop[i]) left->push_back((*coarse)[i]);
+      coarse = left;
+    }
+    if (pc.inliers < need) {
+      pc.verdict = "too small: " + std::to_string(pc.inliers) + " inliers, " + std::to_string(need) + " needed";
+      out.candidates.push_back(pc);
+      out.inliers.push_back({});
+      break;  // the next ones are smaller still
+    }
+    for (int i : inl) taken[i] = 1;
+    out.candidates.push_back(pc);
+    out.inliers.push_back(std::move(inl));
+  }
+  // Judge each: points below it inside its footprint, objects standing on it.
+  for (std::size_t k = 0; k < out.candidates.size(); ++k) {
+    PlaneCandidate& pc = out.candidates[k];
+    if (!pc.verdict.empty()) continue;
+    const Cloud::Ptr hull = footprintHull(merged, out.inliers[k], pc.plane);
+    const std::vector<int> in = prism(merged, hull, options.workspace.max_height);
+    int below = 0, above = 0;
+    Cloud::Ptr up_pts(new Cloud);
+    for (int i : in) {
+      // Not excluding the other candidates' inliers: planar patches of the objects themselves are candidates too.
+      const double h = height(pc.plane, (*merged)[i]);
+      if (h < -3 * thr) {
+        ++below;
+      } else if (h > thr) {
+        ++above;
+        up_pts->push_back((*merged)[i]);
+      }
+    }
+    pc.below_fraction = below + above > 0 ? static_cast<double>(below) / (below + above) : 0.0;
+    if (pc.below_fraction > po.max_below_fraction) {
+      pc.verdict = "points below it: " + fmtPercent(pc.below_fraction) + " of its footprint's points more than " +
+                   fmtLength(3 * thr) + " below it";
+      continue;
+    }
+    // The footprint's width: the diagonal of its bounding box in plane coordinates (u, v).
+    const Eigen::Vector3d nrm = pc.plane.head<3>();
+    const Eigen::Vector3d u = nrm.unitOrthogonal(), v = nrm.cross(u);
+    auto inPlaneWidth = [&](const Cloud& cl, const std::vector<int>* idx) {
+      Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+      const std::size_t n = idx ? idx->size() : cl.size();
+      for (std::size_t j = 0; j < n; ++j) {
+        const Eigen::Vector3d p = cl[idx ? (*idx)[j] : j].getVector3fMap().cast<double>();
+        const Eigen::Vector2d q(u.dot(p), v.dot(p));
+        lo = lo.cwiseMin(q);
+        hi = hi.cwiseMax(q);
+      }
+      return n ? (hi - lo).norm() : 0.0;
+    };
+    const double footprint_width = inPlaneWidth(*hull, nullptr);
+    // Object-sized clusters (coarse) whose lowest point touches the plane and that the footprint is
+    // wider than (a flat patch of an object does not carry the rest of it).
+    Cloud::Ptr c = leaf > options.voxel_leaf && !up_pts->empty() ? Cloud::Ptr(new Cloud(voxelGrid(up_pts, leaf))) : up_pts;
+    const auto clusters = euclideanClusters(c, std::max(options.cluster.tolerance, 1.5 * leaf), 3,
+                                            std::numeric_limits<int>::max());
+    for (const auto& cl : clusters) {
+      Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+      double lowest = std::numeric_limits<double>::infinity();
+      for (int i : cl.indices) {
+        const Eigen::Vector3d p = (*c)[i].getVector3fMap().cast<double>();
+        lo = lo.cwiseMin(p);
+        hi = hi.cwiseMax(p);
+        lowest = std::min(lowest, height(pc.plane, (*c)[i]));
+      }
+      const double extent = (hi - lo).norm();
+      if (extent < options.cluster.min_extent || extent > options.cluster.max_extent) continue;
+      const bool stands = lowest <= po.contact_height &&
+                          footprint_width >= po.min_support_ratio * inPlaneWidth(*c, &cl.indices);
+      (stands ? pc.object_points : pc.floating_points) += static_cast<int>(cl.indices.size());
+    }
+    pc.verdict = pc.object_points > 0    ? "carries objects"
+                 : pc.floating_points > 0 ? "nothing stands on it (" + std::to_string(pc.floating_points) +
+                                                " points of object-sized clusters above it do not touch it or are wider)"
+                                          : "carries nothing";
+  }
+  int best = -1;
+  for (std::size_t k = 0; k < out.candidates.size(); ++k) {
+    const PlaneCandidate& pc = out.candidates[k];
+    if (pc.verdict != "carries objects") continue;
+    if (best < 0 || pc.object_points > out.candidates[best].object_points) best = static_cast<int>(k);
+  }
+  // Nothing stands anywhere: the largest plane with nothing object-sized above it (the errors then say
+  // what is there: nothing, an empty workspace, clusters too small); never one with floating objects.
+    // It must also hold most of the frame (a table seen alone), so that a flat patch of an object is never taken.
+    for (std::size_t k = 0; k < out.candidates.size() && best < 0; ++k)
+      if (out.candidates[k].verdict == "carries nothing" && 2 * out.candidates[k].inliers >= n_merged)
+        best = static_cast<int>(k);
+  if (best >= 0) {
+    out.chosen = best;
+    out.candidates[best].verdict = "support";
+    return out;
+  }
+  if (out.candidates.empty()) {
+    out.note = "RANSAC found no plane";
+  } else if (out.candidates.size() == 1 && out.candidates[0].verdict.rfind("too small", 0) == 0) {
+    out.note = "the best plane has " + std::to_string(out.candidates[0].inliers) + " inliers, " + std::to_string(need) +
+               " needed";
+  } else {
+    out.note = "none of the " + std::to_string(out.candidates.size()) + " largest planes can carry an object (";
+    for (std::size_t k = 0; k < out.candidates.size(); ++k)
+      out.note += (k ? "; " : "") + std::to_string(out.candidates[k].inliers) + " inliers, " + out.candidates[k].verdict;
+    out.note += ")";
+  }
+  return out;
+}
+
+/// Indices (of `merged`) of `above` (points above the plane) that are over the plane's footprint, up to max_height.
+std::vector<int> workspace(const Cloud::Ptr& merged, const std::vector<int>& inliers, const Eigen::Vector4d& plane,
+                           const std::vector<int>& above, const std::vector<View>& views, const CloudOptions& options) {
+  (void)views;
+  std::vector<int> out;
+  const double hmax = options.workspace.max_height;
+  if (!options.workspace.footprint) {
+    for (int i : above)
+      if (height(plane, (*merged)[i]) <= hmax) out.push_back(i);
+    return out;
+  }
+  const Cloud::Ptr hull = footprintHull(merged, inliers, plane);
+  const std::vector<int> in = prism(merged, hull, hmax);
+  std::vector<char> is_above(merged->size(), 0);
+  for (int i : above) is_above[i] = 1;
+  for (int i : in)
+    if (is_above[i] && height(plane, (*merged)[i]) <= hmax) out.push_back(i);
+  return out;
+}
+
+/// One object's points, normals (towards each point's sensor), box, spacing.
+ObjectCloud objectCloud(const Cloud::Ptr& rest, const std::vector<int>& rest_view, const std::vector<int>& idx,
+                        const std::vector<View>& views, const CloudOptions& options) {
+  ObjectCloud o;
+  o.cluster_points = static_cast<int>(idx.size());
+  Cloud::Ptr object(new Cloud);
+  std::vector<int> object_view;
+  for (int i : idx) {
+    object->push_back((*rest)[i]);
+    object_view.push_back(rest_view[i]);
+  }
+  pcl::PointCloud<pcl::Normal> normals;
+  pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
+  tree->setInputCloud(object);
+  {
+    pcl::NormalEstimationOMP<pcl::PointXYZ, pcl::Normal> ne(static_cast<unsigned>(options.normals.threads));
+    ne.setInputCloud(object);
+    ne.setSearchMethod(tree);
+    ne.setKSearch(std::min(options.normals.k, static_cast<int>(object->size())));
+    ne.compute(normals);
+  }
+  o.bbox_min = Vec3::Constant(std::numeric_limits<double>::infinity());
+  o.bbox_max = -o.bbox_min;
+  for (std::size_t i = 0; i < object->size(); ++i) {
+    const Eigen::Vector3d p = (*object)[i].getVector3fMap().cast<double>();
+    o.bbox_min = o.bbox_min.cwiseMin(p);
+    o.bbox_max = o.bbox_max.cwiseMax(p);
+    o.centroid += p;
+    const auto& nn = normals[i];
+    Eigen::Vector3d n(nn.normal_x, nn.normal_y, nn.normal_z);
+    if (!n.allFinite() || !(n.norm() > 0.5)) continue;
+    if (n.dot(views[object_view[i]].sensorOrigin() - p) < 0) n = -n;
+    o.points.push_back(p);
+    o.normals.push_back(n.normalized());
+    o.view_of_point.push_back(object_view[i]);
+  }
+  o.centroid /= static_cast<double>(std::max<std::size_t>(1, object->size()));
+  double sum = 0;
+  int cnt = 0;
+  std::vector<int> k_idx(2);
+  std::vector<float> k_d2(2);
+  for (std::size_t i = 0; i < object->size(); ++i)
+    if (tree->nearestKSearch((*object)[i], 2, k_idx, k_d2) == 2) {
+      sum += std::sqrt(k_d2[1]);
+      ++cnt;
+    }
+  o.mean_spacing = cnt > 0 ? sum / cnt : 0;
+  o.range = std::numeric_limits<double>::infinity();
+  for (const View& v : views) {
+    const Eigen::Vector3d a = v.opticalAxis(), w = o.centroid - v.sensorOrigin();
+    o.distance_to_view_axis += (w - w.dot(a) * a).norm() / static_cast<double>(views.size());
+    o.range = std::min(o.range, w.norm());
+  }
+  return o;
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------- processing
@@ -102,6 +424,14 @@ void validateOptions(const CloudOptions& o) {
   if (!(o.plane.max_angle_deg > 0 && o.plane.max_angle_deg <= 90)) fail("plane.max_angle_deg must be in (0, 90]");
   if (o.plane.min_inliers < 3) fail("plane.min_inliers must be >= 3");
   if (!(o.plane.min_inlier_fraction >= 0 && o.plane.min_inlier_fraction <= 1)) fail("plane.min_inlier_fraction must be in [0, 1]");
+  if (o.plane.max_planes < 1) fail("plane.max_planes must be >= 1");
+  if (!(o.plane.search_leaf >= 0) || !std::isfinite(o.plane.search_leaf)) fail("plane.search_leaf must be >= 0");
+  if (!(o.plane.contact_height > 0) || !std::isfinite(o.plane.contact_height)) fail("plane.contact_height must be > 0");
+  if (!(o.plane.max_below_fraction >= 0 && o.plane.max_below_fraction <= 1)) fail("plane.max_below_fraction must be in [0, 1]");
+  if (!(o.plane.min_support_ratio >= 0) || !std::isfinite(o.plane.min_support_ratio)) fail("plane.min_support_ratio must be >= 0");
+  if (!(o.workspace.max_height > 0) || !std::isfinite(o.workspace.max_height)) fail("workspace.max_height must be > 0");
+  if (!(o.cluster.min_extent >= 0) || !(o.cluster.max_extent > o.cluster.min_extent) || !std::isfinite(o.cluster.max_extent))
+    fail("cluster extents need 0 <= min_extent < max_extent (finite)");
   if (!(o.cluster.tolerance > 0)) fail("cluster.tolerance must be > 0");
   if (o.cluster.min_size < 1 || o.cluster.max_size < o.cluster.min_size) fail("cluster sizes need 1 <= min_size <= max_size");
   if (o.target != "largest" && o.target != "nearest_to_view_centre" && o.target != "index")
@@ -122,9 +452,11 @@ CloudResult processViews(const std::vector<View>& views, const CloudOptions& opt
     r.points.clear();
     r.normals.clear();
     r.view_of_point.clear();
+    r.objects.clear();
     return r;
   };
   const int nviews = static_cast<int>(views.size());
+  for (const View& v : views) r.sensor_origins.push_back(v.sensorOrigin());
   std::vector<Cloud::Ptr> per_view(nviews);
   auto total = [&]() {
     int n = 0;
@@ -217,88 +549,52 @@ CloudResult processViews(const std::vector<View>& views, const CloudOptions& opt
   merged->is_dense = true;
   const int n_merged = static_cast<int>(merged->size());
 
-  // 5. Support plane.
+  // 5. Support plane, 6. workspace.
   std::string plane_note;
-  std::vector<int> keep(n_merged);
-  std::iota(keep.begin(), keep.end(), 0);
+  std::vector<int> keep;
   if (options.plane.enabled) {
-    pcl::SACSegmentation<pcl::PointXYZ> seg;
-    seg.setOptimizeCoefficients(true);
-    const bool constrained = options.plane.max_angle_deg < 90;
-    seg.setModelType(constrained ? pcl::SACMODEL_PERPENDICULAR_PLANE : pcl::SACMODEL_PLANE);
-    seg.setMethodType(pcl::SAC_RANSAC);
-    seg.setDistanceThreshold(options.plane.distance_threshold);
-    seg.setMaxIterations(options.plane.max_iterations);
-    if (constrained) {
-      seg.setAxis(r.up.cast<float>());
-      seg.setEpsAngle(options.plane.max_angle_deg * kPi / 180.0);
-    }
-    seg.setInputCloud(merged);
-    pcl::PointIndices inliers;
-    pcl::ModelCoefficients coeff;
-    seg.segment(inliers, coeff);
-    const int need = std::max(options.plane.min_inliers,
-                              static_cast<int>(std::ceil(options.plane.min_inlier_fraction * n_merged)));
-    const int ninl = static_cast<int>(inliers.indices.size());
-    if (coeff.values.size() == 4 && ninl >= need) {
-      Eigen::Vector3d n(coeff.values[0], coeff.values[1], coeff.values[2]);
-      double d = coeff.values[3];
-      const double len = n.norm();
-      n /= len;
-      d /= len;
-      // Towards the sensors.
-      double side = 0;
-      for (const View& v : views) side += n.dot(v.sensorOrigin()) + d;
-      if (side < 0) {
-        n = -n;
-        d = -d;
-      }
-      // A support plane carries the object: (almost) nothing clearly below
-      // it. "Clearly": more than 3 inlier distances, so the sensor noise's
-      // tails on the plane itself do not count.
+    SupportSearch search = findSupportPlane(merged, views, options);
+    r.plane_candidates = search.candidates;
+    if (search.chosen >= 0) {
+      const PlaneCandidate& pc = search.candidates[search.chosen];
+      const Eigen::Vector3d n = pc.plane.head<3>();
+      const double d = pc.plane[3];
+      r.plane_found = true;
+      r.plane_inliers = pc.inliers;
+      r.up = n;
+      r.ground_height = -d;
+      r.plane = pc.plane;
+      r.filters.push_back({"plane", n_merged, n_merged - pc.inliers});
       const double thr = options.plane.distance_threshold;
-      int below = 0, above = 0;
       std::vector<int> above_idx;
-      for (int i = 0; i < n_merged; ++i) {
-        const auto& p = (*merged)[i];
-        const double h = n.dot(Eigen::Vector3d(p.x, p.y, p.z)) + d;
-        if (h > thr) {
-          ++above;
-          above_idx.push_back(i);
-        } else if (h < -3 * thr) {
-          ++below;
-        }
-      }
-      constexpr double kMaxBelow = 0.05;
-      if (below > kMaxBelow * (below + above)) {
-        plane_note = "the best plane (" + std::to_string(ninl) + " inliers) has " +
-                     fmtPercent(static_cast<double>(below) / (below + above)) +
-                     " of the other points more than " + std::to_string(static_cast<int>(std::lround(3000 * thr))) +
-                     " mm below it, so it is not a support plane";
-      } else {
-        r.plane_found = true;
-        r.plane_inliers = ninl;
-        r.up = n;
-        r.ground_height = -d;
-        r.plane = Eigen::Vector4d(n.x(), n.y(), n.z(), d);
-        r.filters.push_back({"plane", n_merged, n_merged - ninl});
-        r.filters.push_back({"below_plane", n_merged - ninl, above});
-        keep = std::move(above_idx);
-        if (keep.empty())
-          return fail("nothing above the support plane: all " + std::to_string(n_merged) + " points are on or below it");
-      }
+      for (int i = 0; i < n_merged; ++i)
+        if (height(pc.plane, (*merged)[i]) > thr) above_idx.push_back(i);
+      r.filters.push_back({"below_plane", n_merged - pc.inliers, static_cast<int>(above_idx.size())});
+      if (above_idx.empty())
+        return fail("nothing above the support plane: all " + std::to_string(n_merged) + " points are on or below it");
+      keep = workspace(merged, search.inliers[search.chosen], pc.plane, above_idx, views, options);
+      r.filters.push_back({"workspace", static_cast<int>(above_idx.size()), static_cast<int>(keep.size())});
+      r.workspace_points = static_cast<int>(keep.size());
+      if (keep.empty())
+        return fail("empty workspace: no point above the support plane's footprint up to " +
+                    fmtLength(options.workspace.max_height) + " (" + std::to_string(above_idx.size()) +
+                    " points above the plane outside it)");
     } else {
-      plane_note = coeff.values.size() == 4 ? "the best plane has " + std::to_string(ninl) + " inliers, " +
-                                                  std::to_string(need) + " needed"
-                                            : "RANSAC found no plane";
+      plane_note = search.note;
     }
   } else {
     plane_note = "plane search disabled";
   }
+  if (!r.plane_found) {
+    if (!options.up_given) return fail("no support plane: " + plane_note);
+    keep.resize(n_merged);
+    std::iota(keep.begin(), keep.end(), 0);
+    r.workspace_points = n_merged;
+  }
   r.timings.add("plane", sw.elapsedMs());
   sw.reset();
 
-  // 6. Euclidean clustering of what is left.
+  // 7. Euclidean clustering of the workspace, size limits.
   Cloud::Ptr rest(new Cloud);
   std::vector<int> rest_view;
   rest->reserve(keep.size());
@@ -306,28 +602,36 @@ CloudResult processViews(const std::vector<View>& views, const CloudOptions& opt
     rest->push_back((*merged)[i]);
     rest_view.push_back(view_of[i]);
   }
-  std::vector<pcl::PointIndices> clusters;
-  {
-    pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
-    tree->setInputCloud(rest);
-    pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;
-    ec.setClusterTolerance(options.cluster.tolerance);
-    ec.setMinClusterSize(options.cluster.min_size);
-    ec.setMaxClusterSize(options.cluster.max_size);
-    ec.setSearchMethod(tree);
-    ec.setInputCloud(rest);
-    ec.extract(clusters);
-  }
-  for (auto& c : clusters) std::sort(c.indices.begin(), c.indices.end());
-  std::stable_sort(clusters.begin(), clusters.end(), [](const pcl::PointIndices& a, const pcl::PointIndices& b) {
-    if (a.indices.size() != b.indices.size()) return a.indices.size() > b.indices.size();
-    return a.indices.front() < b.indices.front();
-  });
+  std::vector<pcl::PointIndices> clusters = euclideanClusters(rest, options.cluster.tolerance, options.cluster.min_size,
+                                                              options.cluster.max_size);
   int clustered = 0;
-  for (const auto& c : clusters) {
-    r.cluster_sizes.push_back(static_cast<int>(c.indices.size()));
+  std::vector<pcl::PointIndices> objects;
+  for (auto& c : clusters) {
     clustered += static_cast<int>(c.indices.size());
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo,
+                    centroid = Eigen::Vector3d::Zero();
+    for (int i : c.indices) {
+      const Eigen::Vector3d p = (*rest)[i].getVector3fMap().cast<double>();
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+      centroid += p;
+    }
+    centroid /= static_cast<double>(c.indices.size());
+    const double extent = (hi - lo).norm();
+    std::string why;
+    if (extent < options.cluster.min_extent)
+      why = "too small: " + fmtLength(extent) + " diagonal, min_extent " + fmtLength(options.cluster.min_extent);
+    else if (extent > options.cluster.max_extent)
+      why = "too large: " + fmtLength(extent) + " diagonal, max_extent " + fmtLength(options.cluster.max_extent);
+    else if (static_cast<int>(c.indices.size()) < options.min_points)
+      why = "too few points: " + std::to_string(c.indices.size()) + ", min_points = " + std::to_string(options.min_points);
+    if (why.empty()) {
+      objects.push_back(std::move(c));
+    } else {
+      r.rejected.push_back({static_cast<int>(c.indices.size()), extent, centroid, why});
+    }
   }
+  for (const auto& c : objects) r.cluster_sizes.push_back(static_cast<int>(c.indices.size()));
   r.filters.push_back({"cluster", static_cast<int>(rest->size()), clustered});
   r.timings.add("cluster", sw.elapsedMs());
   sw.reset();
@@ -335,87 +639,49 @@ CloudResult processViews(const std::vector<View>& views, const CloudOptions& opt
     return fail("no object: no cluster of at least " + std::to_string(options.cluster.min_size) + " points " +
                 (r.plane_found ? "above the support plane" : "in the cloud") + " (" + std::to_string(rest->size()) +
                 " points left)");
+  if (objects.empty()) {
+    const RejectedCluster& big = r.rejected.front();  // clusters come largest first
+    return fail("no object: the largest cluster (" + std::to_string(big.points) + " points) is " + big.reason);
+  }
 
-  // 7. Target.
-  int chosen = 0;
-  if (options.target == "index") {
-    if (options.target_index >= static_cast<int>(clusters.size()))
-      return fail("target index " + std::to_string(options.target_index) + " out of range: " +
-                  std::to_string(clusters.size()) + " clusters");
-    chosen = options.target_index;
-  } else if (options.target == "nearest_to_view_centre") {
-    double best = std::numeric_limits<double>::infinity();
-    for (std::size_t c = 0; c < clusters.size(); ++c) {
-      Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-      for (int i : clusters[c].indices) centroid += (*rest)[i].getVector3fMap().cast<double>();
-      centroid /= static_cast<double>(clusters[c].indices.size());
-      double dist = 0;
-      for (const View& v : views) {
-        const Eigen::Vector3d a = v.opticalAxis(), w = centroid - v.sensorOrigin();
-        dist += (w - w.dot(a) * a).norm();
-      }
-      if (dist < best) {
-        best = dist;
-        chosen = static_cast<int>(c);
-      }
-    }
-  }
-  r.chosen_cluster = chosen;
-  const auto& idx = clusters[chosen].indices;
-  if (static_cast<int>(idx.size()) < options.min_points)
-    return fail("too few points in the chosen cluster: " + std::to_string(idx.size()) + ", min_points = " +
-                std::to_string(options.min_points));
-
-  // 8. Normals towards each point's own sensor.
-  Cloud::Ptr object(new Cloud);
-  std::vector<int> object_view;
-  for (int i : idx) {
-    object->push_back((*rest)[i]);
-    object_view.push_back(rest_view[i]);
-  }
-  pcl::PointCloud<pcl::Normal> normals;
-  pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
-  tree->setInputCloud(object);
-  {
-    pcl::NormalEstimationOMP<pcl::PointXYZ, pcl::Normal> ne(static_cast<unsigned>(options.normals.threads));
-    ne.setInputCloud(object);
-    ne.setSearchMethod(tree);
-    ne.setKSearch(std::min(options.normals.k, static_cast<int>(object->size())));
-    ne.compute(normals);
-  }
-  for (std::size_t i = 0; i < object->size(); ++i) {
-    const auto& nn = normals[i];
-    Eigen::Vector3d n(nn.normal_x, nn.normal_y, nn.normal_z);
-    if (!n.allFinite() || !(n.norm() > 0.5)) continue;
-    const Eigen::Vector3d p = (*object)[i].getVector3fMap().cast<double>();
-    if (n.dot(views[object_view[i]].sensorOrigin() - p) < 0) n = -n;
-    r.points.push_back(p);
-    r.normals.push_back(n.normalized());
-    r.view_of_point.push_back(object_view[i]);
-  }
-  r.filters.push_back({"normals", static_cast<int>(object->size()), static_cast<int>(r.points.size())});
-  if (static_cast<int>(r.points.size()) < options.min_points)
-    return fail("too few points in the chosen cluster: " + std::to_string(r.points.size()) + " with a normal, min_points = " +
-                std::to_string(options.min_points));
-
-  // Mean spacing (nearest neighbour).
-  {
-    double sum = 0;
-    int n = 0;
-    std::vector<int> k_idx(2);
-    std::vector<float> k_d2(2);
-    for (std::size_t i = 0; i < object->size(); ++i)
-      if (tree->nearestKSearch((*object)[i], 2, k_idx, k_d2) == 2) {
-        sum += std::sqrt(k_d2[1]);
-        ++n;
-      }
-    r.mean_spacing = n > 0 ? sum / n : 0;
+  // 8. Normals of every object, towards each point's own sensor.
+  for (std::size_t k = 0; k < objects.size(); ++k) {
+    ObjectCloud obj = objectCloud(rest, rest_view, objects[k].indices, views, options);
+    obj.id = static_cast<int>(k);
+    r.objects.push_back(std::move(obj));
   }
   r.timings.add("normals", sw.elapsedMs());
 
+  // 9. Target (the single-object interface).
+  int chosen = 0;
+  if (options.target == "index") {
+    if (options.target_index >= static_cast<int>(r.objects.size()))
+      return fail("target index " + std::to_string(options.target_index) + " out of range: " +
+                  std::to_string(r.objects.size()) + " clusters");
+    chosen = options.target_index;
+  } else if (options.target == "nearest_to_view_centre") {
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t c = 0; c < r.objects.size(); ++c)
+      if (r.objects[c].distance_to_view_axis < best) {
+        best = r.objects[c].distance_to_view_axis;
+        chosen = static_cast<int>(c);
+      }
+  }
+  r.chosen_cluster = chosen;
+  const ObjectCloud& target = r.objects[chosen];
+  r.filters.push_back({"normals", target.cluster_points, static_cast<int>(target.points.size())});
+  if (static_cast<int>(target.points.size()) < options.min_points)
+    return fail("too few points in the chosen cluster: " + std::to_string(target.points.size()) +
+                " with a normal, min_points = " + std::to_string(options.min_points));
+  r.points = target.points;
+  r.normals = target.normals;
+  r.view_of_point = target.view_of_point;
+  r.mean_spacing = target.mean_spacing;
+
   if (!r.plane_found) {
     double lo = std::numeric_limits<double>::infinity();
-    for (const Vec3& p : r.points) lo = std::min(lo, r.up.dot(p));
+    for (const ObjectCloud& o : r.objects)
+      for (const Vec3& p : o.points) lo = std::min(lo, r.up.dot(p));
     r.ground_height = lo;
     r.plane = Eigen::Vector4d(r.up.x(), r.up.y(), r.up.z(), -lo);
     r.status = "ok; no support plane found (" + plane_note +

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <limits>
 
 #include "ropecage/core/shapes.hpp"
@@ -70,7 +71,7 @@ TEST(Tabletop, FindsTheTableAsSupportPlaneAndTheObjectOnIt) {
   EXPECT_GT(r.mean_spacing, 0.001);
   EXPECT_LT(r.mean_spacing, 0.004);
   // Points in and out of each filter chain up.
-  const std::vector<std::string> steps{"finite", "voxel_grid", "outliers", "plane", "below_plane", "cluster", "normals"};
+  const std::vector<std::string> steps{"finite", "voxel_grid", "outliers", "plane", "below_plane", "workspace", "cluster", "normals"};
   ASSERT_EQ(r.filters.size(), steps.size());
   for (std::size_t i = 0; i < steps.size(); ++i) {
     EXPECT_EQ(r.filters[i].step, steps[i]);
@@ -177,6 +178,7 @@ TEST(Tabletop, WithoutAPlaneUpComesFromTheOptionsAndTheGroundFromTheObject) {
   const auto mug = sensing::readPcd(std::string(ROPECAGE_DATA_DIR) + "/clouds/coffee_mug_1_4_186.pcd");
   sensing::CloudOptions o;
   o.up = Vec3(0, 0, 2);
+  o.up_given = true;  // the override that lets an object-only crop through
   const auto r = sensing::processViews({mug}, o);
   ASSERT_TRUE(r.ok) << r.status;
   EXPECT_FALSE(r.plane_found);
@@ -193,6 +195,14 @@ TEST(Tabletop, WithoutAPlaneUpComesFromTheOptionsAndTheGroundFromTheObject) {
   o.plane.enabled = false;
   EXPECT_EQ(sensing::processViews({mug}, o).status,
             "ok; no support plane found (plane search disabled): up from options, ground at the object's lowest point");
+  // Without the override, a frame without a support plane is an error, not a blob.
+  o.up_given = false;
+  EXPECT_EQ(sensing::processViews({mug}, o).status, "no support plane: plane search disabled");
+  o.plane.enabled = true;
+  const auto none = sensing::processViews({mug}, o);
+  EXPECT_FALSE(none.ok);
+  EXPECT_EQ(none.status.rfind("no support plane: ", 0), 0u) << none.status;
+  EXPECT_TRUE(none.objects.empty());
 }
 
 TEST(Tabletop, InvalidOptionsAreRejected) {
@@ -214,4 +224,146 @@ TEST(Tabletop, InvalidOptionsAreRejected) {
   o = {};
   o.plane.max_angle_deg = 0;
   EXPECT_THROW(sensing::validateOptions(o), core::InputError);
+}
+
+namespace {
+
+const Vec3 kSensorPos(0, -0.6, 0.5);
+
+/// A flat square of `n`×`n` points (spacing `step`) at z = 0, seen from a sensor at (0, -0.6, 0.5).
+sensing::View sceneView(std::vector<Vec3> world) {
+  sensing::View v;
+  v.sensor_pose = sensing::lookAt(kSensorPos, Vec3(0, 0, 0));
+  const Eigen::Isometry3d inv = v.sensor_pose.inverse();
+  for (const Vec3& p : world) v.points.push_back(inv * p);
+  v.width = static_cast<int>(v.points.size());
+  v.height = 1;
+  return v;
+}
+
+void addTable(std::vector<Vec3>& pts, double half, double step) {
+  for (double x = -half; x <= half + 1e-9; x += step)
+    for (double y = -half; y <= half + 1e-9; y += step) pts.emplace_back(x, y, 0);
+}
+
+const Vec3 kSensor = kSensorPos;
+
+/// The faces of an upright box [c - h, c + h] that the sensor at kSensor sees, points `step` apart.
+void addBox(std::vector<Vec3>& pts, const Vec3& c, const Vec3& h, double step) {
+  auto seen = [&](const Vec3& n) { return n.dot(kSensor - (c + n.cwiseProduct(h))) > 0; };
+  if (seen(Vec3::UnitZ()))
+    for (double x = -h.x(); x <= h.x() + 1e-9; x += step)
+      for (double y = -h.y(); y <= h.y() + 1e-9; y += step) pts.emplace_back(c.x() + x, c.y() + y, c.z() + h.z());
+  for (double z = -h.z(); z <= h.z() + 1e-9; z += step) {
+    for (double x = -h.x(); x <= h.x() + 1e-9; x += step) {
+      if (seen(-Vec3::UnitY())) pts.emplace_back(c.x() + x, c.y() - h.y(), c.z() + z);
+      if (seen(Vec3::UnitY())) pts.emplace_back(c.x() + x, c.y() + h.y(), c.z() + z);
+    }
+    for (double y = -h.y(); y <= h.y() + 1e-9; y += step) {
+      if (seen(-Vec3::UnitX())) pts.emplace_back(c.x() - h.x(), c.y() + y, c.z() + z);
+      if (seen(Vec3::UnitX())) pts.emplace_back(c.x() + h.x(), c.y() + y, c.z() + z);
+    }
+  }
+}
+
+sensing::CloudOptions sceneOptions() {
+  sensing::CloudOptions o;
+  o.outlier_mean_k = 0;  // exact synthetic points
+  return o;
+}
+
+}  // namespace
+
+// Issue 10: a real Kinect frame of several objects on a carpeted floor, in the camera frame (VIEWPOINT identity).
+TEST(Scene, MilkSceneGivesEveryObjectOnTheFloorWithUpFromThePlane) {
+  const auto v = sensing::readPcd(std::string(ROPECAGE_DATA_DIR) + "/clouds/milk_cartoon_all_small_clorox.pcd");
+  ASSERT_EQ(v.width, 640);
+  ASSERT_EQ(v.height, 480);
+  const auto r = sensing::processViews({v}, sensing::CloudOptions{});
+  ASSERT_TRUE(r.ok) << r.status;
+  EXPECT_EQ(r.status, "ok");
+  EXPECT_TRUE(r.plane_found);
+  // Up faces the sensor (the camera at the origin is above the floor) and is roughly the image's "up" (−y).
+  EXPECT_GT(r.plane.head<3>().dot(Vec3::Zero()) + r.plane[3], 0.3);
+  EXPECT_GT(r.up.dot(-Vec3::UnitY()), 0.5) << r.up.transpose();
+  int plausible = 0;
+  for (const auto& o : r.objects) {
+    const double diag = (o.bbox_max - o.bbox_min).norm();
+    plausible += diag >= 0.10 && diag <= 0.45 ? 1 : 0;
+    EXPECT_EQ(o.points.size(), o.normals.size());
+    EXPECT_GT(o.mean_spacing, 0.0);
+  }
+  EXPECT_GE(plausible, 3) << r.objects.size() << " objects";
+  EXPECT_GE(r.plane_candidates.size(), 1u);
+}
+
+TEST(Scene, SeveralObjectsOnATableAreAllKeptAndWallsDoNotWin) {
+  std::vector<Vec3> pts;
+  addTable(pts, 0.3, 0.004);
+  // A wall behind the table, larger than the table, facing the sensor.
+  for (double x = -0.5; x <= 0.5; x += 0.004)
+    for (double z = -0.3; z <= 0.6; z += 0.004) pts.emplace_back(x, 0.35, z);
+  addBox(pts, Vec3(-0.12, 0, 0.05), Vec3(0.03, 0.03, 0.05), 0.004);
+  addBox(pts, Vec3(0.12, 0.05, 0.04), Vec3(0.04, 0.02, 0.04), 0.004);
+  const auto r = sensing::processViews({sceneView(pts)}, sceneOptions());
+  ASSERT_TRUE(r.ok) << r.status;
+  EXPECT_NEAR(r.up.z(), 1.0, 1e-3);
+  EXPECT_NEAR(r.ground_height, 0.0, 1e-3);
+  ASSERT_EQ(r.objects.size(), 2u);
+  for (const auto& o : r.objects) EXPECT_NEAR(o.bbox_min.z(), 0.008, 0.003);  // the first row clear of the plane's band
+}
+
+TEST(Scene, AFrameWithNoPlaneIsAnError) {
+  std::vector<Vec3> pts;
+  for (const Vec3& p : core::shapes::icosphere(0.1, 5, Vec3(0, 0, 0.1)).points) pts.push_back(p);
+  const auto r = sensing::processViews({sceneView(pts)}, sceneOptions());
+  EXPECT_FALSE(r.ok);
+  EXPECT_EQ(r.status.rfind("no support plane: ", 0), 0u) << r.status;
+  EXPECT_TRUE(r.objects.empty());
+}
+
+TEST(Scene, AFrameThatIsOnlyAPlaneIsAnError) {
+  std::vector<Vec3> pts;
+  addTable(pts, 0.3, 0.004);
+  const auto r = sensing::processViews({sceneView(pts)}, sceneOptions());
+  EXPECT_FALSE(r.ok);
+  const auto* plane = filter(r, "plane");
+  ASSERT_NE(plane, nullptr);
+  EXPECT_EQ(plane->in, static_cast<int>(pts.size()));
+  EXPECT_EQ(r.status, "nothing above the support plane: all " + std::to_string(pts.size()) + " points are on or below it");
+}
+
+TEST(Scene, NothingAboveTheFootprintIsAnEmptyWorkspace) {
+  std::vector<Vec3> pts;
+  addTable(pts, 0.3, 0.004);
+  // A box beside the table (outside its footprint), above its height (on a shelf, in a hand).
+  std::vector<Vec3> box;
+  addBox(box, Vec3(0.5, 0, 0.1), Vec3(0.03, 0.03, 0.05), 0.004);
+  pts.insert(pts.end(), box.begin(), box.end());
+  const auto r = sensing::processViews({sceneView(pts)}, sceneOptions());
+  EXPECT_FALSE(r.ok);
+  const auto* below = filter(r, "below_plane");  // points above the plane (the box's, after the voxel grid)
+  ASSERT_NE(below, nullptr);
+  const int above = below->out;
+  EXPECT_EQ(r.status, "empty workspace: no point above the support plane's footprint up to 60 cm (" +
+                          std::to_string(above) + " points above the plane outside it)");
+}
+
+TEST(Scene, AClusterTooSmallIsNoObject) {
+  std::vector<Vec3> pts;
+  addTable(pts, 0.3, 0.004);
+  std::vector<Vec3> box;  // 1.2 cm × 1.2 cm × 1.2 cm: a crumb, with enough points
+  addBox(box, Vec3(0, 0, 0.006), Vec3(0.006, 0.006, 0.006), 0.001);
+  pts.insert(pts.end(), box.begin(), box.end());
+  auto o = sceneOptions();
+  o.voxel_leaf = 0.001;
+  o.cluster.tolerance = 0.003;
+  const auto r = sensing::processViews({sceneView(pts)}, o);
+  EXPECT_FALSE(r.ok);
+  ASSERT_EQ(r.rejected.size(), 1u) << r.status;
+  EXPECT_EQ(r.status, "no object: the largest cluster (" + std::to_string(r.rejected[0].points) +
+                          " points) is too small: " + r.rejected[0].reason.substr(11));
+  EXPECT_EQ(r.status.find("no object: the largest cluster ("), 0u);
+  EXPECT_NE(r.status.find(" points) is too small: 1."), std::string::npos) << r.status;
+  EXPECT_NE(r.status.find(" cm diagonal, min_extent 3 cm"), std::string::npos) << r.status;
 }
