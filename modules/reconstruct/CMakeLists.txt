@@ -16,8 +16,8 @@ ropecage_module(reconstruct
   SOURCES src/reconstructor.cpp src/cgal_ops.cpp src/surface.cpp src/reconstruct.cpp src/config.cpp
   DEPS ropecage::sensing ropecage::core Eigen3::Eigen yaml-cpp
   PRIVATE_DEPS CGAL::CGAL
-  TESTS test/test_surface.cpp test/test_backends.cpp test/test_reconstruct.cpp
-  TEST_DEPS ropecage::sensing ropecage::testing)
+  TESTS test/test_surface.cpp test/test_backends.cpp test/test_reconstruct.cpp test/test_scenes.cpp
+  TEST_DEPS ropecage::sensing ropecage::testing ropecage::rings)
 
 ropecage_in_tree_plugin(ropecage_pcl_poisson SOURCES src/pcl_poisson.cpp LINK ropecage::reconstruct pcl_common pcl_surface)
 ropecage_in_tree_plugin(ropecage_open3d_poisson SOURCES src/open3d_poisson.cpp LINK ropecage::reconstruct Open3D::Open3D)

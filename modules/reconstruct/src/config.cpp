@@ -24,8 +24,9 @@ ReconstructOptions loadReconstructOptions(const std::string& path) {
   ReconstructOptions o;
   if (!root || root.IsNull()) return o;
   if (!root.IsMap()) throw InputError("config: '" + path + "' must be a mapping of sections");
-  const std::set<std::string> sections{"cloud",   "crop", "voxel",     "outliers", "plane", "cluster", "target",  "normals",
-                                       "poisson", "trim", "component", "repair",   "cut",   "wrap",    "plugins"};
+  const std::set<std::string> sections{"cloud",   "crop",     "voxel",    "outliers",  "plane",  "workspace",
+                                       "cluster", "target",   "normals",  "complete",  "poisson", "trim",
+                                       "component", "repair", "cut",      "wrap",      "plugins"};
   for (const auto& kv : root) {
     const std::string k = kv.first.as<std::string>();
     if (!sections.count(k)) {
@@ -37,8 +38,10 @@ ReconstructOptions loadReconstructOptions(const std::string& path) {
   core::addConfigPlugins(root["plugins"], path);  // extra plugin files, before the back-end is looked up
   auto& cl = o.cloud;
   Section s_cloud(root, "cloud");
+  if (root["cloud"] && root["cloud"].IsMap() && root["cloud"]["up"]) cl.up_given = true;  // an override
   s_cloud.getVec("up", cl.up);
   s_cloud.get("min_points", cl.min_points);
+  s_cloud.get("fill_missing_depth", cl.fill_missing_depth);
   s_cloud.finish();
   Section crop(root, "crop");
   crop.get("enabled", cl.crop.enabled);
@@ -59,11 +62,22 @@ ReconstructOptions loadReconstructOptions(const std::string& path) {
   plane.get("max_angle_deg", cl.plane.max_angle_deg);
   plane.get("min_inliers", cl.plane.min_inliers);
   plane.get("min_inlier_fraction", cl.plane.min_inlier_fraction);
+  plane.get("max_planes", cl.plane.max_planes);
+  plane.get("search_leaf", cl.plane.search_leaf);
+  plane.get("contact_height", cl.plane.contact_height);
+  plane.get("max_below_fraction", cl.plane.max_below_fraction);
+  plane.get("min_support_ratio", cl.plane.min_support_ratio);
   plane.finish();
+  Section ws(root, "workspace");
+  ws.get("footprint", cl.workspace.footprint);
+  ws.get("max_height", cl.workspace.max_height);
+  ws.finish();
   Section cluster(root, "cluster");
   cluster.get("tolerance", cl.cluster.tolerance);
   cluster.get("min_size", cl.cluster.min_size);
   cluster.get("max_size", cl.cluster.max_size);
+  cluster.get("min_extent", cl.cluster.min_extent);
+  cluster.get("max_extent", cl.cluster.max_extent);
   cluster.finish();
   Section target(root, "target");
   target.get("choice", cl.target);
@@ -75,11 +89,17 @@ ReconstructOptions loadReconstructOptions(const std::string& path) {
   normals.finish();
   // `backend` names the back-end; its factory validates the other keys.
   std::tie(o.backend, o.backend_options) = readBackendSection(root["poisson"], "poisson");
+  Section complete(root, "complete");
+  complete.get("mode", o.complete.mode);
+  complete.get("silhouette_fraction", o.complete.silhouette_fraction);
+  complete.get("min_half_depth", o.complete.min_half_depth);
+  complete.finish();
   Section trim(root, "trim");
   trim.get("density_quantile", o.trim.density_quantile);
   trim.finish();
   Section component(root, "component");
   component.get("keep_object", o.keep_object_component);
+  component.get("topology_retries", o.topology_retries);
   component.finish();
   Section repair(root, "repair");
   repair.get("fill_holes", o.repair.fill_holes);

@@ -5,7 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <atomic>
 #include <limits>
+#include <thread>
 #include <unordered_map>
 
 #include "ropecage/core/io.hpp"
@@ -28,7 +30,13 @@ void validateOptions(const ReconstructOptions& o) {
   if (o.wrap.mode != "fallback" && o.wrap.mode != "always" && o.wrap.mode != "never")
     fail("wrap.mode must be fallback, always or never (got '" + o.wrap.mode + "')");
   if (!(o.wrap.alpha_spacing > 0) || !std::isfinite(o.wrap.alpha_spacing)) fail("wrap.alpha_spacing must be > 0");
-  if (!(o.wrap.offset_spacing > 0) || !std::isfinite(o.wrap.offset_spacing)) fail("wrap.offset_spacing must be > 0");
+  if (!(o.wrap.offset_spacing > 0) || !(o.wrap.offset_spacing <= 2)) fail("wrap.offset_spacing must be in (0, 2]");
+  if (o.complete.mode != "auto" && o.complete.mode != "mirror" && o.complete.mode != "none")
+    fail("complete.mode must be auto, mirror or none (got '" + o.complete.mode + "')");
+  if (!(o.complete.silhouette_fraction > 0 && o.complete.silhouette_fraction <= 0.5))
+    fail("complete.silhouette_fraction must be in (0, 0.5]");
+  if (!(o.complete.min_half_depth >= 0) || !std::isfinite(o.complete.min_half_depth))
+    fail("complete.min_half_depth must be >= 0");
 }
 
 namespace {
@@ -102,6 +110,67 @@ int weldTiny(TriangleSoup& soup, double tolerance) {
   return static_cast<int>(before) - unused - static_cast<int>(soup.points.size());
 }
 
+/// The seen points and their mirror images about the plane that contains
+/// `up` and is perpendicular to the horizontal view direction d (Bohg et
+/// al., ICRA 2011). The plane's depth along d is the median depth of the
+/// silhouette (the points in the outer `silhouette_fraction` of the lateral
+/// range on either side: for a round object, its axis), but at least
+/// `min_half_depth` × the lateral half-width behind the nearest point (an
+/// object seen face-on keeps a thickness). Returns the input when d is
+/// (nearly) along up.
+OrientedPoints mirrorBack(const sensing::CloudResult& c, const CompleteOptions& o, int* added) {
+  OrientedPoints out{c.points, c.normals};
+  *added = 0;
+  if (c.points.size() < 3) return out;
+  const Vec3 up = c.up.normalized();
+  Vec3 centroid = Vec3::Zero();
+  for (const Vec3& p : c.points) centroid += p;
+  centroid /= static_cast<double>(c.points.size());
+  Vec3 sensor = Vec3::Zero();
+  if (!c.sensor_origins.empty()) {
+    for (int v : c.view_of_point) sensor += c.sensor_origins[v];
+    sensor /= static_cast<double>(c.view_of_point.size());
+  }
+  Vec3 d = centroid - sensor;
+  d -= d.dot(up) * up;
+  if (!(d.norm() > 1e-9)) return out;
+  d.normalize();
+  const Vec3 e = up.cross(d).normalized();  // lateral
+  std::vector<double> depth(c.points.size()), lateral(c.points.size());
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo, nearest = lo;
+  for (std::size_t i = 0; i < c.points.size(); ++i) {
+    depth[i] = d.dot(c.points[i] - centroid);
+    lateral[i] = e.dot(c.points[i] - centroid);
+    lo = std::min(lo, lateral[i]);
+    hi = std::max(hi, lateral[i]);
+    nearest = std::min(nearest, depth[i]);
+  }
+  const double band = o.silhouette_fraction * (hi - lo);
+  std::vector<double> sil;
+  for (std::size_t i = 0; i < c.points.size(); ++i)
+    if (lateral[i] <= lo + band || lateral[i] >= hi - band) sil.push_back(depth[i]);
+  std::nth_element(sil.begin(), sil.begin() + sil.size() / 2, sil.end());
+  const double s = std::max(sil[sil.size() / 2], nearest + o.min_half_depth * 0.5 * (hi - lo));
+  // Points closer to the mirror plane than `gap` (the silhouette, and anything behind the plane) are
+  // not mirrored: their images would lie on or in front of the seen surface, and two noisy sheets that
+  // close together make Poisson tunnel between them.
+  const double gap = 2.0 * std::max(c.mean_spacing, 1e-4);
+  for (std::size_t i = 0; i < c.points.size(); ++i) {
+    if (s - depth[i] < gap) continue;
+    // p' = p + 2 (s − depth) d; n' = n − 2 (n·d) d.
+    out.points.push_back(c.points[i] + 2.0 * (s - depth[i]) * d);
+    out.normals.push_back(c.normals[i] - 2.0 * c.normals[i].dot(d) * d);
+    ++*added;
+  }
+  return out;
+}
+
+bool singleView(const sensing::CloudResult& c) {
+  for (int v : c.view_of_point)
+    if (v != c.view_of_point.front()) return false;
+  return true;
+}
+
 double meanEdge(const TriangleSoup& s) {
   double sum = 0;
   for (const auto& t : s.triangles) sum += (s.points[t[1]] - s.points[t[0]]).norm();
@@ -110,8 +179,9 @@ double meanEdge(const TriangleSoup& s) {
 
 }  // namespace
 
-ReconstructionResult reconstructFromCloud(const sensing::CloudResult& c, const ReconstructOptions& o) {
-  validateOptions(o);
+namespace {
+
+ReconstructionResult reconstructOnce(const sensing::CloudResult& c, const ReconstructOptions& o) {
   ReconstructionResult r;
   r.cloud = c;
   r.backend = o.backend;
@@ -182,8 +252,15 @@ ReconstructionResult reconstructFromCloud(const sensing::CloudResult& c, const R
   bool closed = false;
   std::string failure;
   SurfaceResult raw;
+  OrientedPoints input_points{c.points, c.normals};
+  if (o.complete.mode == "mirror" || (o.complete.mode == "auto" && singleView(c))) {
+    input_points = mirrorBack(c, o.complete, &q.mirrored_points);
+    q.mirrored = q.mirrored_points > 0;
+    if (q.mirrored) notes.push_back("back mirrored (single view)");
+    lap("complete");
+  }
   try {
-    raw = makeReconstructor(o.backend, o.backend_options)->reconstruct(OrientedPoints{c.points, c.normals});
+    raw = makeReconstructor(o.backend, o.backend_options)->reconstruct(input_points);
   } catch (const std::exception& e) {
     failure = "back-end " + o.backend + " failed: " + e.what();
   }
@@ -227,7 +304,7 @@ ReconstructionResult reconstructFromCloud(const sensing::CloudResult& c, const R
     q.offset = std::max(o.wrap.offset_spacing * spacing, 0.1 * min_alpha);
     const TriangleSoup& input = !best_effort.triangles.empty() ? best_effort : raw.mesh;
     try {
-      TriangleSoup wrapped = alphaWrap(input, c.points, q.alpha, q.offset);
+      TriangleSoup wrapped = alphaWrap(input, input_points.points, q.alpha, q.offset);
       lap("wrap");
       mesh = finish(std::move(wrapped), false);
       closed = true;
@@ -255,6 +332,110 @@ ReconstructionResult reconstructFromCloud(const sensing::CloudResult& c, const R
   r.status = "ok";
   for (const auto& n : notes) r.status += "; " + n;
   return r;
+}
+
+}  // namespace
+
+ReconstructionResult reconstructFromCloud(const sensing::CloudResult& c, const ReconstructOptions& o) {
+  validateOptions(o);
+  ReconstructionResult r = reconstructOnce(c, o);
+  // Topology guard: a single view says how many holes the sensor saw through; more handles than that
+  // are invented (from missing depth or noise): coarser Poisson octrees until the genus is honest.
+  const bool has_depth = o.backend == "pcl_poisson" || o.backend == "open3d_poisson";
+  if (!r.ok || c.see_through_holes < 0 || r.quality.genus <= c.see_through_holes || !has_depth ||
+      o.topology_retries <= 0)
+    return r;
+  int depth = 7;
+  if (o.backend_options && o.backend_options["depth"]) depth = o.backend_options["depth"].as<int>();
+  const int first_genus = r.quality.genus;
+  for (int k = 0; k < o.topology_retries && depth > 4 && r.quality.genus > c.see_through_holes; ++k) {
+    ReconstructOptions coarser = o;
+    coarser.backend_options = o.backend_options ? YAML::Clone(o.backend_options) : YAML::Node(YAML::NodeType::Map);
+    coarser.backend_options["depth"] = --depth;
+    ReconstructionResult t = reconstructOnce(c, coarser);
+    if (t.ok && t.quality.genus < r.quality.genus) {
+      r = std::move(t);
+      r.status += "; octree depth " + std::to_string(depth) + " (genus " + std::to_string(first_genus) +
+                  " at the configured depth, " + std::to_string(c.see_through_holes) + " hole(s) seen through)";
+    }
+  }
+  // Still too many: alpha-wrap the mesh with a growing alpha (tunnels narrower than alpha are not
+  // carved), the offset still tied to the spacing, then the cut and validation again.
+  const double spacing = c.mean_spacing > 0 ? c.mean_spacing : 0.01 * core::boundingBox(c.points).diagonal();
+  for (int k = 0; k < o.topology_retries && r.quality.genus > c.see_through_holes; ++k) {
+    ReconstructOptions wrapped = o;
+    wrapped.wrap.mode = "always";
+    wrapped.wrap.alpha_spacing = o.wrap.alpha_spacing * (2 << k);
+    wrapped.topology_retries = 0;
+    ReconstructionResult t = reconstructOnce(c, wrapped);
+    if (t.ok && t.quality.genus < r.quality.genus) {
+      const std::string note = "; alpha " + std::to_string(static_cast<int>(std::lround(t.quality.alpha * 1000))) +
+                               " mm closes the tunnels no hole was seen through (genus " + std::to_string(first_genus) +
+                               " before)";
+      r = std::move(t);
+      r.status += note;
+    }
+  }
+  (void)spacing;
+  if (r.quality.genus > c.see_through_holes)
+    r.status += "; genus " + std::to_string(r.quality.genus) + " exceeds the " + std::to_string(c.see_through_holes) +
+                " hole(s) seen through";
+  return r;
+}
+
+sensing::CloudResult objectCloudResult(const sensing::CloudResult& scene, int k) {
+  sensing::CloudResult c;
+  c.ok = true;
+  c.status = scene.status;
+  c.up = scene.up;
+  c.ground_height = scene.ground_height;
+  c.plane_found = scene.plane_found;
+  c.plane = scene.plane;
+  c.plane_inliers = scene.plane_inliers;
+  c.sensor_origins = scene.sensor_origins;
+  const sensing::ObjectCloud& obj = scene.objects.at(k);
+  c.points = obj.points;
+  c.normals = obj.normals;
+  c.view_of_point = obj.view_of_point;
+  c.mean_spacing = obj.mean_spacing;
+  c.see_through_holes = obj.see_through_holes;
+  c.cluster_sizes = {obj.cluster_points};
+  c.chosen_cluster = 0;
+  if (static_cast<int>(c.points.size()) < 3) {
+    c.ok = false;
+    c.status = "too few points with a normal in object " + std::to_string(k) + ": " + std::to_string(c.points.size());
+  }
+  return c;
+}
+
+SceneReconstruction reconstructScene(const std::vector<sensing::View>& views, const ReconstructOptions& o, int threads) {
+  validateOptions(o);
+  SceneReconstruction s;
+  Stopwatch sw;
+  s.cloud = sensing::processViews(views, o.cloud);
+  s.timings.add("cloud", sw.elapsedMs());
+  sw.reset();
+  const int n = static_cast<int>(s.cloud.objects.size());
+  s.objects.resize(n);
+  if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  threads = std::max(1, std::min(threads, n));
+  std::atomic<int> next{0};
+  auto work = [&] {
+    for (int k = next++; k < n; k = next++) {
+      try {
+        s.objects[k] = reconstructFromCloud(objectCloudResult(s.cloud, k), o);
+      } catch (const std::exception& e) {
+        s.objects[k] = ReconstructionResult{};
+        s.objects[k].error = std::string("internal error: ") + e.what();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+  s.timings.add("objects", sw.elapsedMs());
+  return s;
 }
 
 ReconstructionResult reconstructFromViews(const std::vector<sensing::View>& views, const ReconstructOptions& o) {

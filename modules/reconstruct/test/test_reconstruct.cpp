@@ -131,6 +131,7 @@ TEST_P(RealCloud, SingleKinectViewGivesAClosedManifold) {
   o.backend = backend;
   // The Washington clouds are object-only crops (no table): up comes from the options.
   o.cloud.up = file == "cup.pcd" ? Vec3(0, -1, 0) : Vec3(0, 0, 1);
+  o.cloud.up_given = true;
   const auto r = reconstruct::reconstructFromViews(views, o);
   ASSERT_TRUE(r.ok) << r.error;
   EXPECT_FALSE(r.plane_found);

@@ -407,6 +407,205 @@ ObjectCloud objectCloud(const Cloud::Ptr& rest, const std::vector<int>& rest_vie
   return o;
 }
 
+/// Holes of a single-view object's silhouette where the sensor measured
+/// nothing (NaN depth: dark, specular or out-of-range surface) are filled
+/// with points at the depth of their border, so that no hole is invented
+/// from missing depth; holes through which the sensor saw something farther
+/// (the support, the background: a handle seen through) are kept. Works in
+/// the view's angular image: cells of about 1.5 × the object's spacing.
+void fillMissingDepth(ObjectCloud& o, const Cloud::Ptr& merged, const std::vector<int>& view_of,
+                      const std::vector<View>& views) {
+  if (o.points.size() < 10) return;
+  const int v = o.view_of_point.front();
+  for (int w : o.view_of_point)
+    if (w != v) return;  // fused views: nothing to fill from one image
+  const Eigen::Vector3d s = views[v].sensorOrigin();
+  Eigen::Vector3d a = Eigen::Vector3d::Zero();
+  for (const Vec3& p : o.points) a += (p - s).normalized();
+  a.normalize();
+  const Eigen::Vector3d e1 = a.unitOrthogonal(), e2 = a.cross(e1);
+  double mean_depth = 0, nearest = std::numeric_limits<double>::infinity();
+  for (const Vec3& p : o.points) {
+    mean_depth += a.dot(p - s);
+    nearest = std::min(nearest, a.dot(p - s));
+  }
+  mean_depth /= static_cast<double>(o.points.size());
+  if (!(mean_depth > 0) || !(o.mean_spacing > 0)) return;
+  const double cell = 1.5 * o.mean_spacing / mean_depth;  // angular (tangent-plane) units
+  auto coords = [&](const Eigen::Vector3d& p, double* depth) {
+    const Eigen::Vector3d w = p - s;
+    *depth = a.dot(w);
+    return Eigen::Vector2d(e1.dot(w) / *depth, e2.dot(w) / *depth);
+  };
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  std::vector<Eigen::Vector2d> uv(o.points.size());
+  std::vector<double> dep(o.points.size());
+  for (std::size_t i = 0; i < o.points.size(); ++i) {
+    uv[i] = coords(o.points[i], &dep[i]);
+    lo = lo.cwiseMin(uv[i]);
+    hi = hi.cwiseMax(uv[i]);
+  }
+  lo -= Eigen::Vector2d::Constant(6 * cell);  // room for the closing below
+  hi += Eigen::Vector2d::Constant(6 * cell);
+  const int W = static_cast<int>(std::ceil((hi.x() - lo.x()) / cell)) + 1;
+  const int H = static_cast<int>(std::ceil((hi.y() - lo.y()) / cell)) + 1;
+  if (W <= 2 || H <= 2 || static_cast<long long>(W) * H > 4000000) return;
+  auto at = [&](const Eigen::Vector2d& q) {
+    const int x = static_cast<int>((q.x() - lo.x()) / cell), y = static_cast<int>((q.y() - lo.y()) / cell);
+    return std::make_pair(x, y);
+  };
+  std::vector<double> depth_sum(static_cast<std::size_t>(W) * H, 0.0);
+  std::vector<int> count(static_cast<std::size_t>(W) * H, 0);
+  std::vector<Eigen::Vector3d> normal_sum(static_cast<std::size_t>(W) * H, Eigen::Vector3d::Zero());
+  for (std::size_t i = 0; i < o.points.size(); ++i) {
+    const auto [x, y] = at(uv[i]);
+    const std::size_t c = static_cast<std::size_t>(y) * W + x;
+    depth_sum[c] += dep[i];
+    normal_sum[c] += o.normals[i];
+    ++count[c];
+  }
+  // The silhouette closed (dilation then erosion by kClose cells): narrow openings of a hole to the
+  // outside (a handle's hole whose missing depth reaches the outline) close, so the hole is enclosed.
+  constexpr int kClose = 3;
+  std::vector<char> closed(count.size(), 0);
+  {
+    auto morph = [&](const std::vector<char>& in, bool dilate) {
+      std::vector<char> tmp(in.size(), 0), out(in.size(), 0);
+      for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+          bool any = !dilate;
+          for (int d = -kClose; d <= kClose; ++d) {
+            const int xx = x + d;
+            const bool v = xx >= 0 && xx < W ? in[static_cast<std::size_t>(y) * W + xx] != 0 : !dilate;
+            any = dilate ? (any || v) : (any && v);
+          }
+          tmp[static_cast<std::size_t>(y) * W + x] = any;
+        }
+      for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+          bool any = !dilate;
+          for (int d = -kClose; d <= kClose; ++d) {
+            const int yy = y + d;
+            const bool v = yy >= 0 && yy < H ? tmp[static_cast<std::size_t>(yy) * W + x] != 0 : !dilate;
+            any = dilate ? (any || v) : (any && v);
+          }
+          out[static_cast<std::size_t>(y) * W + x] = any;
+        }
+      return out;
+    };
+    std::vector<char> mask(count.size(), 0);
+    for (std::size_t c = 0; c < count.size(); ++c) mask[c] = count[c] > 0;
+    closed = morph(morph(mask, true), false);
+    for (std::size_t c = 0; c < count.size(); ++c) closed[c] = closed[c] || mask[c];
+  }
+  // Outside: the cells outside the closed silhouette connected to the border.
+  std::vector<char> outside(count.size(), 0);
+  std::vector<std::size_t> stack;
+  for (int x = 0; x < W; ++x) stack.push_back(x), stack.push_back(static_cast<std::size_t>(H - 1) * W + x);
+  for (int y = 0; y < H; ++y) stack.push_back(static_cast<std::size_t>(y) * W), stack.push_back(static_cast<std::size_t>(y) * W + W - 1);
+  while (!stack.empty()) {
+    const std::size_t c = stack.back();
+    stack.pop_back();
+    if (outside[c] || closed[c]) continue;
+    outside[c] = 1;
+    const int x = static_cast<int>(c % W), y = static_cast<int>(c / W);
+    if (x > 0) stack.push_back(c - 1);
+    if (x + 1 < W) stack.push_back(c + 1);
+    if (y > 0) stack.push_back(c - W);
+    if (y + 1 < H) stack.push_back(c + W);
+  }
+  // What the sensor saw in the hole cells: anything of the scene farther than the object there.
+  std::vector<char> seen_behind(count.size(), 0);
+  std::vector<char> hole(count.size(), 0);
+  bool any = false;
+  for (std::size_t c = 0; c < count.size(); ++c) {
+    hole[c] = !count[c] && !outside[c];
+    any = any || hole[c];
+  }
+  o.see_through_holes = 0;
+  if (!any) return;
+  for (std::size_t i = 0; i < merged->size(); ++i) {
+    if (view_of[i] != v) continue;
+    double d;
+    const Eigen::Vector2d q = coords((*merged)[i].getVector3fMap().cast<double>(), &d);
+    if (!(d > 0) || q.x() < lo.x() || q.y() < lo.y() || q.x() >= hi.x() || q.y() >= hi.y()) continue;
+    const auto [x, y] = at(q);
+    if (x < 0 || y < 0 || x >= W || y >= H) continue;
+    const std::size_t c = static_cast<std::size_t>(y) * W + x;
+    if (hole[c] && d > nearest) seen_behind[c] = 1;  // farther than the object's front: seen through
+  }
+  // Fill the unseen hole cells at the mean depth (and normal) of the object cells around them.
+  int added = 0;
+  for (std::size_t c = 0; c < count.size(); ++c) {
+    if (!hole[c] || seen_behind[c]) continue;
+    const int x = static_cast<int>(c % W), y = static_cast<int>(c / W);
+    double dsum = 0;
+    int n = 0;
+    Eigen::Vector3d nsum = Eigen::Vector3d::Zero();
+    for (int r = 1; r <= 6 && n == 0; ++r)
+      for (int dy = -r; dy <= r; ++dy)
+        for (int dx = -r; dx <= r; ++dx) {
+          const int xx = x + dx, yy = y + dy;
+          if (xx < 0 || yy < 0 || xx >= W || yy >= H) continue;
+          const std::size_t cc = static_cast<std::size_t>(yy) * W + xx;
+          if (!count[cc]) continue;
+          dsum += depth_sum[cc];
+          n += count[cc];
+          nsum += normal_sum[cc];
+        }
+    if (n == 0 || !(nsum.norm() > 0)) continue;
+    const double d = dsum / n;
+    const Eigen::Vector2d q = lo + Eigen::Vector2d((x + 0.5) * cell, (y + 0.5) * cell);
+    const Eigen::Vector3d p = s + d * (a + q.x() * e1 + q.y() * e2);
+    o.points.push_back(p);
+    o.normals.push_back(nsum.normalized());
+    o.view_of_point.push_back(v);
+    ++added;
+  }
+  o.filled_points = added;
+
+  // Holes the sensor saw through: enclosed holes of the silhouette itself (not openings the closing
+  // made: a notch of the outline showing the floor is no hole), with something farther seen in at
+  // least kMinCells of their cells.
+  std::vector<char> outside0(count.size(), 0);
+  for (int x = 0; x < W; ++x) stack.push_back(x), stack.push_back(static_cast<std::size_t>(H - 1) * W + x);
+  for (int y = 0; y < H; ++y) stack.push_back(static_cast<std::size_t>(y) * W), stack.push_back(static_cast<std::size_t>(y) * W + W - 1);
+  while (!stack.empty()) {
+    const std::size_t c = stack.back();
+    stack.pop_back();
+    if (outside0[c] || count[c]) continue;
+    outside0[c] = 1;
+    const int x = static_cast<int>(c % W), y = static_cast<int>(c / W);
+    if (x > 0) stack.push_back(c - 1);
+    if (x + 1 < W) stack.push_back(c + 1);
+    if (y > 0) stack.push_back(c - W);
+    if (y + 1 < H) stack.push_back(c + W);
+  }
+  constexpr int kMinCells = 4;
+  std::vector<char> done(count.size(), 0);
+  int holes = 0;
+  for (std::size_t c0 = 0; c0 < count.size(); ++c0) {
+    if (!hole[c0] || !seen_behind[c0] || outside0[c0] || done[c0]) continue;
+    int cells = 0;
+    stack.assign(1, c0);
+    while (!stack.empty()) {
+      const std::size_t c = stack.back();
+      stack.pop_back();
+      if (done[c] || !hole[c] || !seen_behind[c] || outside0[c]) continue;
+      done[c] = 1;
+      ++cells;
+      const int x = static_cast<int>(c % W), y = static_cast<int>(c / W);
+      for (int dy = -2; dy <= 2; ++dy)  // unseen cells between seen-through ones do not split a hole
+        for (int dx = -2; dx <= 2; ++dx) {
+          const int xx = x + dx, yy = y + dy;
+          if (xx >= 0 && yy >= 0 && xx < W && yy < H) stack.push_back(static_cast<std::size_t>(yy) * W + xx);
+        }
+    }
+    if (cells >= kMinCells) ++holes;
+  }
+  o.see_through_holes = holes;
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------- processing
@@ -648,6 +847,7 @@ CloudResult processViews(const std::vector<View>& views, const CloudOptions& opt
   for (std::size_t k = 0; k < objects.size(); ++k) {
     ObjectCloud obj = objectCloud(rest, rest_view, objects[k].indices, views, options);
     obj.id = static_cast<int>(k);
+    if (options.fill_missing_depth) fillMissingDepth(obj, merged, view_of, views);
     r.objects.push_back(std::move(obj));
   }
   r.timings.add("normals", sw.elapsedMs());
@@ -677,6 +877,7 @@ CloudResult processViews(const std::vector<View>& views, const CloudOptions& opt
   r.normals = target.normals;
   r.view_of_point = target.view_of_point;
   r.mean_spacing = target.mean_spacing;
+  r.see_through_holes = target.see_through_holes;
 
   if (!r.plane_found) {
     double lo = std::numeric_limits<double>::infinity();

@@ -65,6 +65,27 @@ struct WrapOptions {
   bool on_self_intersection = true;
 };
 
+/// Single views see one side of an object: the unseen back is closed from
+/// the seen front by symmetry (J. Bohg, M. Johnson-Roberson, B. León, J.
+/// Felip, X. Gratal, N. Bergström, D. Kragic, A. Morales, "Mind the gap —
+/// robotic grasping under incomplete observation", ICRA 2011): the points
+/// are mirrored about the plane that contains `up` and is perpendicular to
+/// the horizontal view direction, at the depth of the object's silhouette
+/// (the points at its left and right edges: for a round object, its axis). The extent across the
+/// view is that of the cloud; the mirrored points only feed the surface
+/// back-end (the cloud result and the component vote use the seen points).
+struct CompleteOptions {
+  /// "auto": mirror when every point of the object comes from one view;
+  /// "mirror": always; "none": never.
+  std::string mode = "auto";
+  /// The silhouette: the points in this outer fraction of the lateral range
+  /// on either side; the mirror plane is at their median depth; (0, 0.5].
+  double silhouette_fraction = 0.1;
+  /// ... but at least this × the lateral half-width behind the nearest point
+  /// (an object seen face-on keeps a thickness); >= 0.
+  double min_half_depth = 0.5;
+};
+
 struct ReconstructOptions {
   sensing::CloudOptions cloud;
   /// Surface back-end by name (reconstructor.hpp): pcl_poisson,
@@ -74,6 +95,7 @@ struct ReconstructOptions {
   /// reconstruct.yaml `poisson:` without `backend`); null = its defaults.
   /// (A YAML::Node copy shares the node: YAML::Clone before changing a copy.)
   YAML::Node backend_options;
+  CompleteOptions complete;
   TrimOptions trim;
   /// Keep only the connected component of the mesh that holds the object
   /// (most cloud points have their nearest mesh vertex on it).
@@ -81,6 +103,12 @@ struct ReconstructOptions {
   core::RepairOptions repair;
   CutOptions cut;
   WrapOptions wrap;
+  /// Single views (CloudResult::see_through_holes known): when the mesh has
+  /// more handles than the holes the sensor saw through, Poisson is run
+  /// again with a coarser octree (depth − 1, …, at most this many times,
+  /// not below 4; pcl_poisson / open3d_poisson) and the lowest genus kept;
+  /// the status says so. 0 = off.
+  int topology_retries = 3;
 };
 
 /// Throws core::InputError naming the first invalid option (including an
@@ -117,6 +145,8 @@ struct ReconstructionQuality {
   int vertices = 0, faces = 0;           ///< final mesh
   int genus = -1;                        ///< final mesh (one component), −1 when not ok
   double point_spacing = 0;              ///< mean nearest-neighbour distance of the object's points (m)
+  bool mirrored = false;                 ///< the back was completed by mirroring (CompleteOptions)
+  int mirrored_points = 0;               ///< points added by the mirror
 };
 
 struct ReconstructionResult {
@@ -144,5 +174,30 @@ ReconstructionResult reconstructFromViews(const std::vector<sensing::View>& view
 
 /// The stage after the cloud step (for callers that ran processViews themselves).
 ReconstructionResult reconstructFromCloud(const sensing::CloudResult& cloud, const ReconstructOptions& options = {});
+
+/// Every object of a scene, each reconstructed on its own.
+struct SceneReconstruction {
+  /// The cloud step (plane, workspace, every object's points). When !cloud.ok
+  /// there is no object and cloud.status says why.
+  sensing::CloudResult cloud;
+  /// One per cloud.objects entry (same order, same id), each with its own
+  /// status; its `cloud` holds only that object's points.
+  std::vector<ReconstructionResult> objects;
+  core::Timings timings;       ///< cloud, objects (ms)
+  int succeeded() const {
+    int n = 0;
+    for (const auto& o : objects) n += o.ok ? 1 : 0;
+    return n;
+  }
+};
+
+/// The cloud step once, then reconstructFromCloud on every object (in
+/// parallel on `threads` threads, 0 = hardware; the result does not depend
+/// on it). Never throws on bad data; throws core::InputError on invalid options.
+SceneReconstruction reconstructScene(const std::vector<sensing::View>& views, const ReconstructOptions& options = {},
+                                     int threads = 0);
+
+/// The object's cloud result of `scene` for object `k` (what reconstructScene reconstructs).
+sensing::CloudResult objectCloudResult(const sensing::CloudResult& scene, int k);
 
 }  // namespace ropecage::reconstruct

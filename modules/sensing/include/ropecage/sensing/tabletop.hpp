@@ -84,7 +84,7 @@ struct ClusterOptions {
   /// An object's bounding-box diagonal (m) must be within [min_extent,
   /// max_extent]; clusters outside are listed as rejected, with the reason.
   double min_extent = 0.03;
-  double max_extent = 1.0;
+  double max_extent = 0.5;
 };
 
 struct NormalOptions {
@@ -116,6 +116,12 @@ struct CloudOptions {
   std::string target = "largest";
   int target_index = 0;
   NormalOptions normals;
+  /// Single-view objects: holes of the object's silhouette in the sensor's
+  /// image where nothing was measured (NaN depth) are filled with points at
+  /// the depth of their border, so a hole is never invented from missing
+  /// depth; holes through which the sensor saw something farther (a handle
+  /// seen through) are kept.
+  bool fill_missing_depth = true;
 };
 
 /// Throws core::InputError naming the first invalid option.
@@ -138,6 +144,13 @@ struct ObjectCloud {
   double mean_spacing = 0;       ///< mean nearest-neighbour distance (m)
   double distance_to_view_axis = 0;  ///< centroid to the views' optical axes, mean (m)
   double range = 0;              ///< centroid to the nearest sensor (m)
+  /// Points added in holes of its silhouette where the sensor measured
+  /// nothing (CloudOptions::fill_missing_depth); they are at the end of `points`.
+  int filled_points = 0;
+  /// Single views: holes of its silhouette through which the sensor saw
+  /// something farther (the most handles its surface can honestly have);
+  /// −1 when not known (fused views, filling off).
+  int see_through_holes = -1;
 };
 
 /// A cluster that is not an object, and why.
@@ -182,6 +195,7 @@ struct CloudResult {
   double mean_spacing = 0;         ///< mean nearest-neighbour distance of the object's points (m)
   std::vector<FilterStats> filters;
   std::vector<Vec3> sensor_origins;  ///< each view's sensor position (world frame), index = view_of_point
+  int see_through_holes = -1;      ///< of the chosen object (ObjectCloud::see_through_holes)
   core::Timings timings;           ///< per step (ms)
 };
 
