@@ -4,6 +4,7 @@
 //   rc-plan MESH --up z --out result.json
 //   rc-plan VIEW1.pcd [VIEW2.pcd ...] --out result.json --mesh-out mesh.ply
 //   rc-plan VIEW1.ply VIEW2.ply --views poses.yaml --out result.json
+//   rc-plan scene.pcd --object nearest --out result.json   (one object of a scene; default: all)
 //   rc-plan MESH --up z --out result.json --html page.html --png figure.png
 //
 // Exit codes: 0 success, 2 bad input (file, mesh, options), 1 internal error.
@@ -74,14 +75,19 @@ int main(int argc, char** argv) {
   std::vector<std::string> inputs;
   std::string up_text = "z", config_path, out_path, rings_ply, mesh_out, log_level = "info";
   std::string gripper_path, grasps_ply, views_yaml, reconstruct_config, log_path, html_path, png_path, png_size_text;
+  std::string object = "all";
   bool repair = false, no_grasps = false;
   auto* input_opt = app.add_option(
       "INPUT", inputs, "a mesh file (.off .obj .ply .stl), or one or more views (.pcd with VIEWPOINT; .ply/.png with --views)");
   app.add_option("--log", log_path,
                  "views from a recorded LCM log (every depth_frame_t / point_cloud_t event, fused into one mesh)")
       ->excludes(input_opt);
-  app.add_option("--up", up_text,
-                 "up direction: x, y, z, -x, -y, -z or a,b,c (for views: used only when no support plane is found)")
+  auto* up_opt = app.add_option("--up", up_text,
+                 "up direction: x, y, z, -x, -y, -z or a,b,c (for views: an override that constrains the support-plane "
+                 "search and allows an object-only crop without a plane; by default up is the support plane's normal)")
+      ->capture_default_str();
+  app.add_option("--object", object,
+                 "views: which objects of the scene to plan: all, nearest (to the sensor) or an id (largest first)")
       ->capture_default_str();
   app.add_option("--views", views_yaml, "views YAML: pose (and intrinsics) of each PLY/PNG view");
   app.add_option("--reconstruct-config", reconstruct_config, "reconstruction YAML (configs/reconstruct.yaml)");
@@ -142,8 +148,25 @@ int main(int argc, char** argv) {
       throw core::InputError("several inputs are views: pass .pcd files, or --views for .ply/.png views");
     plan::PlanReport report;
     if (views || !log_path.empty()) {
-      plan::ViewsInput in{inputs, views_yaml, log_path, reconstruct_config, up};
+      plan::ViewsInput in{inputs, views_yaml, log_path, reconstruct_config, up, up_opt->count() > 0, object};
       plan::ReconstructedViews scene = plan::reconstructViews(in);
+      for (const auto& o : scene.objects) {
+        report.objects.push_back(o.entry);
+        report.object_vertices.emplace_back(o.vertex_begin, o.vertex_end);
+      }
+      // Each reconstructed object's own mesh next to --mesh-out: NAME.object-ID.EXT.
+      if (!mesh_out.empty()) {
+        const auto dot = mesh_out.rfind('.');
+        for (std::size_t k = 0; k < scene.objects.size(); ++k) {
+          if (!scene.objects[k].ok) {
+            report.objects[k]["mesh_file"] = nullptr;
+            continue;
+          }
+          const std::string f = mesh_out.substr(0, dot) + ".object-" + std::to_string(k) + mesh_out.substr(dot);
+          core::saveMesh(f, scene.objects[k].mesh);
+          report.objects[k]["mesh_file"] = f;
+        }
+      }
       report.input_path = log_path.empty() ? inputs.front() : log_path;
       report.planned = std::move(scene.mesh);
       report.loaded.format = "views";
@@ -155,6 +178,7 @@ int main(int argc, char** argv) {
     } else {
       if (!reconstruct_config.empty())
         throw core::InputError("--reconstruct-config applies to views (.pcd/.png files, --views or --log), not to a mesh");
+      if (object != "all") throw core::InputError("--object applies to views (a scene), not to a mesh");
       report = plan::planMeshFile(inputs.front(), up, repair, config);
     }
     const auto j = plan::resultJson(report, config);
@@ -180,6 +204,11 @@ int main(int argc, char** argv) {
     if (!html_path.empty() || !png_path.empty()) writeReport(j, report, html_path, png_path, png_size);
     const plan::MeshPlan& mp = report.plan;
     const int failed = mp.failed();
+    if (!report.objects.empty()) {
+      int planned = 0;
+      for (const auto& o : report.objects) planned += o.value("selected", false) && o.value("status", "") == "ok";
+      std::cout << report.objects.size() << " object(s), " << planned << " reconstructed and planned; ";
+    }
     std::cout << mp.components.size() << " component(s), " << mp.rings() << " ring(s)";
     if (config.grasps) std::cout << ", " << mp.grasps() << " grasp candidate(s), " << mp.accepted() << " accepted";
     if (failed) std::cout << ", " << failed << " component(s) failed (see result)";

@@ -34,6 +34,10 @@ json reconstructionJson(const reconstruct::ReconstructionResult& rc) {
          {"components_removed", q.components_removed},
          {"wrapped", q.wrapped},
          {"wrap_reason", q.wrap_reason},
+         {"alpha", q.alpha},
+         {"offset", q.offset},
+         {"mirrored", q.mirrored},
+         {"mirrored_points", q.mirrored_points},
          {"point_spacing", q.point_spacing}};
   json t = json::object();
   for (const auto& st : rc.timings.steps) t[st.first] = st.second;
@@ -48,6 +52,67 @@ class Reconstruction final : public ViewsFrontEnd {
   explicit Reconstruction(const YAML::Node& options) { core::OptionReader(options).finish(); }
   ReconstructedViews reconstruct(const ViewsInput& in) const override;
 };
+
+namespace {
+
+/// result.json's scene block: the plane, its candidates, the workspace, rejected clusters.
+json sceneJson(const sensing::CloudResult& c) {
+  json cands = json::array();
+  for (const auto& pc : c.plane_candidates)
+    cands.push_back({{"plane", {pc.plane[0], pc.plane[1], pc.plane[2], pc.plane[3]}},
+                     {"inliers", pc.inliers},
+                     {"object_points", pc.object_points},
+                     {"below_fraction", pc.below_fraction},
+                     {"verdict", pc.verdict}});
+  json rejected = json::array();
+  for (const auto& rc : c.rejected)
+    rejected.push_back({{"points", rc.points}, {"extent", rc.extent}, {"centroid", vec(rc.centroid)}, {"reason", rc.reason}});
+  json filters = json::array();
+  for (const auto& f : c.filters) filters.push_back({{"step", f.step}, {"in", f.in}, {"out", f.out}});
+  json t = json::object();
+  for (const auto& st : c.timings.steps) t[st.first] = st.second;
+  return {{"status", c.status},
+          {"plane_found", c.plane_found},
+          {"plane", {c.plane[0], c.plane[1], c.plane[2], c.plane[3]}},
+          {"plane_inliers", c.plane_inliers},
+          {"plane_candidates", cands},
+          {"workspace_points", c.workspace_points},
+          {"objects", c.objects.size()},
+          {"rejected_clusters", rejected},
+          {"filters", filters},
+          {"timings_ms", t}};
+}
+
+/// Ids selected by `which` ("all", "nearest", or an id).
+std::vector<int> selectObjects(const sensing::CloudResult& c, const std::string& which) {
+  const int n = static_cast<int>(c.objects.size());
+  std::vector<int> ids;
+  if (which == "all") {
+    for (int k = 0; k < n; ++k) ids.push_back(k);
+  } else if (which == "nearest") {
+    int best = 0;
+    for (int k = 1; k < n; ++k)
+      if (c.objects[k].range < c.objects[best].range) best = k;
+    ids.push_back(best);
+  } else {
+    std::size_t used = 0;
+    int id = -1;
+    try {
+      id = std::stoi(which, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != which.size() || id < 0)
+      throw core::InputError("--object: expected all, nearest or an object id >= 0 (got '" + which + "')");
+    if (id >= n)
+      throw core::InputError("--object " + which + ": the scene has " + std::to_string(n) + " object(s) (ids 0.." +
+                             std::to_string(n - 1) + ")");
+    ids.push_back(id);
+  }
+  return ids;
+}
+
+}  // namespace
 
 ReconstructedViews Reconstruction::reconstruct(const ViewsInput& in) const {
   ReconstructedViews out;
@@ -65,19 +130,76 @@ ReconstructedViews Reconstruction::reconstruct(const ViewsInput& in) const {
   out.timings.add("load", sw.elapsedMs());
   reconstruct::ReconstructOptions o =
       in.reconstruct_config.empty() ? reconstruct::ReconstructOptions{} : reconstruct::loadReconstructOptions(in.reconstruct_config);
-  o.cloud.up = in.up.normalized();  // used when no support plane is found
+  if (in.up_given) {
+    o.cloud.up = in.up.normalized();
+    o.cloud.up_given = true;
+  }
   sw.reset();
-  const reconstruct::ReconstructionResult rc = reconstruct::reconstructFromViews(views, o);
+  const reconstruct::SceneReconstruction scene = reconstruct::reconstructScene(views, o);
   out.timings.add("reconstruct", sw.elapsedMs());
-  if (!rc.ok) throw core::InputError("reconstruction failed: " + rc.error);
-  spdlog::info("reconstructed {} view(s) with {}: {} ({} faces) in {:.0f} ms", views.size(), rc.backend, rc.status,
-               rc.mesh.triangles.size(), out.timings.steps.back().second);
-  out.mesh = rc.mesh;
-  out.up = rc.up;
-  out.ground_height = rc.ground_height;
-  out.input = {{"views", names}, {"format", "views"}};
-  out.reconstruction = reconstructionJson(rc);
-  out.input_points = rc.cloud.points;
+  const sensing::CloudResult& c = scene.cloud;
+  if (!c.ok) throw core::InputError("reconstruction failed: " + c.status);
+  const std::vector<int> ids = selectObjects(c, in.object);
+  std::vector<char> selected(c.objects.size(), 0);
+  for (int id : ids) selected[id] = 1;
+  std::string failures;
+  for (std::size_t k = 0; k < c.objects.size(); ++k) {
+    const sensing::ObjectCloud& oc = c.objects[k];
+    const reconstruct::ReconstructionResult& rc = scene.objects[k];
+    ReconstructedObject obj;
+    obj.id = static_cast<int>(k);
+    obj.ok = rc.ok;
+    obj.selected = selected[k] != 0;
+    obj.points = oc.points;
+    obj.entry = {{"id", obj.id},
+                 {"selected", obj.selected},
+                 {"cluster_points", oc.cluster_points},
+                 {"points_with_normals", oc.points.size()},
+                 {"centroid", vec(oc.centroid)},
+                 {"bbox", {{"min", vec(oc.bbox_min)}, {"max", vec(oc.bbox_max)}, {"diagonal", (oc.bbox_max - oc.bbox_min).norm()}}},
+                 {"range", oc.range},
+                 {"point_spacing", oc.mean_spacing},
+                 {"filled_points", oc.filled_points},
+                 {"see_through_holes", oc.see_through_holes},
+                 {"status", rc.ok ? "ok" : "error"}};
+    if (rc.ok) {
+      obj.entry["reconstruction"] = reconstructionJson(rc);
+      obj.mesh = rc.mesh;
+    } else {
+      obj.entry["error"] = rc.error;
+      if (obj.selected) failures += (failures.empty() ? "" : "; ") + ("object " + std::to_string(k) + ": " + rc.error);
+    }
+    spdlog::info("object {}: {} points, {:.1f} cm diagonal at {:.2f} m: {}", k, oc.cluster_points,
+                 100 * (oc.bbox_max - oc.bbox_min).norm(), oc.range, rc.ok ? rc.status : rc.error);
+    if (obj.selected && rc.ok) {
+      obj.vertex_begin = static_cast<int>(out.mesh.points.size());
+      const int off = obj.vertex_begin;
+      out.mesh.points.insert(out.mesh.points.end(), rc.mesh.points.begin(), rc.mesh.points.end());
+      for (auto t : rc.mesh.triangles) out.mesh.triangles.push_back({t[0] + off, t[1] + off, t[2] + off});
+      obj.vertex_end = static_cast<int>(out.mesh.points.size());
+      out.input_points.insert(out.input_points.end(), oc.points.begin(), oc.points.end());
+    }
+    out.objects.push_back(std::move(obj));
+  }
+  if (out.mesh.triangles.empty())
+    throw core::InputError("reconstruction failed: " + (failures.empty() ? std::string("no object selected") : failures));
+  spdlog::info("reconstructed {} view(s) with {}: {} object(s), {} selected, {} planned ({} faces) in {:.0f} ms",
+               views.size(), o.backend, c.objects.size(), ids.size(), scene.succeeded(), out.mesh.triangles.size(),
+               out.timings.steps.back().second);
+  out.up = c.up;
+  out.ground_height = c.ground_height;
+  out.input = {{"views", names}, {"format", "views"}, {"object", in.object}};
+  // The scene and, for the first planned object, the single-object block of earlier versions.
+  int first = -1;
+  for (const auto& obj : out.objects)
+    if (obj.vertex_begin >= 0 && first < 0) first = obj.id;
+  out.reconstruction = reconstructionJson(scene.objects[first]);
+  out.reconstruction["scene"] = sceneJson(c);
+  out.reconstruction["up"] = vec(c.up);
+  out.reconstruction["ground_height"] = c.ground_height;
+  json t = json::object();
+  for (const auto& st : scene.timings.steps) t[st.first] = st.second;
+  out.reconstruction["scene_timings_ms"] = t;
   return out;
 }
 

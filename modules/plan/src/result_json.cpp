@@ -338,6 +338,32 @@ json resultJson(const PlanReport& r, const PlanConfig& config) {
     comps.push_back(c);
   }
   j["components"] = comps;
+  if (from_views && !r.objects.empty()) {
+    // Each object links to the component made of its vertices, with its counts.
+    json objs = json::array();
+    for (std::size_t k = 0; k < r.objects.size(); ++k) {
+      json o = r.objects[k];
+      const auto range = k < r.object_vertices.size() ? r.object_vertices[k] : std::pair<int, int>(-1, -1);
+      o["component"] = nullptr;
+      for (std::size_t i = 0; i < r.plan.components.size() && range.first >= 0; ++i) {
+        const auto& ids = r.plan.components[i].component.vertex_ids;
+        if (ids.empty() || ids.front() < range.first || ids.front() >= range.second) continue;
+        const auto& cp = r.plan.components[i];
+        o["component"] = i;
+        j["components"][i]["object"] = o["id"];
+        o["plan_status"] = cp.error.empty() ? "ok" : "error";
+        if (!cp.error.empty()) o["plan_error"] = cp.error;
+        o["rings"] = cp.plan.rings.size();
+        o["genus"] = cp.error.empty() ? json(cp.mesh.genus()) : json(nullptr);
+        if (cp.grasps_planned) {
+          o["grasps"] = cp.grasps.grasps.size();
+          o["grasps_accepted"] = cp.grasps.accepted;
+        }
+      }
+      objs.push_back(o);
+    }
+    j["objects"] = objs;
+  }
   json t = json::object();
   for (const auto& s : r.timings.steps) t[s.first] = s.second;
   j["timings_ms"] = t;

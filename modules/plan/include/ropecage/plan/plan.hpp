@@ -65,6 +65,11 @@ struct PlanReport {
   nlohmann::json views_input, reconstruction;
   /// The object's input points in the world frame (views only; for the result page).
   std::vector<core::Vec3> input_points;
+  /// Views only: result.json's `objects` entries (one per object of the
+  /// scene) and, for each, its vertices [begin, end) in `planned` (−1, −1
+  /// when it was not planned); resultJson links each to its component.
+  std::vector<nlohmann::json> objects;
+  std::vector<std::pair<int, int>> object_vertices;
   core::Timings timings;
 };
 

@@ -24,12 +24,33 @@ struct ViewsInput {
   std::string views_yaml;           ///< their poses etc. (sensing/frame_yaml.hpp); "" = none
   std::string lcm_log;              ///< or every view of this LCM log
   std::string reconstruct_config;   ///< configs/reconstruct.yaml; "" = defaults
-  core::Vec3 up = core::Vec3::UnitZ();  ///< used when no support plane is found
+  core::Vec3 up = core::Vec3::UnitZ();  ///< the up override (used only when up_given)
+  /// --up was given: it constrains the support-plane search and allows a
+  /// frame without a plane (an object-only crop: up from it, ground at the
+  /// object's lowest point). Otherwise up is the support plane's normal.
+  bool up_given = false;
+  /// Which objects are planned: "all", "nearest" (centroid nearest to a
+  /// sensor) or an object id (clusters sorted by size, largest first).
+  std::string object = "all";
+};
+
+/// One object of the scene (result.json's `objects` entry, before planning).
+struct ReconstructedObject {
+  int id = 0;
+  bool ok = false;
+  bool selected = false;        ///< chosen by ViewsInput::object
+  core::TriangleSoup mesh;      ///< when ok
+  nlohmann::json entry;         ///< id, cluster_points, centroid, bbox, status / error, reconstruction
+  std::vector<core::Vec3> points;  ///< its points (world frame)
+  int vertex_begin = -1, vertex_end = -1;  ///< its vertices in ReconstructedViews::mesh (planned objects only)
 };
 
 /// The views reconstructed into a closed mesh, ready for planReport().
 struct ReconstructedViews {
-  core::TriangleSoup mesh;      ///< closed, outward-oriented 2-manifold
+  /// Closed, outward-oriented 2-manifold: the meshes of the selected objects
+  /// that were reconstructed, one after the other (one component each).
+  core::TriangleSoup mesh;
+  std::vector<ReconstructedObject> objects;  ///< every object of the scene
   core::Vec3 up = core::Vec3::UnitZ();
   double ground_height = 0;     ///< the support plane's height along up
   nlohmann::json input;         ///< result.json's "input" block
@@ -47,7 +68,8 @@ class ViewsFrontEnd {
  public:
   virtual ~ViewsFrontEnd() = default;
   /// Throws core::InputError naming what failed (a file, an event, the
-  /// reconstruction's reason).
+  /// scene's reason — no plane, empty workspace, no object —, a selection
+  /// that names no object, or every selected object's failure).
   virtual ReconstructedViews reconstruct(const ViewsInput& input) const = 0;
 };
 core::Registry<ViewsFrontEnd>& viewsFrontEnds();
