@@ -18,7 +18,10 @@ stages:
   rc-reconstruct:
     config: reconstruct.yaml # cloud processing, Poisson back-end, repair (relative to this file)
     views_per_mesh: 1        # views fused into one mesh; 1 = every view on its own
-    up: z                    # up when no support plane is found
+    up: z                    # an up override: constrains the support-plane search and lets an object-only crop
+                             #   (no plane: the bundled Kinect mug) through with the ground at its lowest point.
+                             #   Leave it out for whole scenes: up is then the support plane's normal
+                             #   (configs/pipeline_scene.yaml).
   rc-rings:
     config: rings.yaml       # planner options (relative to this file)
   rc-grasp:

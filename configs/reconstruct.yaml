@@ -82,11 +82,16 @@ poisson:                     # surface reconstruction back-end (a reconstructor 
 
 trim:                        # density trimming (back-ends that return densities: open3d_poisson)
   density_quantile: 0.02     # remove the vertices below this quantile of the densities (holes are filled by repair); 0 = off; [0, 1)
+  max_distance_spacing: 3.0  # remove faces farther than this x the point spacing from every input point (Poisson's
+                             #   extrapolated balloon; repair closes the holes); 0 = off; >= 0
 
 component:
   keep_object: true          # keep only the mesh component most of the object's points are nearest to
   topology_retries: 3        # single views: more handles than holes seen through -> Poisson again one octree level
-                             #   coarser, at most this many times (the lowest genus is kept; the status says so); 0 = off
+                             #   coarser, at most this many times, then a larger alpha wrap (the lowest genus is kept;
+                             #   the status says so); 0 = off
+  poisson_cell_spacing: 2.0  # pcl/open3d Poisson: octree depth lowered (not below 5) so cells are >= this x the point
+                             #   spacing (finer cells fit noise and cost 8x per level); 0 = always poisson.depth
 
 repair:                      # core::repairMesh (CGAL Polygon Mesh Processing), run after Poisson and again after the cut
   fill_holes: true           # triangulate, refine and fair every hole

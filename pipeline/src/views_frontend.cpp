@@ -38,6 +38,7 @@ json reconstructionJson(const reconstruct::ReconstructionResult& rc) {
          {"offset", q.offset},
          {"mirrored", q.mirrored},
          {"mirrored_points", q.mirrored_points},
+         {"octree_depth", q.octree_depth},
          {"point_spacing", q.point_spacing}};
   json t = json::object();
   for (const auto& st : rc.timings.steps) t[st.first] = st.second;

@@ -96,10 +96,12 @@ ReconstructOptions loadReconstructOptions(const std::string& path) {
   complete.finish();
   Section trim(root, "trim");
   trim.get("density_quantile", o.trim.density_quantile);
+  trim.get("max_distance_spacing", o.trim.max_distance_spacing);
   trim.finish();
   Section component(root, "component");
   component.get("keep_object", o.keep_object_component);
   component.get("topology_retries", o.topology_retries);
+  component.get("poisson_cell_spacing", o.poisson_cell_spacing);
   component.finish();
   Section repair(root, "repair");
   repair.get("fill_holes", o.repair.fill_holes);

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <array>
 #include <atomic>
 #include <limits>
 #include <thread>
@@ -25,6 +26,8 @@ void validateOptions(const ReconstructOptions& o) {
   makeReconstructor(o.backend, o.backend_options);  // unknown name or bad option: InputError naming it
   auto fail = [](const std::string& what) { throw InputError("reconstruct options: " + what); };
   if (!(o.trim.density_quantile >= 0 && o.trim.density_quantile < 1)) fail("trim.density_quantile must be in [0, 1)");
+  if (!(o.trim.max_distance_spacing >= 0) || !std::isfinite(o.trim.max_distance_spacing))
+    fail("trim.max_distance_spacing must be >= 0");
   if (!std::isfinite(o.cut.offset)) fail("cut.offset must be finite");
   if (o.repair.max_hole_edges < 3) fail("repair.max_hole_edges must be >= 3");
   if (o.wrap.mode != "fallback" && o.wrap.mode != "always" && o.wrap.mode != "never")
@@ -35,6 +38,8 @@ void validateOptions(const ReconstructOptions& o) {
     fail("complete.mode must be auto, mirror or none (got '" + o.complete.mode + "')");
   if (!(o.complete.silhouette_fraction > 0 && o.complete.silhouette_fraction <= 0.5))
     fail("complete.silhouette_fraction must be in (0, 0.5]");
+  if (!(o.poisson_cell_spacing >= 0) || !std::isfinite(o.poisson_cell_spacing)) fail("component.poisson_cell_spacing must be >= 0");
+  if (o.topology_retries < 0) fail("component.topology_retries must be >= 0");
   if (!(o.complete.min_half_depth >= 0) || !std::isfinite(o.complete.min_half_depth))
     fail("complete.min_half_depth must be >= 0");
 }
@@ -165,6 +170,48 @@ OrientedPoints mirrorBack(const sensing::CloudResult& c, const CompleteOptions& 
   return out;
 }
 
+/// Removes the faces with a vertex farther than `max_distance` from every
+/// point of `points` (the surface a Poisson solve extrapolates where nothing
+/// was sampled: the balloon beyond a single view's outline); returns the
+/// faces removed. Unused vertices stay (repair drops them).
+int trimUnsupported(TriangleSoup& soup, const std::vector<Vec3>& points, double max_distance) {
+  if (points.empty() || !(max_distance > 0)) return 0;
+  const double cell = max_distance;
+  auto key = [cell](const Vec3& p) {
+    return std::array<std::int64_t, 3>{static_cast<std::int64_t>(std::floor(p.x() / cell)),
+                                       static_cast<std::int64_t>(std::floor(p.y() / cell)),
+                                       static_cast<std::int64_t>(std::floor(p.z() / cell))};
+  };
+  auto hash = [](const std::array<std::int64_t, 3>& k) {
+    return static_cast<std::uint64_t>((k[0] * 73856093) ^ (k[1] * 19349663) ^ (k[2] * 83492791));
+  };
+  std::unordered_multimap<std::uint64_t, Vec3> grid;
+  grid.reserve(points.size());
+  for (const Vec3& p : points) grid.emplace(hash(key(p)), p);
+  const double d2 = max_distance * max_distance;
+  std::vector<char> near(soup.points.size(), 0);
+  for (std::size_t v = 0; v < soup.points.size(); ++v) {
+    const auto k = key(soup.points[v]);
+    for (int dz = -1; dz <= 1 && !near[v]; ++dz)
+      for (int dy = -1; dy <= 1 && !near[v]; ++dy)
+        for (int dx = -1; dx <= 1 && !near[v]; ++dx) {
+          auto range = grid.equal_range(hash({k[0] + dx, k[1] + dy, k[2] + dz}));
+          for (auto it = range.first; it != range.second; ++it)
+            if ((it->second - soup.points[v]).squaredNorm() <= d2) {
+              near[v] = 1;
+              break;
+            }
+        }
+  }
+  std::vector<core::Tri> kept;
+  kept.reserve(soup.triangles.size());
+  for (const auto& t : soup.triangles)
+    if (near[t[0]] && near[t[1]] && near[t[2]]) kept.push_back(t);
+  const int removed = static_cast<int>(soup.triangles.size() - kept.size());
+  soup.triangles = std::move(kept);
+  return removed;
+}
+
 bool singleView(const sensing::CloudResult& c) {
   for (int v : c.view_of_point)
     if (v != c.view_of_point.front()) return false;
@@ -275,6 +322,10 @@ ReconstructionResult reconstructOnce(const sensing::CloudResult& c, const Recons
         q.trimmed_vertices = trimByDensity(soup, raw.densities, o.trim.density_quantile, &q.trimmed_faces);
         lap("trim");
       }
+      if (o.trim.max_distance_spacing > 0) {
+        q.unsupported_faces = trimUnsupported(soup, input_points.points, o.trim.max_distance_spacing * spacing);
+        lap("trim_unsupported");
+      }
       best_effort = soup;
       // Marching cubes leaves a few triangles of sub-micrometre size, which
       // validate() calls degenerate and PMP (exact predicates) does not:
@@ -302,7 +353,11 @@ ReconstructionResult reconstructOnce(const sensing::CloudResult& c, const Recons
     const double min_alpha = 1e-3 * core::boundingBox(c.points).diagonal();
     q.alpha = std::max(o.wrap.alpha_spacing * spacing, min_alpha);
     q.offset = std::max(o.wrap.offset_spacing * spacing, 0.1 * min_alpha);
-    const TriangleSoup& input = !best_effort.triangles.empty() ? best_effort : raw.mesh;
+    static const TriangleSoup kNoSurface;
+    // Single views (mirrored): around the completed points, which bound the object's extent.
+    const TriangleSoup& input = o.wrap.points_only || q.mirrored     ? kNoSurface
+                                : !best_effort.triangles.empty() ? best_effort
+                                                                 : raw.mesh;
     try {
       TriangleSoup wrapped = alphaWrap(input, input_points.points, q.alpha, q.offset);
       lap("wrap");
@@ -338,33 +393,37 @@ ReconstructionResult reconstructOnce(const sensing::CloudResult& c, const Recons
 
 ReconstructionResult reconstructFromCloud(const sensing::CloudResult& c, const ReconstructOptions& o) {
   validateOptions(o);
-  ReconstructionResult r = reconstructOnce(c, o);
+  const bool has_depth = o.backend == "pcl_poisson" || o.backend == "open3d_poisson";
+  int depth = 7;
+  if (o.backend_options && o.backend_options["depth"]) depth = o.backend_options["depth"].as<int>();
+  // Octree cells no finer than `poisson_cell_spacing` × the point spacing: finer cells only fit noise
+  // (and cost 8× per level); small, sparse objects get shallower octrees.
+  ReconstructOptions first = o;
+  if (has_depth && o.poisson_cell_spacing > 0 && c.mean_spacing > 0 && !c.points.empty()) {
+    const double diag = core::boundingBox(c.points).diagonal();
+    const int fit = static_cast<int>(std::ceil(std::log2(std::max(2.0, 1.1 * diag / (o.poisson_cell_spacing * c.mean_spacing)))));
+    const int d = std::max(std::min(depth, 5), std::min(depth, fit));
+    if (d < depth) {
+      first.backend_options = o.backend_options ? YAML::Clone(o.backend_options) : YAML::Node(YAML::NodeType::Map);
+      first.backend_options["depth"] = d;
+      depth = d;
+    }
+  }
+  ReconstructionResult r = reconstructOnce(c, first);
+  r.quality.octree_depth = has_depth ? depth : 0;
   // Topology guard: a single view says how many holes the sensor saw through; more handles than that
   // are invented (from missing depth or noise): coarser Poisson octrees until the genus is honest.
-  const bool has_depth = o.backend == "pcl_poisson" || o.backend == "open3d_poisson";
   if (!r.ok || c.see_through_holes < 0 || r.quality.genus <= c.see_through_holes || !has_depth ||
       o.topology_retries <= 0)
     return r;
-  int depth = 7;
-  if (o.backend_options && o.backend_options["depth"]) depth = o.backend_options["depth"].as<int>();
   const int first_genus = r.quality.genus;
-  for (int k = 0; k < o.topology_retries && depth > 4 && r.quality.genus > c.see_through_holes; ++k) {
-    ReconstructOptions coarser = o;
-    coarser.backend_options = o.backend_options ? YAML::Clone(o.backend_options) : YAML::Node(YAML::NodeType::Map);
-    coarser.backend_options["depth"] = --depth;
-    ReconstructionResult t = reconstructOnce(c, coarser);
-    if (t.ok && t.quality.genus < r.quality.genus) {
-      r = std::move(t);
-      r.status += "; octree depth " + std::to_string(depth) + " (genus " + std::to_string(first_genus) +
-                  " at the configured depth, " + std::to_string(c.see_through_holes) + " hole(s) seen through)";
-    }
-  }
-  // Still too many: alpha-wrap the mesh with a growing alpha (tunnels narrower than alpha are not
+  // First: alpha-wrap the mesh with a growing alpha (tunnels narrower than alpha are not
   // carved), the offset still tied to the spacing, then the cut and validation again.
   const double spacing = c.mean_spacing > 0 ? c.mean_spacing : 0.01 * core::boundingBox(c.points).diagonal();
   for (int k = 0; k < o.topology_retries && r.quality.genus > c.see_through_holes; ++k) {
-    ReconstructOptions wrapped = o;
+    ReconstructOptions wrapped = first;
     wrapped.wrap.mode = "always";
+    wrapped.wrap.points_only = true;  // around the points: the surface's tunnels are what is wrong
     wrapped.wrap.alpha_spacing = o.wrap.alpha_spacing * (2 << k);
     wrapped.topology_retries = 0;
     ReconstructionResult t = reconstructOnce(c, wrapped);
@@ -374,6 +433,19 @@ ReconstructionResult reconstructFromCloud(const sensing::CloudResult& c, const R
                                " before)";
       r = std::move(t);
       r.status += note;
+    }
+  }
+  // Still too many: coarser octrees.
+  for (int k = 0; k < o.topology_retries && depth > 4 && r.quality.genus > c.see_through_holes; ++k) {
+    ReconstructOptions coarser = first;
+    coarser.backend_options = first.backend_options ? YAML::Clone(first.backend_options) : YAML::Node(YAML::NodeType::Map);
+    coarser.backend_options["depth"] = --depth;
+    ReconstructionResult t = reconstructOnce(c, coarser);
+    if (t.ok && t.quality.genus < r.quality.genus) {
+      r = std::move(t);
+      r.quality.octree_depth = depth;
+      r.status += "; octree depth " + std::to_string(depth) + " (genus " + std::to_string(first_genus) +
+                  " at the configured depth, " + std::to_string(c.see_through_holes) + " hole(s) seen through)";
     }
   }
   (void)spacing;

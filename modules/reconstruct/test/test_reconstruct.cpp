@@ -287,8 +287,8 @@ TEST(ReconstructConfig, RejectsUnknownKeysWrongTypesAndBadValues) {
   EXPECT_EQ(load("plugins: nothing\n"), "config: 'plugins' must be a list of plugin files");
   EXPECT_EQ(load("cloud:\n  up: [0, 1]\n"), "config: 'cloud.up' must have 3 numbers");
   EXPECT_EQ(load("meshing:\n  depth: 8\n"),
-            "config: unknown section 'meshing' (known: cloud, cluster, component, crop, cut, normals, outliers, plane, "
-            "plugins, poisson, repair, target, trim, voxel, wrap)");
+            "config: unknown section 'meshing' (known: cloud, cluster, complete, component, crop, cut, normals, outliers, "
+            "plane, plugins, poisson, repair, target, trim, voxel, workspace, wrap)");
   EXPECT_EQ(load("poisson:\n  backend: meshlab\n").rfind("reconstructor: unknown back-end 'meshlab' (known: ", 0), 0u);
   EXPECT_EQ(load("wrap:\n  alpha_spacing: 0\n"), "reconstruct options: wrap.alpha_spacing must be > 0");
   EXPECT_EQ(load("target:\n  choice: nearest\n"),

@@ -19,7 +19,8 @@ ropecage::header_t makeHeader(std::int64_t seq, const std::string& frame_name, s
 }
 
 ropecage::mesh_t toMeshMessage(const ropecage::header_t& header, const core::TriangleSoup& soup, const core::Vec3& up,
-                               double ground_height, bool valid, const std::string& summary, int genus) {
+                               double ground_height, bool valid, const std::string& summary, int genus,
+                               int object_id, int num_objects) {
   ropecage::mesh_t m;
   m.header = header;
   m.num_vertices = static_cast<int32_t>(soup.points.size());
@@ -35,6 +36,8 @@ ropecage::mesh_t toMeshMessage(const ropecage::header_t& header, const core::Tri
   m.valid = valid;
   m.validation_summary = summary;
   m.genus = genus;
+  m.object_id = object_id;
+  m.num_objects = num_objects;
   return m;
 }
 
@@ -206,6 +209,7 @@ plan::MeshPlan meshPlanFromMessage(const ropecage::ring_set_t& msg, core::Triang
 ropecage::grasp_set_t toGraspSetMessage(const ropecage::header_t& header, const plan::MeshPlan& plan) {
   ropecage::grasp_set_t s;
   s.header = header;
+  s.object_id = 0;  // the caller sets the ring set's object
   std::string status;
   for (size_t c = 0; c < plan.components.size(); ++c) {
     const plan::ComponentPlan& cp = plan.components[c];
@@ -241,7 +245,7 @@ ropecage::grasp_set_t toGraspSetMessage(const ropecage::header_t& header, const 
 }
 
 ropecage::stage_status_t makeStatus(const std::string& stage, const ropecage::header_t& input, bool ok,
-                                    const std::string& reason, double latency_ms) {
+                                    const std::string& reason, double latency_ms, int object_id, int num_objects) {
   ropecage::stage_status_t s;
   s.header = makeHeader(input.seq, input.frame_name);
   s.stage = stage;
@@ -249,6 +253,8 @@ ropecage::stage_status_t makeStatus(const std::string& stage, const ropecage::he
   s.ok = ok;
   s.reason = reason;
   s.latency_ms = latency_ms;
+  s.object_id = object_id;
+  s.num_objects = num_objects;
   return s;
 }
 

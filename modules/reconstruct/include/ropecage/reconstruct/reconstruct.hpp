@@ -40,6 +40,11 @@ struct TrimOptions {
   /// removed before repair (the holes are filled again); 0 = no trimming.
   /// Only back-ends that provide densities (open3d_poisson) are trimmed.
   double density_quantile = 0.02;
+  /// Faces with a vertex farther than this × the point spacing from every
+  /// input point (seen, filled or mirrored) are removed before repair, which
+  /// closes the holes again: the surface Poisson extrapolates where nothing
+  /// was sampled does not inflate the object. 0 = off.
+  double max_distance_spacing = 3.0;
 };
 
 struct CutOptions {
@@ -63,6 +68,9 @@ struct WrapOptions {
   /// In "fallback" mode, also wrap when the repaired surface intersects
   /// itself (it would not bound a solid).
   bool on_self_intersection = true;
+  /// Wrap the points (seen, filled, mirrored) rather than the repaired
+  /// surface (the topology guard does; not in the YAML).
+  bool points_only = false;
 };
 
 /// Single views see one side of an object: the unseen back is closed from
@@ -109,6 +117,10 @@ struct ReconstructOptions {
   /// not below 4; pcl_poisson / open3d_poisson) and the lowest genus kept;
   /// the status says so. 0 = off.
   int topology_retries = 3;
+  /// pcl_poisson / open3d_poisson: the octree depth is lowered (not below 5)
+  /// so that its cells are no finer than this × the object's point spacing;
+  /// 0 = always the configured depth.
+  double poisson_cell_spacing = 2.0;
 };
 
 /// Throws core::InputError naming the first invalid option (including an
@@ -126,6 +138,7 @@ struct ReconstructionQuality {
   int raw_vertices = 0, raw_faces = 0;   ///< back-end output
   int trimmed_vertices = 0;              ///< removed by density trimming
   int trimmed_faces = 0;
+  int unsupported_faces = 0;             ///< removed for being far from every input point (TrimOptions::max_distance_spacing)
   int vertices_welded = 0;               ///< closer than 1e-6 of the bbox diagonal (sub-micrometre marching-cubes slivers)
   int components_removed = 0;            ///< mesh components that are not the object
   int cut_faces_removed = 0;             ///< faces entirely below the cut plane
@@ -147,6 +160,7 @@ struct ReconstructionQuality {
   double point_spacing = 0;              ///< mean nearest-neighbour distance of the object's points (m)
   bool mirrored = false;                 ///< the back was completed by mirroring (CompleteOptions)
   int mirrored_points = 0;               ///< points added by the mirror
+  int octree_depth = 0;                  ///< Poisson octree depth used (pcl_poisson / open3d_poisson; 0 = other back-end)
 };
 
 struct ReconstructionResult {

@@ -24,8 +24,10 @@ struct MeshInput {
 
 ropecage::header_t makeHeader(std::int64_t seq, const std::string& frame_name, std::int64_t utime = 0);
 
+/// `object_id` / `num_objects`: which object of the input frame the mesh is, of how many.
 ropecage::mesh_t toMeshMessage(const ropecage::header_t& header, const core::TriangleSoup& soup, const core::Vec3& up,
-                               double ground_height, bool valid, const std::string& summary, int genus);
+                               double ground_height, bool valid, const std::string& summary, int genus,
+                               int object_id = 0, int num_objects = 1);
 
 /// Checks sizes, finiteness, index ranges and `up`; throws InputError naming
 /// the first problem ("mesh_t: vertex 12 has a non-finite coordinate").
@@ -49,7 +51,9 @@ plan::MeshPlan meshPlanFromMessage(const ropecage::ring_set_t& msg, core::Triang
 /// with its result.json entry; the status sums them up.
 ropecage::grasp_set_t toGraspSetMessage(const ropecage::header_t& header, const plan::MeshPlan& plan);
 
+/// `object_id` −1: about the whole input; otherwise about that object of `num_objects`.
 ropecage::stage_status_t makeStatus(const std::string& stage, const ropecage::header_t& input, bool ok,
-                                    const std::string& reason, double latency_ms);
+                                    const std::string& reason, double latency_ms, int object_id = -1,
+                                    int num_objects = 0);
 
 }  // namespace ropecage::transport
