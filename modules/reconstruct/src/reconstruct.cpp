@@ -306,23 +306,26 @@ ReconstructionResult reconstructOnce(const sensing::CloudResult& c, const Recons
     if (q.mirrored) notes.push_back("back mirrored (single view)");
     lap("complete");
   }
+  const bool wrap_points_only = o.wrap.mode == "always" && o.wrap.points_only;  // the surface would not be used
   try {
-    raw = makeReconstructor(o.backend, o.backend_options)->reconstruct(input_points);
+    if (!wrap_points_only) raw = makeReconstructor(o.backend, o.backend_options)->reconstruct(input_points);
   } catch (const std::exception& e) {
     failure = "back-end " + o.backend + " failed: " + e.what();
   }
   lap("poisson");
   q.raw_vertices = static_cast<int>(raw.mesh.points.size());
   q.raw_faces = static_cast<int>(raw.mesh.triangles.size());
-  if (failure.empty() && raw.mesh.triangles.empty()) failure = "back-end " + o.backend + " returned no faces";
-  if (failure.empty()) {
+  if (failure.empty() && raw.mesh.triangles.empty() && !wrap_points_only)
+    failure = "back-end " + o.backend + " returned no faces";
+  if (wrap_points_only) failure = "topology guard: the completed points wrapped with a larger alpha";
+  if (failure.empty() && !wrap_points_only) {
     TriangleSoup soup = raw.mesh;
     try {
       if (o.trim.density_quantile > 0 && !raw.densities.empty()) {
         q.trimmed_vertices = trimByDensity(soup, raw.densities, o.trim.density_quantile, &q.trimmed_faces);
         lap("trim");
       }
-      if (o.trim.max_distance_spacing > 0) {
+      if (o.trim.max_distance_spacing > 0 && q.mirrored) {
         q.unsupported_faces = trimUnsupported(soup, input_points.points, o.trim.max_distance_spacing * spacing);
         lap("trim_unsupported");
       }
@@ -399,7 +402,7 @@ ReconstructionResult reconstructFromCloud(const sensing::CloudResult& c, const R
   // Octree cells no finer than `poisson_cell_spacing` × the point spacing: finer cells only fit noise
   // (and cost 8× per level); small, sparse objects get shallower octrees.
   ReconstructOptions first = o;
-  if (has_depth && o.poisson_cell_spacing > 0 && c.mean_spacing > 0 && !c.points.empty()) {
+  if (has_depth && o.poisson_cell_spacing > 0 && c.mean_spacing > 0 && !c.points.empty() && c.see_through_holes >= 0) {
     const double diag = core::boundingBox(c.points).diagonal();
     const int fit = static_cast<int>(std::ceil(std::log2(std::max(2.0, 1.1 * diag / (o.poisson_cell_spacing * c.mean_spacing)))));
     const int d = std::max(std::min(depth, 5), std::min(depth, fit));
@@ -432,6 +435,7 @@ ReconstructionResult reconstructFromCloud(const sensing::CloudResult& c, const R
                                " mm closes the tunnels no hole was seen through (genus " + std::to_string(first_genus) +
                                " before)";
       r = std::move(t);
+      r.quality.octree_depth = 0;  // no Poisson: the points wrapped
       r.status += note;
     }
   }

@@ -40,8 +40,8 @@ struct TrimOptions {
   /// removed before repair (the holes are filled again); 0 = no trimming.
   /// Only back-ends that provide densities (open3d_poisson) are trimmed.
   double density_quantile = 0.02;
-  /// Faces with a vertex farther than this × the point spacing from every
-  /// input point (seen, filled or mirrored) are removed before repair, which
+  /// Single views (mirrored): faces with a vertex farther than this × the
+  /// point spacing from every input point (seen, filled or mirrored) are removed before repair, which
   /// closes the holes again: the surface Poisson extrapolates where nothing
   /// was sampled does not inflate the object. 0 = off.
   double max_distance_spacing = 3.0;
@@ -117,7 +117,7 @@ struct ReconstructOptions {
   /// not below 4; pcl_poisson / open3d_poisson) and the lowest genus kept;
   /// the status says so. 0 = off.
   int topology_retries = 3;
-  /// pcl_poisson / open3d_poisson: the octree depth is lowered (not below 5)
+  /// Single views, pcl_poisson / open3d_poisson: the octree depth is lowered (not below 5)
   /// so that its cells are no finer than this × the object's point spacing;
   /// 0 = always the configured depth.
   double poisson_cell_spacing = 2.0;
