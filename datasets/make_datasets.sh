@@ -27,3 +27,5 @@ cd "$HERE"
 # Real Kinect capture (one view of a coffee mug).
 "$rc" import-cloud clouds/coffee_mug_1_4_186.pcd --pose clouds/coffee_mug_1_4_186.pose.yaml \
   --out "$out/kinect_coffee_mug.lcmlog"
+# Real Kinect scene (PCL's test frame: several objects on a carpeted floor; camera frame, VIEWPOINT identity).
+"$rc" import-cloud clouds/milk_cartoon_all_small_clorox.pcd --out "$out/milk_scene.lcmlog"

@@ -4,8 +4,14 @@
 //   frame 3: 7 rings, 12 grasps (5 accepted), latency 31.2 ms
 // It stops when --expect frames have a final result or an error status, on
 // --timeout, or on SIGINT. The LCM log of the same traffic is lcm-logger's job.
+// Results are keyed by (seq, object_id): rc-reconstruct publishes one mesh per
+// object of a frame, and every later message and status carries its
+// object_id. A frame is done when each of its num_objects objects has its
+// final result or an error, or when the whole frame failed (object_id -1);
+// --expect counts frames.
 #include <csignal>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <optional>
@@ -53,12 +59,20 @@ struct Frame {
 // --html: the frames as a result in rc-plan's format, one component (and one
 // mesh) per frame that reached the ring stage or failed, for report::writePage.
 // (Until rc-collect writes rc-plan's JSON itself; then this goes.)
-json asPlanResult(const std::map<std::int64_t, Frame>& frames, std::vector<core::TriangleSoup>& meshes) {
+using Key = std::pair<std::int64_t, int>;  ///< (seq, object_id); object_id -1 = the whole frame
+
+std::string label(const Key& k, int num_objects) {
+  std::string s = "frame " + std::to_string(k.first);
+  if (k.second >= 0 && num_objects > 1) s += " object " + std::to_string(k.second) + "/" + std::to_string(num_objects);
+  return s;
+}
+
+json asPlanResult(const std::map<Key, Frame>& frames, std::vector<core::TriangleSoup>& meshes) {
   json comps = json::array();
   json up = {0, 0, 1};
-  for (const auto& [seq, f] : frames) {
+  for (const auto& [key, f] : frames) {
     if (f.buffered) continue;
-    json c{{"index", comps.size()}, {"label", "frame " + std::to_string(seq)}};
+    json c{{"index", comps.size()}, {"label", label(key, 0) + (key.second > 0 ? " object " + std::to_string(key.second) : "")}};
     if (f.rings.is_null()) {
       if (f.errors.empty()) continue;
       c["status"] = "error";
@@ -113,7 +127,9 @@ int main(int argc, char** argv) {
     if (!config.empty()) pc = pipeline::loadPipelineConfig(config);
     if (url_given) pc.lcm_url = lcm_url;
     auto t = transport::makeLcmTransport(pc.lcm_url);
-    std::map<std::int64_t, Frame> frames;
+    std::map<Key, Frame> frames;
+    std::map<std::int64_t, int> num_objects;  // seq -> objects of that frame, when known
+    std::set<std::int64_t> frames_done;
     std::map<std::int64_t, std::int64_t> input_seen;  // seq -> receive time of the pipeline's input
     auto onInput = [&](std::int64_t seq, const transport::RawMessage& raw) { input_seen.emplace(seq, raw.recv_utime); };
     auto latency = [&](std::int64_t seq, const transport::RawMessage& raw) {
@@ -132,12 +148,37 @@ int main(int argc, char** argv) {
       transport::subscribe<ropecage::depth_frame_t>(
           *t, pc.channels.depth,
           [&](const ropecage::depth_frame_t& m, const transport::RawMessage& raw) { onInput(m.header.seq, raw); }, nullptr);
-    int done = 0;
-    auto finish = [&](std::int64_t seq, Frame& f) {
+    int done = 0;  // frames
+    auto learn = [&](std::int64_t seq, int n) {
+      if (n > 0) num_objects[seq] = n;
+    };
+    // A frame is done when the whole frame ended (object -1) or every one of its objects did.
+    auto checkFrame = [&](std::int64_t seq) {
+      if (frames_done.count(seq)) return;
+      bool whole = false;
+      const auto w = frames.find({seq, -1});
+      if (w != frames.end() && w->second.done) whole = true;
+      const auto n = num_objects.find(seq);
+      if (!whole && n != num_objects.end()) {
+        whole = true;
+        for (int k = 0; k < n->second && whole; ++k) {
+          const auto it = frames.find({seq, k});
+          whole = it != frames.end() && it->second.done;
+        }
+      }
+      if (!whole) return;
+      frames_done.insert(seq);
+      ++done;
+    };
+    auto finish = [&](const Key& key, Frame& f) {
       if (f.done) return;
       f.done = true;
-      ++done;
-      std::cout << "frame " << seq << ": ";
+      const auto n = num_objects.find(key.first);
+      std::cout << label(key, n == num_objects.end() ? 0 : n->second) << ": ";
+      struct Check {
+        std::function<void()> run;
+        ~Check() { run(); }
+      } check{[&] { checkFrame(key.first); }};
       if (f.buffered) {
         std::cout << "view buffered into a later frame's mesh" << std::endl;
         return;
@@ -161,15 +202,17 @@ int main(int argc, char** argv) {
           // Each ring's result.json entry, as rc-plan writes it (plan::ringJson), with its component.
           json rings = json::array();
           for (const auto& r : m.rings) rings.push_back(entry(r.details_json, r.component));
-          auto& f = frames[m.header.seq];
-          f.rings = {{"seq", m.header.seq}, {"rings", rings}, {"mesh_triangles", m.mesh.num_triangles}};
+          const Key key{m.header.seq, m.mesh.object_id};
+          learn(m.header.seq, m.mesh.num_objects);
+          auto& f = frames[key];
+          f.rings = {{"seq", m.header.seq}, {"object_id", m.mesh.object_id}, {"rings", rings}, {"mesh_triangles", m.mesh.num_triangles}};
           if (!html.empty()) try {
               f.mesh = transport::fromMeshMessage(m.mesh);
             } catch (const core::InputError& e) {
               std::cerr << "rc-collect: frame " << m.header.seq << ": mesh not drawn: " << e.what() << '\n';
             }
           f.latency_ms = latency(m.header.seq, raw);
-          if (final_stage == "rings") finish(m.header.seq, f);
+          if (final_stage == "rings") finish(key, f);
         },
         nullptr);
     transport::subscribe<ropecage::grasp_set_t>(
@@ -177,25 +220,31 @@ int main(int argc, char** argv) {
         [&](const ropecage::grasp_set_t& m, const transport::RawMessage& raw) {
           json grasps = json::array();
           for (const auto& g : m.grasps) grasps.push_back(entry(g.details_json, g.component));
-          auto& f = frames[m.header.seq];
-          f.grasps = {{"seq", m.header.seq}, {"grasps", grasps}, {"status", m.status}};
+          const Key key{m.header.seq, m.object_id};
+          auto& f = frames[key];
+          f.grasps = {{"seq", m.header.seq}, {"object_id", m.object_id}, {"grasps", grasps}, {"status", m.status}};
           f.latency_ms = latency(m.header.seq, raw);
-          if (final_stage == "grasps") finish(m.header.seq, f);
+          if (final_stage == "grasps") finish(key, f);
         },
         nullptr);
     transport::subscribe<ropecage::stage_status_t>(
         *t, pc.channels.status,
         [&](const ropecage::stage_status_t& s, const transport::RawMessage&) {
+          const Key key{s.input_seq, s.object_id};
+          if (s.object_id >= 0) {
+            learn(s.input_seq, s.num_objects);
+            checkFrame(s.input_seq);  // the count may complete a frame whose objects are all done
+          }
           if (s.ok && s.reason.find("buffered") != std::string::npos) {  // fused into a later frame's mesh
-            auto& f = frames[s.input_seq];
+            auto& f = frames[key];
             f.buffered = true;
-            finish(s.input_seq, f);
+            finish(key, f);
             return;
           }
           if (s.ok) return;
-          auto& f = frames[s.input_seq];
-          f.errors.push_back({{"stage", s.stage}, {"reason", s.reason}, {"input_seq", s.input_seq}});
-          finish(s.input_seq, f);  // an error ends that frame: no later stage will answer it
+          auto& f = frames[key];
+          f.errors.push_back({{"stage", s.stage}, {"reason", s.reason}, {"input_seq", s.input_seq}, {"object_id", s.object_id}});
+          finish(key, f);  // an error ends that object (or frame): no later stage will answer it
         },
         nullptr);
     std::signal(SIGINT, onSignal);
@@ -204,8 +253,10 @@ int main(int argc, char** argv) {
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
     while (!g_stop && (expect == 0 || done < expect) && std::chrono::steady_clock::now() < deadline) t->handle(100);
     json j = json::array();
-    for (auto& [seq, f] : frames)
-      j.push_back({{"seq", seq},
+    for (auto& [key, f] : frames)
+      j.push_back({{"seq", key.first},
+                   {"object_id", key.second},
+                   {"num_objects", num_objects.count(key.first) ? num_objects[key.first] : 0},
                    {"done", f.done},
                    {"buffered", f.buffered},
                    {"rings", f.rings},

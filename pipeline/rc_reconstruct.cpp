@@ -10,7 +10,10 @@ namespace {
 reconstruct::ReconstructOptions optionsFor(const pipeline::PipelineConfig& pc) {
   reconstruct::ReconstructOptions o =
       pc.reconstruct_config.empty() ? reconstruct::ReconstructOptions{} : reconstruct::loadReconstructOptions(pc.reconstruct_config);
-  o.cloud.up = pc.up;
+  if (pc.up_given) {  // an override; otherwise up comes from the support plane (or the config's cloud.up)
+    o.cloud.up = pc.up;
+    o.cloud.up_given = true;
+  }
   return o;
 }
 

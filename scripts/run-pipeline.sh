@@ -3,6 +3,8 @@
 # 1. the recorded 16-view depth log datasets/logs/sim_spool.lcmlog, replayed
 #    with lcm-logplayer through rc-reconstruct -> rc-rings -> rc-grasp
 #    (configs/pipeline_multiview.yaml fuses the 16 views into one mesh);
+#    and the recorded real scene datasets/logs/milk_scene.lcmlog (one Kinect frame, several objects:
+#    one mesh, ring set and grasp set per object; configs/pipeline_scene.yaml);
 # 2. the bundled meshes (or MESH ...), published by rc-source on the mesh channel.
 # Results are collected by rc-collect, all traffic logged by lcm-logger.
 # With root it runs inside a private network namespace (no packet leaves the
@@ -40,6 +42,19 @@ wait $collect || true
 tail -2 "$OUT/sim_spool_collect.log"
 kill -INT $launch; wait $launch || true
 
+# 1b. A recorded real scene (one Kinect frame, several objects on the floor): one mesh, ring set and
+#     grasp set per object (configs/pipeline_scene.yaml: up from the support plane).
+SC="$ROOT/configs/pipeline_scene.yaml"
+"$BIN/rc-launch" "$SC" > "$OUT/pipeline_scene.log" 2>&1 & launch=$!
+wait_for "$OUT/pipeline_scene.log" "listening on" 3
+"$BIN/rc-collect" --config "$SC" --input cloud --final grasps --expect 1 --timeout 240 \
+  --out "$OUT/milk_scene_results.json" > "$OUT/milk_scene_collect.log" & collect=$!
+wait_for "$OUT/milk_scene_collect.log" "rc-collect: listening" 1
+lcm-logplayer --lcm-url="udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304" "$ROOT/datasets/logs/milk_scene.lcmlog" >/dev/null
+wait $collect || true
+cat "$OUT/milk_scene_collect.log"
+kill -INT $launch; wait $launch || true
+
 # 2. Meshes through rc-rings -> rc-grasp.
 "$BIN/rc-launch" "$CFG" > "$OUT/pipeline.log" 2>&1 & launch=$!
 wait_for "$OUT/pipeline.log" "listening on" 3
@@ -52,6 +67,7 @@ wait $collect || true
 cat "$OUT/pipeline_collect.log"
 kill -INT $logger; wait $logger || true
 echo "pipeline results: $OUT/sim_spool_results.json (recorded 16-view depth log: reconstruct, rings, grasps)"
+echo "                  $OUT/milk_scene_results.json (recorded real Kinect scene: one entry per (seq, object_id))"
 echo "                  $OUT/pipeline_results.json (bundled meshes: every grasp set / error per frame)"
 echo "LCM log of all channels: $OUT/pipeline.lcmlog (replay: lcm-logplayer; watch: scripts/lcm-spy.sh)"
 echo "stage logs: $OUT/pipeline.log"

@@ -73,7 +73,10 @@ PipelineConfig loadPipelineConfig(const std::string& path) {
       }
       std::string up;
       str(rc, "up", up);
-      if (!up.empty()) c.up = core::parseDirection(up, "stages.rc-reconstruct.up");
+      if (!up.empty()) {
+        c.up = core::parseDirection(up, "stages.rc-reconstruct.up");
+        c.up_given = true;
+      }
     }
     if (const auto g = st["rc-grasp"]) {
       str(g, "gripper", c.gripper);

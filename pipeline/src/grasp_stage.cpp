@@ -21,11 +21,12 @@ void GraspStage::onRings(const ropecage::ring_set_t& msg) {
     core::TriangleSoup soup;
     plan::MeshPlan plan = transport::meshPlanFromMessage(msg, &soup);
     plan::planGraspsOnRings(plan, soup, config_);
-    const ropecage::grasp_set_t out = transport::toGraspSetMessage(msg.header, plan);
+    ropecage::grasp_set_t out = transport::toGraspSetMessage(msg.header, plan);
+    out.object_id = msg.mesh.object_id;  // results stay attributable to their object
     transport::publish(t_, ch_.grasps, out);
     spdlog::info("seq {}: {} ({} candidates) in {:.1f} ms", msg.header.seq, out.status, out.num_grasps, sw.elapsedMs());
     return out.status;
-  });
+  }, msg.mesh.object_id, msg.mesh.num_objects);
 }
 
 }  // namespace ropecage::pipeline

@@ -42,14 +42,27 @@ void ReconstructStage::onView(const ropecage::header_t& header, sensing::View vi
   }
   std::vector<sensing::View> views;
   views.swap(buffer_);
-  const reconstruct::ReconstructionResult r = reconstruct::reconstructFromViews(views, options_);
-  if (!r.ok) throw core::InputError(r.error);
-  const core::SurfaceMesh mesh(r.mesh.points, r.mesh.triangles);
-  transport::publish(t_, ch_.mesh,
-                     transport::toMeshMessage(header, r.mesh, r.up, r.ground_height, true, r.status, mesh.genus()));
-  status_note_ = "backend " + r.backend + ": " + r.status;
-  spdlog::info("seq {}: {} views -> {} faces, genus {}, {} in {:.0f} ms", header.seq, views.size(), mesh.numFaces(),
-               mesh.genus(), status_note_, sw.elapsedMs());
+  // Every object of the frame: one mesh_t and one status each (object_id, num_objects); a frame that gives
+  // no object (no plane, empty workspace, ...) gets one error status for the whole input.
+  const reconstruct::SceneReconstruction scene = reconstruct::reconstructScene(views, options_);
+  if (!scene.cloud.ok) throw core::InputError(scene.cloud.status);
+  const int n = static_cast<int>(scene.objects.size());
+  for (int k = 0; k < n; ++k) {
+    const reconstruct::ReconstructionResult& r = scene.objects[k];
+    if (!r.ok) {
+      status(header, false, "object " + std::to_string(k) + ": " + r.error, sw.elapsedMs(), k, n);
+      spdlog::warn("seq {} object {}/{}: {}", header.seq, k, n, r.error);
+      continue;
+    }
+    const core::SurfaceMesh mesh(r.mesh.points, r.mesh.triangles);
+    transport::publish(t_, ch_.mesh, transport::toMeshMessage(header, r.mesh, r.up, r.ground_height, true, r.status,
+                                                              mesh.genus(), k, n));
+    status(header, true, "object " + std::to_string(k) + " of " + std::to_string(n) + ": backend " + r.backend + ": " + r.status,
+           sw.elapsedMs(), k, n);
+    spdlog::info("seq {} object {}/{}: {} views -> {} faces, genus {}, {} in {:.0f} ms", header.seq, k, n, views.size(),
+                 mesh.numFaces(), mesh.genus(), r.status, sw.elapsedMs());
+  }
+  objects_reported_ = true;
 }
 
 }  // namespace ropecage::pipeline

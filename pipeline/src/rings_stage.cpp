@@ -25,7 +25,7 @@ void RingsStage::onMesh(const ropecage::mesh_t& msg) {
     spdlog::info("seq {}: {} rings on {} component(s) ({} faces) in {:.1f} ms", msg.header.seq, plan.rings(),
                  plan.components.size(), in.soup.triangles.size(), sw.elapsedMs());
     return plan.failed() ? std::to_string(plan.failed()) + " component(s) failed" : std::string();
-  });
+  }, msg.object_id, msg.num_objects);
 }
 
 }  // namespace ropecage::pipeline

@@ -240,3 +240,43 @@ TEST(Stages, EveryExceptionBecomesAnErrorStatusAndTheStageGoesOn) {
     EXPECT_EQ(stage->handled(), static_cast<int>(kinds.size()) + 1);
   }
 }
+
+// Issue 10: a frame with two objects gives one mesh_t and one status per object (object_id,
+// num_objects), and the later stages carry the object id into their results and statuses.
+TEST(ReconstructStage, EveryObjectOfAFrameGetsItsMeshAndStatus) {
+  transport::InMemoryTransport t;
+  pipeline::Channels ch;
+  const auto a = core::shapes::icosphere(0.04, 3, core::Vec3(-0.07, 0, 0.04));
+  const auto b = core::shapes::icosphere(0.03, 3, core::Vec3(0.08, 0, 0.03));
+  const auto views = sensing::simulateTabletop(core::shapes::concatenate({a, b}), test::smallSensors());
+  pipeline::ReconstructStage recon(t, ch, {}, 3);
+  pipeline::RingsStage rings(t, ch, {});
+  for (int i = 0; i < 3; ++i) transport::publish(t, ch.cloud, cloudMessage(views[i], 5 + i));
+  while (t.handle(0) > 0) {
+  }
+  std::vector<int> ids;
+  for (const auto& raw : t.publishedOn(ch.mesh)) {
+    ropecage::mesh_t m;
+    ASSERT_TRUE(transport::decode(raw, &m, nullptr));
+    EXPECT_EQ(m.header.seq, 7);
+    EXPECT_EQ(m.num_objects, 2);
+    ids.push_back(m.object_id);
+  }
+  EXPECT_EQ(ids, (std::vector<int>{0, 1}));
+  std::vector<int> recon_ids, ring_ids;
+  for (const auto& s : statuses(t, ch.status)) {
+    if (s.stage == "rc-reconstruct" && s.input_seq == 7) {
+      EXPECT_TRUE(s.ok) << s.reason;
+      EXPECT_EQ(s.num_objects, 2);
+      recon_ids.push_back(s.object_id);
+    }
+    if (s.stage == "rc-rings") ring_ids.push_back(s.object_id);
+  }
+  EXPECT_EQ(recon_ids, (std::vector<int>{0, 1}));
+  EXPECT_EQ(ring_ids, (std::vector<int>{0, 1}));
+  for (const auto& raw : t.publishedOn(ch.rings)) {
+    ropecage::ring_set_t rs;
+    ASSERT_TRUE(transport::decode(raw, &rs, nullptr));
+    EXPECT_GE(rs.mesh.object_id, 0);
+  }
+}

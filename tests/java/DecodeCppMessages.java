@@ -28,12 +28,15 @@ public class DecodeCppMessages {
     check(m.vertices[3][2] == 1.0, "mesh vertex");
     check(m.triangles[2][1] == 3, "mesh triangle");
     check(m.validation_summary.equals("closed orientable 2-manifold"), "mesh summary");
+    check(m.object_id == 2 && m.num_objects == 3, "mesh object id");
     ropecage.stage_status_t s = new ropecage.stage_status_t(open(dir, "stage_status_t.bin"));
     check(s.stage.equals("rc-rings") && !s.ok && s.input_seq == 42, "status fields");
     check(s.reason.equals("mesh_t: vertex 3 has a non-finite coordinate"), "status reason");
+    check(s.object_id == 2 && s.num_objects == 3, "status object id");
     ropecage.grasp_set_t g = new ropecage.grasp_set_t(open(dir, "grasp_set_t.bin"));
     check(g.num_grasps == 1 && g.grasps[0].reason.equals("table collision"), "grasp set");
     check(g.grasps[0].quaternion[0] == 1.0, "grasp quaternion w");
+    check(g.object_id == 2, "grasp set object id");
     try {
       new ropecage.mesh_t(open(dir, "corrupt.bin"));
       check(false, "a corrupted buffer must not decode");

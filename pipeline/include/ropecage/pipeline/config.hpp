@@ -27,7 +27,8 @@ struct PipelineConfig {
   std::string gripper;            ///< rc-grasp: gripper YAML (configs/gripper/*.yaml); "" = built-in soft gripper
   std::string reconstruct_config; ///< rc-reconstruct: reconstruction YAML (configs/reconstruct.yaml); "" = defaults
   int views_per_mesh = 1;         ///< rc-reconstruct: views fused into one mesh (1 = every view on its own)
-  core::Vec3 up = core::Vec3::UnitZ();  ///< rc-reconstruct: up when no support plane is found
+  core::Vec3 up = core::Vec3::UnitZ();  ///< rc-reconstruct: the up override (CloudOptions::up), when up_given
+  bool up_given = false;                ///< `up:` was given in stages.rc-reconstruct
   std::string base_dir;           ///< directory the file was read from (relative paths resolve here)
 };
 

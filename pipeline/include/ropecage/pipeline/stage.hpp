@@ -31,9 +31,15 @@ class StageBase {
   /// Runs `work` for one input; `work` publishes the result and returns the
   /// status reason of success ("" or a note). Every exception becomes the
   /// input's error status (see the header comment).
-  void guarded(const ropecage::header_t& input, const std::function<std::string()>& work);
-  /// The one status of one input.
-  void status(const ropecage::header_t& input, bool ok, const std::string& reason, double latency_ms);
+  /// `object_id` / `num_objects` go into the status (−1 / 0: the whole input).
+  /// When `work` sets objects_reported_ (it published one status per object
+  /// itself), no ok status of the whole input follows.
+  void guarded(const ropecage::header_t& input, const std::function<std::string()>& work, int object_id = -1,
+               int num_objects = 0);
+  /// The one status of one input (or of one object of it).
+  void status(const ropecage::header_t& input, bool ok, const std::string& reason, double latency_ms,
+              int object_id = -1, int num_objects = 0);
+  bool objects_reported_ = false;
   /// An undecodable message: an error status with input_seq −1.
   void undecodable(const std::string& reason);
   transport::Transport& t_;
