@@ -123,3 +123,11 @@ if(ROPECAGE_PYTHON3)
 else()
   message(WARNING "python3 not found: the browser tests of the result page are not registered")
 endif()
+
+# Issue 10: whole scenes — the real milk scene gives one entry per object (>= 3 of 10-45 cm),
+# --object selects; a frame with no plane, only a plane, an empty workspace or a cluster too small
+# exits 2 with the scene's exact message.
+add_test(NAME rc_plan.scenes
+         COMMAND ${ROPECAGE_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/rc_plan_scenes.sh $<TARGET_FILE:rc-plan> ${ROPECAGE_DATA_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/rc_plan/scenes)
+set_tests_properties(rc_plan.scenes PROPERTIES TIMEOUT 600 PASS_REGULAR_EXPRESSION "scenes-ok" LABELS "integration;rc_plan")

@@ -108,6 +108,16 @@ replay_log() {  # config log input frames
   kill -INT $l; wait $l || fail "$2: rc-launch did not exit cleanly"
 }
 replay_log pipeline kinect_coffee_mug cloud 1
+# Issue 10: a real scene frame gives one mesh, ring set and grasp set per object, each attributable.
+replay_log pipeline_scene milk_scene cloud 1
+python3 - "$WORK/replay_milk_scene.json" <<'PY' || fail "milk_scene: not one result per object"
+import json, sys
+frames = json.load(open(sys.argv[1]))["frames"]
+ids = sorted(f["object_id"] for f in frames if f["seq"] == 0)
+n = frames[0]["num_objects"]
+assert n >= 3 and ids == list(range(n)), (n, ids)
+assert all(f["done"] and f["grasps"] is not None and f["grasps"]["object_id"] == f["object_id"] for f in frames), frames
+PY
 for log in sim_spool sim_mug sim_eight; do
   replay_log pipeline_multiview $log depth 16
   # The same input offline: rc-plan --log fuses the log's 16 views the same way.
