@@ -107,6 +107,7 @@ wrap:                        # CGAL alpha_wrap_3: watertight, manifold, no self-
   alpha_spacing: 3.0         # alpha = this × the object's mean point spacing; openings narrower than about alpha are closed; > 0
   offset_spacing: 0.3        # offset of the wrap from the surface = this × the spacing; (0, 2]
   on_self_intersection: true # in fallback mode, also wrap when the repaired surface intersects itself
+  below_points: 1000         # objects with fewer points are wrapped directly (no Poisson; not in mode never); >= 0
 
 # Extra plugin files (.so) with more back-ends, relative to this file; also
 # found through ROPECAGE_PLUGIN_PATH (colon-separated files or directories).

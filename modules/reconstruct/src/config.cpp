@@ -117,6 +117,7 @@ ReconstructOptions loadReconstructOptions(const std::string& path) {
   wrap.get("alpha_spacing", o.wrap.alpha_spacing);
   wrap.get("offset_spacing", o.wrap.offset_spacing);
   wrap.get("on_self_intersection", o.wrap.on_self_intersection);
+  wrap.get("below_points", o.wrap.below_points);
   wrap.finish();
   validateOptions(o);
   return o;

@@ -34,6 +34,7 @@ void validateOptions(const ReconstructOptions& o) {
     fail("wrap.mode must be fallback, always or never (got '" + o.wrap.mode + "')");
   if (!(o.wrap.alpha_spacing > 0) || !std::isfinite(o.wrap.alpha_spacing)) fail("wrap.alpha_spacing must be > 0");
   if (!(o.wrap.offset_spacing > 0) || !(o.wrap.offset_spacing <= 2)) fail("wrap.offset_spacing must be in (0, 2]");
+  if (o.wrap.below_points < 0) fail("wrap.below_points must be >= 0");
   if (o.complete.mode != "auto" && o.complete.mode != "mirror" && o.complete.mode != "none")
     fail("complete.mode must be auto, mirror or none (got '" + o.complete.mode + "')");
   if (!(o.complete.silhouette_fraction > 0 && o.complete.silhouette_fraction <= 0.5))
@@ -306,7 +307,10 @@ ReconstructionResult reconstructOnce(const sensing::CloudResult& c, const Recons
     if (q.mirrored) notes.push_back("back mirrored (single view)");
     lap("complete");
   }
-  const bool wrap_points_only = o.wrap.mode == "always" && o.wrap.points_only;  // the surface would not be used
+  // No surface back-end when only the points are wrapped, or when the object has too few points
+  // for Poisson to be any better than the wrap (small, far objects).
+  const bool small = o.wrap.mode != "never" && static_cast<int>(c.points.size()) < o.wrap.below_points;
+  const bool wrap_points_only = (o.wrap.mode == "always" && o.wrap.points_only) || small;
   try {
     if (!wrap_points_only) raw = makeReconstructor(o.backend, o.backend_options)->reconstruct(input_points);
   } catch (const std::exception& e) {
@@ -317,7 +321,10 @@ ReconstructionResult reconstructOnce(const sensing::CloudResult& c, const Recons
   q.raw_faces = static_cast<int>(raw.mesh.triangles.size());
   if (failure.empty() && raw.mesh.triangles.empty() && !wrap_points_only)
     failure = "back-end " + o.backend + " returned no faces";
-  if (wrap_points_only) failure = "topology guard: the completed points wrapped with a larger alpha";
+  if (wrap_points_only)
+    failure = small ? std::to_string(c.points.size()) + " points, fewer than wrap.below_points = " +
+                          std::to_string(o.wrap.below_points)
+                    : "topology guard: the completed points wrapped with a larger alpha";
   if (failure.empty() && !wrap_points_only) {
     TriangleSoup soup = raw.mesh;
     try {
@@ -413,7 +420,7 @@ ReconstructionResult reconstructFromCloud(const sensing::CloudResult& c, const R
     }
   }
   ReconstructionResult r = reconstructOnce(c, first);
-  r.quality.octree_depth = has_depth ? depth : 0;
+  r.quality.octree_depth = has_depth && r.quality.raw_faces > 0 ? depth : 0;  // 0: wrapped without Poisson
   // Topology guard: a single view says how many holes the sensor saw through; more handles than that
   // are invented (from missing depth or noise): coarser Poisson octrees until the genus is honest.
   if (!r.ok || c.see_through_holes < 0 || r.quality.genus <= c.see_through_holes || !has_depth ||

@@ -68,6 +68,9 @@ struct WrapOptions {
   /// In "fallback" mode, also wrap when the repaired surface intersects
   /// itself (it would not bound a solid).
   bool on_self_intersection = true;
+  /// Objects with fewer points than this are wrapped directly (no surface
+  /// back-end: on a few hundred points Poisson is no better and costs more); 0 = never.
+  int below_points = 1000;
   /// Wrap the points (seen, filled, mirrored) rather than the repaired
   /// surface (the topology guard does; not in the YAML).
   bool points_only = false;
