@@ -30,7 +30,7 @@ FIGURES=(
   "sim_spool|--log datasets/logs/sim_spool.lcmlog"
   "sim_mug|--log datasets/logs/sim_mug.lcmlog"
   "sim_eight|--log datasets/logs/sim_eight.lcmlog"
-  "kinect_coffee_mug|--log datasets/logs/kinect_coffee_mug.lcmlog"
+  "kinect_coffee_mug|--log datasets/logs/kinect_coffee_mug.lcmlog --up z"
 )
 made=0
 for entry in "${FIGURES[@]}"; do

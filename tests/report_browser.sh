@@ -42,7 +42,7 @@ case "$CASE" in
     "${CHECK[@]}" p.html r.json
     ;;
   views)  # the real Kinect capture: reconstruction, support plane, input points
-    plan --log "$DATA/logs/kinect_coffee_mug.lcmlog"
+    plan --log "$DATA/logs/kinect_coffee_mug.lcmlog" --up z  # an object-only crop: up given
     "${CHECK[@]}" p.html r.json
     python3 - <<'PY' || fail "the page does not carry the input points"
 import json, re

@@ -59,8 +59,8 @@ void ReconstructStage::onView(const ropecage::header_t& header, sensing::View vi
                                                               mesh.genus(), k, n));
     status(header, true, "object " + std::to_string(k) + " of " + std::to_string(n) + ": backend " + r.backend + ": " + r.status,
            sw.elapsedMs(), k, n);
-    spdlog::info("seq {} object {}/{}: {} views -> {} faces, genus {}, {} in {:.0f} ms", header.seq, k, n, views.size(),
-                 mesh.numFaces(), mesh.genus(), r.status, sw.elapsedMs());
+    spdlog::info("seq {} object {}/{}: {} views -> {} faces, genus {}, backend {}: {} in {:.0f} ms", header.seq, k, n,
+                 views.size(), mesh.numFaces(), mesh.genus(), r.backend, r.status, sw.elapsedMs());
   }
   objects_reported_ = true;
 }

@@ -84,6 +84,7 @@ lcm_url: "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304"
 stages:
   rc-reconstruct:
     config: by_config.yaml
+    up: z              # an object-only crop: no support plane, up given
   rc-rings: {}
 YAML
   unshare -n bash -c '
