@@ -2,9 +2,15 @@
 // views in, a closed, consistently oriented 2-manifold mesh of the object
 // standing on its support plane out.
 //
-//   sensing::processViews (crop, voxel grid, outliers, RANSAC support plane,
-//   clusters, target, normals)
+//   sensing::processViews (crop, voxel grid, outliers, support plane among the
+//   largest RANSAC planes, workspace prism, every object's cluster, normals,
+//   missing-depth holes of single views filled); reconstructScene() runs the
+//   rest on every object on its own
+//   → single views: the unseen back mirrored (CompleteOptions, Bohg et al.
+//     2011), octree depth tied to the point spacing, objects of fewer than
+//     wrap.below_points points wrapped directly
 //   → Poisson back-end by name (reconstructor.hpp)
+//   → single views: faces far from every input point removed (no balloon)
 //   → density trimming (back-ends that give densities): vertices below the
 //     `trim.density_quantile` quantile are removed
 //   → vertices closer than 1e-6 of the bounding-box diagonal welded (the
@@ -21,6 +27,9 @@
 //     (P. Alliez, D. Cohen-Steiner, M. Hemmer, C. Portaneri, M. Rouxel-Labbé,
 //     "Alpha Wrapping with an Offset", ACM TOG 41(4), 2022), alpha and offset
 //     in multiples of the cloud's point spacing, then the cut again.
+//   → single views, topology guard: more handles than holes the sensor saw
+//     through → the completed points wrapped with a growing alpha, then
+//     coarser octrees (ReconstructOptions::topology_retries).
 // The result either passes core::validate() or says what could not be fixed.
 #pragma once
 
