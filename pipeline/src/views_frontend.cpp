@@ -136,11 +136,15 @@ ReconstructedViews Reconstruction::reconstruct(const ViewsInput& in) const {
     o.cloud.up_given = true;
   }
   sw.reset();
-  const reconstruct::SceneReconstruction scene = reconstruct::reconstructScene(views, o);
+  // The cloud step once; then only the selected objects are reconstructed.
+  sensing::CloudResult cloud = sensing::processViews(views, o.cloud);
+  const double cloud_ms = sw.elapsedMs();
+  if (!cloud.ok) throw core::InputError("reconstruction failed: " + cloud.status);
+  const std::vector<int> ids = selectObjects(cloud, in.object);
+  reconstruct::SceneReconstruction scene = reconstruct::reconstructObjects(std::move(cloud), o, ids);
+  scene.timings.steps.insert(scene.timings.steps.begin(), {"cloud", cloud_ms});
   out.timings.add("reconstruct", sw.elapsedMs());
   const sensing::CloudResult& c = scene.cloud;
-  if (!c.ok) throw core::InputError("reconstruction failed: " + c.status);
-  const std::vector<int> ids = selectObjects(c, in.object);
   std::vector<char> selected(c.objects.size(), 0);
   for (int id : ids) selected[id] = 1;
   std::string failures;
@@ -163,7 +167,9 @@ ReconstructedViews Reconstruction::reconstruct(const ViewsInput& in) const {
                  {"filled_points", oc.filled_points},
                  {"see_through_holes", oc.see_through_holes},
                  {"status", rc.ok ? "ok" : "error"}};
-    if (rc.ok) {
+    if (!obj.selected) {
+      obj.entry["status"] = "not selected";
+    } else if (rc.ok) {
       obj.entry["reconstruction"] = reconstructionJson(rc);
       obj.mesh = rc.mesh;
     } else {
@@ -172,6 +178,7 @@ ReconstructedViews Reconstruction::reconstruct(const ViewsInput& in) const {
     }
     spdlog::info("object {}: {} points, {:.1f} cm diagonal at {:.2f} m: {}", k, oc.cluster_points,
                  100 * (oc.bbox_max - oc.bbox_min).norm(), oc.range, rc.ok ? rc.status : rc.error);
+    obj.ok = obj.ok && obj.selected;
     if (obj.selected && rc.ok) {
       obj.vertex_begin = static_cast<int>(out.mesh.points.size());
       const int off = obj.vertex_begin;

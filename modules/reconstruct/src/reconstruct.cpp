@@ -491,20 +491,25 @@ sensing::CloudResult objectCloudResult(const sensing::CloudResult& scene, int k)
   return c;
 }
 
-SceneReconstruction reconstructScene(const std::vector<sensing::View>& views, const ReconstructOptions& o, int threads) {
+SceneReconstruction reconstructObjects(sensing::CloudResult cloud, const ReconstructOptions& o, const std::vector<int>& ids,
+                                       int threads) {
   validateOptions(o);
   SceneReconstruction s;
+  s.cloud = std::move(cloud);
   Stopwatch sw;
-  s.cloud = sensing::processViews(views, o.cloud);
-  s.timings.add("cloud", sw.elapsedMs());
-  sw.reset();
   const int n = static_cast<int>(s.cloud.objects.size());
   s.objects.resize(n);
+  std::vector<int> todo = ids;
+  if (todo.empty())
+    for (int k = 0; k < n; ++k) todo.push_back(k);
+  for (int k = 0; k < n; ++k) s.objects[k].error = "not reconstructed (not selected)";
   if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  threads = std::max(1, std::min(threads, n));
+  threads = std::max(1, std::min(threads, static_cast<int>(todo.size())));
   std::atomic<int> next{0};
   auto work = [&] {
-    for (int k = next++; k < n; k = next++) {
+    for (int j = next++; j < static_cast<int>(todo.size()); j = next++) {
+      const int k = todo[j];
+      if (k < 0 || k >= n) continue;
       try {
         s.objects[k] = reconstructFromCloud(objectCloudResult(s.cloud, k), o);
       } catch (const std::exception& e) {
@@ -518,6 +523,16 @@ SceneReconstruction reconstructScene(const std::vector<sensing::View>& views, co
   work();
   for (auto& t : pool) t.join();
   s.timings.add("objects", sw.elapsedMs());
+  return s;
+}
+
+SceneReconstruction reconstructScene(const std::vector<sensing::View>& views, const ReconstructOptions& o, int threads) {
+  validateOptions(o);
+  Stopwatch sw;
+  sensing::CloudResult cloud = sensing::processViews(views, o.cloud);
+  const double cloud_ms = sw.elapsedMs();
+  SceneReconstruction s = reconstructObjects(std::move(cloud), o, {}, threads);
+  s.timings.steps.insert(s.timings.steps.begin(), {"cloud", cloud_ms});
   return s;
 }
 

@@ -223,6 +223,12 @@ struct SceneReconstruction {
 SceneReconstruction reconstructScene(const std::vector<sensing::View>& views, const ReconstructOptions& options = {},
                                      int threads = 0);
 
+/// The same on a cloud result already made (processViews), for the objects
+/// `ids` only (empty: all); the others keep an empty result whose error is
+/// "not reconstructed (not selected)".
+SceneReconstruction reconstructObjects(sensing::CloudResult cloud, const ReconstructOptions& options,
+                                       const std::vector<int>& ids = {}, int threads = 0);
+
 /// The object's cloud result of `scene` for object `k` (what reconstructScene reconstructs).
 sensing::CloudResult objectCloudResult(const sensing::CloudResult& scene, int k);
 
