@@ -429,7 +429,6 @@ ReconstructionResult reconstructFromCloud(const sensing::CloudResult& c, const R
   const int first_genus = r.quality.genus;
   // First: alpha-wrap the mesh with a growing alpha (tunnels narrower than alpha are not
   // carved), the offset still tied to the spacing, then the cut and validation again.
-  const double spacing = c.mean_spacing > 0 ? c.mean_spacing : 0.01 * core::boundingBox(c.points).diagonal();
   for (int k = 0; k < o.topology_retries && r.quality.genus > c.see_through_holes; ++k) {
     ReconstructOptions wrapped = first;
     wrapped.wrap.mode = "always";
@@ -459,7 +458,6 @@ ReconstructionResult reconstructFromCloud(const sensing::CloudResult& c, const R
                   " at the configured depth, " + std::to_string(c.see_through_holes) + " hole(s) seen through)";
     }
   }
-  (void)spacing;
   if (r.quality.genus > c.see_through_holes)
     r.status += "; genus " + std::to_string(r.quality.genus) + " exceeds the " + std::to_string(c.see_through_holes) +
                 " hole(s) seen through";

@@ -333,8 +333,7 @@ SupportSearch findSupportPlane(const Cloud::Ptr& merged, const std::vector<View>
 
 /// Indices (of `merged`) of `above` (points above the plane) that are over the plane's footprint, up to max_height.
 std::vector<int> workspace(const Cloud::Ptr& merged, const std::vector<int>& inliers, const Eigen::Vector4d& plane,
-                           const std::vector<int>& above, const std::vector<View>& views, const CloudOptions& options) {
-  (void)views;
+                           const std::vector<int>& above, const CloudOptions& options) {
   std::vector<int> out;
   const double hmax = options.workspace.max_height;
   if (!options.workspace.footprint) {
@@ -771,7 +770,7 @@ CloudResult processViews(const std::vector<View>& views, const CloudOptions& opt
       r.filters.push_back({"below_plane", n_merged - pc.inliers, static_cast<int>(above_idx.size())});
       if (above_idx.empty())
         return fail("nothing above the support plane: all " + std::to_string(n_merged) + " points are on or below it");
-      keep = workspace(merged, search.inliers[search.chosen], pc.plane, above_idx, views, options);
+      keep = workspace(merged, search.inliers[search.chosen], pc.plane, above_idx, options);
       r.filters.push_back({"workspace", static_cast<int>(above_idx.size()), static_cast<int>(keep.size())});
       r.workspace_points = static_cast<int>(keep.size());
       if (keep.empty())
