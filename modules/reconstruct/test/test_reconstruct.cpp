@@ -131,6 +131,7 @@ TEST_P(RealCloud, SingleKinectViewGivesAClosedManifold) {
   o.backend = backend;
   // The Washington clouds are object-only crops (no table): up comes from the options.
   o.cloud.up = file == "cup.pcd" ? Vec3(0, -1, 0) : Vec3(0, 0, 1);
+  o.cloud.up_given = true;
   const auto r = reconstruct::reconstructFromViews(views, o);
   ASSERT_TRUE(r.ok) << r.error;
   EXPECT_FALSE(r.plane_found);
@@ -142,7 +143,10 @@ TEST_P(RealCloud, SingleKinectViewGivesAClosedManifold) {
   const auto d = reconstruct::distancesToSurface(r.cloud.points, r.mesh);
   double mean = 0;
   for (double x : d) mean += x;
-  EXPECT_LT(mean / d.size(), 0.004);
+  // The cup's open top shows its inside; where Poisson tunnels there (no hole is seen through in a
+  // single view), the topology guard wraps the points with a larger alpha, which closes the cup's
+  // mouth over the inner wall: its points are then up to about a centimetre inside the mesh.
+  EXPECT_LT(mean / d.size(), file == "cup.pcd" ? 0.007 : 0.004) << r.status;
 }
 
 INSTANTIATE_TEST_SUITE_P(BackendsAndFiles, RealCloud,
@@ -286,8 +290,8 @@ TEST(ReconstructConfig, RejectsUnknownKeysWrongTypesAndBadValues) {
   EXPECT_EQ(load("plugins: nothing\n"), "config: 'plugins' must be a list of plugin files");
   EXPECT_EQ(load("cloud:\n  up: [0, 1]\n"), "config: 'cloud.up' must have 3 numbers");
   EXPECT_EQ(load("meshing:\n  depth: 8\n"),
-            "config: unknown section 'meshing' (known: cloud, cluster, component, crop, cut, normals, outliers, plane, "
-            "plugins, poisson, repair, target, trim, voxel, wrap)");
+            "config: unknown section 'meshing' (known: cloud, cluster, complete, component, crop, cut, normals, outliers, "
+            "plane, plugins, poisson, repair, target, trim, voxel, workspace, wrap)");
   EXPECT_EQ(load("poisson:\n  backend: meshlab\n").rfind("reconstructor: unknown back-end 'meshlab' (known: ", 0), 0u);
   EXPECT_EQ(load("wrap:\n  alpha_spacing: 0\n"), "reconstruct options: wrap.alpha_spacing must be > 0");
   EXPECT_EQ(load("target:\n  choice: nearest\n"),
