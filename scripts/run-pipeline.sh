@@ -10,7 +10,7 @@
 # Results are collected by rc-collect, all traffic logged by lcm-logger.
 # With root it runs inside a private network namespace (no packet leaves the
 # machine); otherwise on this host's loopback with ttl=0.
-#   scripts/run-pipeline.sh [MESH ...]     (default: bundled spool, eight, pipe, mushroom)
+#   scripts/run-pipeline.sh [MESH ...]     (default: bundled knot1, eight, pipe, and mushroom, which is open: an error status)
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD_DIR="${BUILD_DIR:-$ROOT/build}"
@@ -26,7 +26,7 @@ export LCM_DEFAULT_URL="udpm://239.255.76.67:7667?ttl=0"
 CFG="$ROOT/configs/pipeline.yaml"
 M="$ROOT/datasets/meshes"
 meshes=("$@")
-[ ${#meshes[@]} -gt 0 ] || meshes=("$M/spool.off" "$M/eight.off" "$M/pipe.off" "$M/mushroom.off")
+[ ${#meshes[@]} -gt 0 ] || meshes=("$M/knot1.off" "$M/eight.off" "$M/pipe.off" "$M/mushroom.off")
 mkdir -p "$OUT"
 wait_for() { for _ in $(seq 1 300); do [ "$(grep -c -- "$2" "$1" 2>/dev/null || true)" -ge "$3" ] && return 0; sleep 0.1; done; return 1; }
 
