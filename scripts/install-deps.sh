@@ -8,6 +8,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev libfcl-dev
   libpcl-dev libopencv-dev libopen3d-dev
   liblcm-dev liblcm-bin liblcm-java libglib2.0-dev default-jdk-headless libjchart2d-java iproute2 python3
+  clang  # libFuzzer harnesses (fuzz/, -DROPECAGE_FUZZ=ON)
   libjs-three chromium  # result pages: three.js inlined at build time; headless Chromium for --png and the browser tests
 )
 missing=()

@@ -11,6 +11,7 @@
 #include "ropecage/depth_frame_t.hpp"
 #include "ropecage/point_cloud_t.hpp"
 #include "ropecage/transport/views.hpp"
+#include "ropecage/transport/wire.hpp"
 
 namespace ropecage::transport {
 
@@ -32,42 +33,16 @@ std::uint64_t bigEndian(const std::uint8_t* p, int n) {
   return v;
 }
 
-// Big-endian int32 at `pos`, or -1 when out of bounds.
-long long readInt32(const std::vector<std::uint8_t>& d, size_t pos) {
-  if (pos + 4 > d.size()) return -1;
-  return static_cast<std::int32_t>(static_cast<std::uint32_t>(bigEndian(d.data() + pos, 4)));
-}
-
-// lcm-gen's decoders resize arrays to the encoded count before checking it
-// against the buffer, so a corrupt count could allocate gigabytes: check the
-// counts against the payload size first. Layout after the 8-byte hash:
-// header_t (utime 8, seq 8, frame_name: int32 length incl. NUL + bytes), pose_t (56).
-bool countsFit(const std::vector<std::uint8_t>& d, bool depth) {
-  const long long len = readInt32(d, 24);
-  if (len < 0 || static_cast<size_t>(len) > d.size()) return false;
-  const size_t after_pose = 28 + static_cast<size_t>(len) + 56;
-  if (depth) {
-    const size_t at = after_pose + 8 + 40;  // width, height; fx, fy, cx, cy, depth_scale
-    const long long n = readInt32(d, at);
-    return n >= 0 && at + 4 + 2 * static_cast<size_t>(n) <= d.size();
-  }
-  const size_t at = after_pose + 8;  // width, height
-  const long long n = readInt32(d, at);
-  if (n < 0 || at + 4 + 12 * static_cast<size_t>(n) > d.size()) return false;
-  const size_t at_colors = at + 4 + 12 * static_cast<size_t>(n);
-  const long long nc = readInt32(d, at_colors);
-  return nc >= 0 && at_colors + 4 + 4 * static_cast<size_t>(nc) <= d.size();
-}
-
+// Every event goes through the checked decoding of wire.hpp: counts and
+// lengths against the payload before lcm-gen's decoder allocates anything.
 template <typename Msg>
 Msg decode(const LogEvent& e, const std::string& what, const char* type) {
   Msg msg;
   if (e.data.size() < 8 || e.type() != type)
     throw InputError(what + ": channel " + e.channel + " does not carry a " + type + " (fingerprint mismatch)");
-  if (!countsFit(e.data, std::strcmp(type, "depth_frame_t") == 0))
-    throw InputError(what + ": truncated or corrupt " + std::string(type) + " on channel " + e.channel);
-  const int n = msg.decode(e.data.data(), 0, static_cast<int>(e.data.size()));
-  if (n < 0) throw InputError(what + ": truncated or corrupt " + std::string(type) + " on channel " + e.channel);
+  const std::string why = decodeChecked(e.data.data(), e.data.size(), &msg);
+  if (!why.empty())
+    throw InputError(what + ": truncated or corrupt " + std::string(type) + " on channel " + e.channel + ": " + why);
   return msg;
 }
 

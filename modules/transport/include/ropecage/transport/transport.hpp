@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "ropecage/core/mesh.hpp"
+#include "ropecage/transport/wire.hpp"
 
 namespace ropecage::transport {
 
@@ -67,15 +68,17 @@ void publish(Transport& t, const std::string& channel, const T& msg) {
   t.publish(channel, buf.data(), static_cast<int>(buf.size()));
 }
 
-/// Decodes an lcm-gen message; false (and `error`) when the bytes are not
-/// a valid T (wrong fingerprint, truncated, corrupted).
+/// Decodes an lcm-gen message with the checks of wire.hpp (every count and
+/// length against the bytes left before the generated decoder runs, sizes
+/// and finite values after); false (and `error`, naming the channel, the
+/// type and the field) when the bytes are not a valid T.
 template <class T>
 bool decode(const RawMessage& m, T* out, std::string* error) {
-  const int n = out->decode(m.data.data(), 0, static_cast<int>(m.data.size()));
-  if (n < 0 || n != static_cast<int>(m.data.size())) {
+  const std::string why = decodeChecked(m.data.data(), m.data.size(), out);
+  if (!why.empty()) {
     if (error)
       *error = "undecodable message on " + m.channel + ": not a valid " + std::string(T::getTypeName()) + " (" +
-               std::to_string(m.data.size()) + " bytes)";
+               std::to_string(m.data.size()) + " bytes): " + why;
     return false;
   }
   return true;
