@@ -58,6 +58,11 @@ bool parseUnsigned(const std::string& t, unsigned long long& v) {
   return true;
 }
 
+// Limits of the pre-check: a count or point size above 2^24 and more than
+// 2^32 points are not a depth cloud (and would allocate gigabytes).
+constexpr unsigned long long kMaxCount = 1ull << 24;
+constexpr unsigned long long kMaxPoints = 1ull << 32;
+
 bool parseNumber(const std::string& t) {
   if (t == "nan" || t == "NaN" || t == "NAN" || t == "-nan") return true;
   const char* begin = t.c_str();
@@ -99,7 +104,8 @@ void checkPcd(const std::string& path) {
       out.clear();
       for (const auto& a : args) {
         unsigned long long v = 0;
-        if (!parseUnsigned(a, v) || v == 0) bad(line_no, key + " value '" + a + "' is not a positive integer");
+        if (!parseUnsigned(a, v) || v == 0) bad(line_no, key + " value '" + a.substr(0, 20) + "' is not a positive integer");
+        if (v > kMaxCount) bad(line_no, key + " value " + a + " exceeds the limit of " + std::to_string(kMaxCount));
         out.push_back(v);
       }
     };
@@ -107,6 +113,9 @@ void checkPcd(const std::string& path) {
       if (args.size() != 1 || !parseUnsigned(args[0], out)) bad(line_no, key + " needs one non-negative integer");
     };
     if (key == "VERSION") {
+      static const char* kVersions[] = {"0.5", ".5", "0.6", ".6", "0.7", ".7"};
+      if (args.size() != 1 || std::none_of(std::begin(kVersions), std::end(kVersions), [&](const char* v) { return args[0] == v; }))
+        bad(line_no, "VERSION '" + (args.empty() ? std::string() : args[0].substr(0, 20)) + "' (expected 0.5, 0.6 or 0.7)");
     } else if (key == "FIELDS") {
       fields = args;
     } else if (key == "SIZE") {
@@ -150,7 +159,26 @@ void checkPcd(const std::string& path) {
   for (size_t i = 0; i < fields.size(); ++i)
     if (types[i] == "F" && sizes[i] != 4 && sizes[i] != 8) bad(0, "float field '" + fields[i] + "' of SIZE " + std::to_string(sizes[i]));
   if (!have_width || !have_points) bad(0, "no WIDTH or POINTS line");
-  if (width * height != points)
+  // x, y, z as 4- or 8-byte floats, one value each (anything else would turn
+  // every point into the origin or garbage).
+  for (const char* axis : {"x", "y", "z"}) {
+    const auto it = std::find(fields.begin(), fields.end(), axis);
+    if (it == fields.end())
+      throw InputError(path + ": PCD file has no x, y, z fields (fields: " + [&] {
+        std::string l;
+        for (const auto& f : fields) l += (l.empty() ? "" : " ") + f.substr(0, 20);
+        return l;
+      }() + ")");
+    const size_t i = static_cast<size_t>(it - fields.begin());
+    if (types[i] != "F" || (sizes[i] != 4 && sizes[i] != 8) || counts[i] != 1)
+      bad(0, std::string("field '") + axis + "' is TYPE " + types[i] + " SIZE " + std::to_string(sizes[i]) + " COUNT " +
+                 std::to_string(counts[i]) + " (expected TYPE F, SIZE 4 or 8, COUNT 1)");
+  }
+  // Every product below is of values bounded by kMaxCount (2^24) or by 12
+  // decimal digits: checked against 2^63 before it is formed.
+  if (width > kMaxPoints || height > kMaxPoints || points > kMaxPoints)
+    bad(0, "WIDTH, HEIGHT or POINTS above the limit of " + std::to_string(kMaxPoints));
+  if (static_cast<unsigned __int128>(width) * height != points)
     bad(0, "WIDTH x HEIGHT = " + std::to_string(width) + " x " + std::to_string(height) + " but POINTS = " +
                std::to_string(points));
   unsigned long long values = 0, step = 0;
@@ -159,6 +187,13 @@ void checkPcd(const std::string& path) {
     step += counts[i] * sizes[i];
   }
   const size_t remaining = pos <= bytes.size() ? bytes.size() - pos : 0;
+  if (step > kMaxCount) bad(0, "a point of " + std::to_string(step) + " bytes exceeds the limit of " + std::to_string(kMaxCount));
+  // No point can take less than one byte per value (ASCII) or `step` bytes
+  // (binary); binary_compressed data compresses at most ~100:1 here (LZF).
+  const unsigned long long min_bytes = data == "ascii" ? points * values : data == "binary" ? points * step : 0;
+  if (min_bytes > remaining)
+    bad(0, "POINTS " + std::to_string(points) + " need at least " + std::to_string(min_bytes) + " bytes of " + data +
+               " data, the file holds " + std::to_string(remaining));
   if (data == "binary") {
     if (remaining < points * step)
       bad(0, "binary data holds " + std::to_string(remaining) + " bytes, the header needs " + std::to_string(points * step));
@@ -168,7 +203,14 @@ void checkPcd(const std::string& path) {
     std::memcpy(&compressed, bytes.data() + pos, 4);
     std::memcpy(&uncompressed, bytes.data() + pos + 4, 4);
     if (compressed > remaining - 8) bad(0, "binary_compressed data is truncated");
-    if (uncompressed != points * step) bad(0, "binary_compressed data does not match the header's point count");
+    if (uncompressed != points * step)
+      bad(0, "binary_compressed data says " + std::to_string(uncompressed) + " bytes uncompressed, the header needs " +
+                 std::to_string(points * step));
+    if (compressed == 0 && uncompressed != 0) bad(0, "binary_compressed data has a compressed size of 0");
+    // LZF expands at most ~ 1 + 32/1 per byte... bound the claim: no more than 256 x the compressed size.
+    if (uncompressed > 256ull * compressed + 64)
+      bad(0, "binary_compressed data claims " + std::to_string(uncompressed) + " bytes from " +
+                 std::to_string(compressed) + " compressed (more than LZF can give)");
   } else {
     unsigned long long seen = 0;
     while (pos < bytes.size() && seen < points) {
