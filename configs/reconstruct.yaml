@@ -20,13 +20,13 @@ voxel:                       # pcl::VoxelGrid, per view (one centroid per occupi
   leaf_size: 0.003           # voxel edge (m); 0 = no downsampling; >= 0
 
 outliers:                    # pcl::StatisticalOutlierRemoval, per view
-  mean_k: 20                 # neighbours for the mean distance; 0 = off; >= 0
+  mean_k: 20                 # neighbours for the mean distance; 0 = off; in [0, 1000]
   std_mul: 2.0               # points beyond mean + std_mul·sigma of the neighbour distances are removed; > 0
 
 plane:                       # support plane by RANSAC (pcl::SACSegmentation) on the merged views
   enabled: true              # false: no plane search (up from cloud.up, ground at the object's lowest point)
   distance_threshold: 0.005  # inlier distance (m); points less than this above the plane (and all below) are removed; > 0
-  max_iterations: 1000       # RANSAC iterations; >= 1
+  max_iterations: 1000       # RANSAC iterations; in [1, 1000000]
   max_angle_deg: 30          # only planes whose normal is within this angle of cloud.up; 90 = any orientation; (0, 90]
   min_inliers: 200           # a plane needs at least this many inliers; >= 3
   min_inlier_fraction: 0.05  # ... and at least this fraction of the points; [0, 1]
@@ -44,8 +44,8 @@ target:                      # which cluster is the object
   index: 0                   # for choice: index — clusters sorted by size, largest first; >= 0
 
 normals:                     # pcl::NormalEstimationOMP, each normal turned towards the sensor of the view its point came from
-  k: 20                      # neighbours of the PCA normal; >= 3
-  threads: 0                 # OpenMP threads, 0 = all cores (the result does not depend on it); >= 0
+  k: 20                      # neighbours of the PCA normal; in [3, 1000]
+  threads: 0                 # OpenMP threads, 0 = all cores (the result does not depend on it); in [0, 256]
 
 poisson:                     # surface reconstruction back-end (a reconstructor plugin)
   backend: pcl_poisson       # pcl_poisson (pcl::Poisson) | open3d_poisson (Open3D CreateFromPointCloudPoisson) | a plugin's
@@ -65,7 +65,7 @@ component:
 repair:                      # core::repairMesh (CGAL Polygon Mesh Processing), run after Poisson and again after the cut
   fill_holes: true           # triangulate, refine and fair every hole
   fair_holes: true           # fairing after refinement
-  max_hole_edges: 100000     # holes with more border edges are left open (then repair fails and the wrap takes over); >= 3
+  max_hole_edges: 100000     # holes with more border edges are left open (then repair fails and the wrap takes over); in [3, 1000000]
 
 cut:                         # cut away what lies below the ground and close the cut with a flat cap
   enabled: true

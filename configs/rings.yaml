@@ -12,7 +12,7 @@ load:
 repair:                      # used only with --repair (CGAL Polygon Mesh Processing)
   fill_holes: true           # triangulate, refine and fair every hole
   fair_holes: true           # fairing after refinement (needs Eigen)
-  max_hole_edges: 100000     # holes with more border edges are left open, so the repair fails; >= 3
+  max_hole_edges: 100000     # holes with more border edges are left open, so the repair fails; in [3, 1000000]
   keep_largest_component_only: false  # drop every connected component except the largest
 
 field:                       # approximate geodesic distance (AGD) from the ground (paper §III-A)

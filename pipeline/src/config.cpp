@@ -69,7 +69,9 @@ PipelineConfig loadPipelineConfig(const std::string& path) {
         } catch (const YAML::Exception&) {
           throw InputError("pipeline config: 'stages.rc-reconstruct.views_per_mesh' must be an integer");
         }
-        if (c.views_per_mesh < 1) throw InputError("pipeline config: 'stages.rc-reconstruct.views_per_mesh' must be >= 1");
+        if (c.views_per_mesh < 1 || c.views_per_mesh > 1000)  // the stage buffers that many views
+          throw InputError("pipeline config: 'stages.rc-reconstruct.views_per_mesh' must be in [1, 1000] (got " +
+                           std::to_string(c.views_per_mesh) + ")");
       }
       std::string up;
       str(rc, "up", up);

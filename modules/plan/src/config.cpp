@@ -74,7 +74,9 @@ PlanConfig loadPlanConfig(const std::string& path) {
   caging.get("min_escape_margin", p.caging.min_escape_margin);
   caging.finish();
   if (!(c.load.weld_tolerance >= 0)) throw InputError("config: 'load.weld_tolerance' must be >= 0");
-  if (c.repair.max_hole_edges < 3) throw InputError("config: 'repair.max_hole_edges' must be >= 3");
+  if (c.repair.max_hole_edges < 3 || c.repair.max_hole_edges > 1000000)
+    throw InputError("config: 'repair.max_hole_edges' must be in [3, 1000000] (got " +
+                     std::to_string(c.repair.max_hole_edges) + ")");
   rings::validateOptions(p);
   return c;
 }

@@ -24,7 +24,8 @@ void validateOptions(const ReconstructOptions& o) {
   auto fail = [](const std::string& what) { throw InputError("reconstruct options: " + what); };
   if (!(o.trim.density_quantile >= 0 && o.trim.density_quantile < 1)) fail("trim.density_quantile must be in [0, 1)");
   if (!std::isfinite(o.cut.offset)) fail("cut.offset must be finite");
-  if (o.repair.max_hole_edges < 3) fail("repair.max_hole_edges must be >= 3");
+  if (o.repair.max_hole_edges < 3 || o.repair.max_hole_edges > 1000000)
+    fail("repair.max_hole_edges must be in [3, 1000000] (got " + std::to_string(o.repair.max_hole_edges) + ")");
   if (o.wrap.mode != "fallback" && o.wrap.mode != "always" && o.wrap.mode != "never")
     fail("wrap.mode must be fallback, always or never (got '" + o.wrap.mode + "')");
   if (!(o.wrap.alpha_spacing > 0) || !std::isfinite(o.wrap.alpha_spacing)) fail("wrap.alpha_spacing must be > 0");

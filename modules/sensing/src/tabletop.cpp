@@ -95,10 +95,16 @@ void validateOptions(const CloudOptions& o) {
   if (o.min_points < 1) fail("min_points must be >= 1");
   if (o.crop.enabled && !(o.crop.min.array() < o.crop.max.array()).all()) fail("crop.min must be below crop.max on every axis");
   if (!(o.voxel_leaf >= 0) || !std::isfinite(o.voxel_leaf)) fail("voxel.leaf_size must be >= 0");
-  if (o.outlier_mean_k < 0) fail("outliers.mean_k must be >= 0");
+  // Upper bounds on every value that sizes an allocation or a loop (k nearest
+  // neighbours per point, RANSAC iterations, threads).
+  auto in = [&](long long v, long long lo, long long hi, const std::string& key) {
+    if (v < lo || v > hi)
+      fail(key + " must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "] (got " + std::to_string(v) + ")");
+  };
+  in(o.outlier_mean_k, 0, 1000, "outliers.mean_k");
   if (!(o.outlier_std_mul > 0)) fail("outliers.std_mul must be > 0");
   if (!(o.plane.distance_threshold > 0)) fail("plane.distance_threshold must be > 0");
-  if (o.plane.max_iterations < 1) fail("plane.max_iterations must be >= 1");
+  in(o.plane.max_iterations, 1, 1000000, "plane.max_iterations");
   if (!(o.plane.max_angle_deg > 0 && o.plane.max_angle_deg <= 90)) fail("plane.max_angle_deg must be in (0, 90]");
   if (o.plane.min_inliers < 3) fail("plane.min_inliers must be >= 3");
   if (!(o.plane.min_inlier_fraction >= 0 && o.plane.min_inlier_fraction <= 1)) fail("plane.min_inlier_fraction must be in [0, 1]");
@@ -107,8 +113,8 @@ void validateOptions(const CloudOptions& o) {
   if (o.target != "largest" && o.target != "nearest_to_view_centre" && o.target != "index")
     fail("target.choice must be largest, nearest_to_view_centre or index (got '" + o.target + "')");
   if (o.target_index < 0) fail("target.index must be >= 0");
-  if (o.normals.k < 3) fail("normals.k must be >= 3");
-  if (o.normals.threads < 0) fail("normals.threads must be >= 0");
+  in(o.normals.k, 3, 1000, "normals.k");
+  in(o.normals.threads, 0, 256, "normals.threads");
 }
 
 CloudResult processViews(const std::vector<View>& views, const CloudOptions& options) {
