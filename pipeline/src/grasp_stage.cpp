@@ -12,7 +12,7 @@ GraspStage::GraspStage(transport::Transport& t, Channels channels, plan::PlanCon
   grasp::validateOptions(config_.grasp);
   transport::subscribe<ropecage::ring_set_t>(
       t_, ch_.rings, [this](const ropecage::ring_set_t& m, const transport::RawMessage&) { onRings(m); },
-      [this](const std::string& e, const transport::RawMessage&) { undecodable(e); });
+      [this](const std::string& e, const transport::RawMessage&) { undecodable(e); }, /*check_values=*/false);
 }
 
 void GraspStage::onRings(const ropecage::ring_set_t& msg) {
@@ -20,6 +20,7 @@ void GraspStage::onRings(const ropecage::ring_set_t& msg) {
     core::Stopwatch sw;
     core::TriangleSoup soup;
     plan::MeshPlan plan = transport::meshPlanFromMessage(msg, &soup);
+    transport::requireValid(msg);  // what the conversion does not look at (wire.hpp)
     plan::planGraspsOnRings(plan, soup, config_);
     const ropecage::grasp_set_t out = transport::toGraspSetMessage(msg.header, plan);
     transport::publish(t_, ch_.grasps, out);

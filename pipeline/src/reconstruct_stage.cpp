@@ -19,18 +19,25 @@ ReconstructStage::ReconstructStage(transport::Transport& t, Channels channels, r
   transport::subscribe<ropecage::point_cloud_t>(
       t_, ch_.cloud,
       [this](const ropecage::point_cloud_t& m, const transport::RawMessage&) {
-        guarded(m.header, [&] { onView(m.header, transport::viewFromLcm(m)); return status_note_; });
+        guarded(m.header, [&] {
+          sensing::View v = transport::viewFromLcm(m);
+          transport::requireValid(m);  // what the conversion does not look at (wire.hpp)
+          onView(m.header, std::move(v));
+          return status_note_;
+        });
       },
-      err);
+      err, /*check_values=*/false);
   transport::subscribe<ropecage::depth_frame_t>(
       t_, ch_.depth,
       [this](const ropecage::depth_frame_t& m, const transport::RawMessage&) {
         guarded(m.header, [&] {
-          onView(m.header, sensing::backProject(transport::depthFrameFromLcm(m), "seq " + std::to_string(m.header.seq)));
+          const sensing::DepthFrame f = transport::depthFrameFromLcm(m);
+          transport::requireValid(m);  // what the conversion does not look at (wire.hpp)
+          onView(m.header, sensing::backProject(f, "seq " + std::to_string(m.header.seq)));
           return status_note_;
         });
       },
-      err);
+      err, /*check_values=*/false);
 }
 
 void ReconstructStage::onView(const ropecage::header_t& header, sensing::View view) {

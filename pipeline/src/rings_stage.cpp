@@ -11,13 +11,14 @@ RingsStage::RingsStage(transport::Transport& t, Channels channels, plan::PlanCon
   rings::validateOptions(config_.planner);
   transport::subscribe<ropecage::mesh_t>(
       t_, ch_.mesh, [this](const ropecage::mesh_t& m, const transport::RawMessage&) { onMesh(m); },
-      [this](const std::string& e, const transport::RawMessage&) { undecodable(e); });
+      [this](const std::string& e, const transport::RawMessage&) { undecodable(e); }, /*check_values=*/false);
 }
 
 void RingsStage::onMesh(const ropecage::mesh_t& msg) {
   guarded(msg.header, [&] {
     core::Stopwatch sw;
     const transport::MeshInput in = transport::fromMeshMessage(msg);
+    transport::requireValid(msg);  // what the conversion does not look at (wire.hpp)
     const core::ValidationReport v = core::validate(in.soup);
     if (!v.ok()) throw core::InputError("mesh is not a closed, orientable 2-manifold: " + v.summary());
     const plan::MeshPlan plan = plan::planRingsOnMesh(in.soup, in.up, in.ground_height, config_);

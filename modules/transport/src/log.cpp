@@ -95,10 +95,14 @@ std::vector<LogEvent> readLog(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open the log for reading");
   const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return parseLog(bytes.data(), bytes.size(), path);
+}
+
+std::vector<LogEvent> parseLog(const std::uint8_t* bytes, std::size_t size, const std::string& path) {
   constexpr size_t kHeader = 4 + 8 + 8 + 4 + 4;
   std::vector<LogEvent> events;
   size_t pos = 0;
-  while (pos < bytes.size()) {
+  while (pos < size) {
     const std::string at = path + ": event " + std::to_string(events.size()) + " at byte " + std::to_string(pos);
     // A log whose writer died mid-event ends in a partial event: the complete
     // events before it are kept, and the cut is reported (never silently).
@@ -106,17 +110,17 @@ std::vector<LogEvent> readLog(const std::string& path) {
       if (events.empty()) throw InputError(at + ": " + why);
       spdlog::warn("{}: {}; the {} complete events before it are read", at, why, events.size());
     };
-    if (bytes.size() - pos < kHeader) {
+    if (size - pos < kHeader) {
       truncated("truncated event header");
       break;
     }
-    const std::uint8_t* p = bytes.data() + pos;
+    const std::uint8_t* p = bytes + pos;
     if (bigEndian(p, 4) != 0xEDA1DA01u) throw InputError(at + ": bad sync word (not an LCM log, or a damaged one)");
     LogEvent e;
     e.eventnum = static_cast<std::int64_t>(bigEndian(p + 4, 8));
     e.timestamp = static_cast<std::int64_t>(bigEndian(p + 12, 8));
     const std::uint64_t channel_len = bigEndian(p + 20, 4), data_len = bigEndian(p + 24, 4);
-    const std::uint64_t left = bytes.size() - pos - kHeader;
+    const std::uint64_t left = size - pos - kHeader;
     if (channel_len == 0 || channel_len > 1024)
       throw InputError(at + ": channel length " + std::to_string(channel_len) + " (expected 1 to 1024)");
     if (channel_len + data_len > left) {

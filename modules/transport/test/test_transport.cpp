@@ -133,7 +133,9 @@ TEST(InMemoryTransport, DeliversTypedMessagesAndReportsUndecodableOnes) {
   t.inject("STATUS", {1, 2, 3});
   EXPECT_EQ(t.handle(0), 3);
   EXPECT_EQ(got, 1);
-  EXPECT_EQ(error, "undecodable message on STATUS: not a valid stage_status_t (3 bytes)");
+  EXPECT_EQ(error,
+            "undecodable message on STATUS: not a valid stage_status_t (3 bytes): stage_status_t fingerprint: "
+            "truncated (3 bytes left, 8 needed)");
   EXPECT_EQ(t.publishedOn("OTHER").size(), 1u);
   EXPECT_EQ(t.handle(0), 0);
 }

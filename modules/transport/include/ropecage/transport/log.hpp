@@ -60,6 +60,8 @@ struct LogEvent {
 /// the event and field for a bad frame: wrong sync word, a channel or data
 /// length beyond the end of the file) when it cannot be read or holds no event.
 std::vector<LogEvent> readLog(const std::string& path);
+/// The same, on the bytes of a log (`path` names it in the errors).
+std::vector<LogEvent> parseLog(const std::uint8_t* bytes, std::size_t size, const std::string& path);
 
 /// Decodes an event; throws core::InputError (naming `what`, e.g. "log.lcm
 /// event 3") when the fingerprint does not match, the payload is truncated

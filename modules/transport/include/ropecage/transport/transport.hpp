@@ -84,18 +84,32 @@ bool decode(const RawMessage& m, T* out, std::string* error) {
   return true;
 }
 
-/// Subscribes with decoding: `on_message` gets each valid T, `on_error` the
-/// reason for each undecodable one.
+/// Throws core::InputError naming the field when a decoded message's sizes
+/// or values are bad (checkDecoded).
+template <class T>
+void requireValid(const T& msg) {
+  const std::string why = checkDecoded(msg);
+  if (!why.empty()) throw core::InputError(why);
+}
+
+/// Subscribes with decoding: `on_message` gets each T whose bytes are
+/// well-formed (wire.hpp's walk and the generated decoder), `on_error` the
+/// reason for each undecodable one (no seq can be known for those). With
+/// `check_values` false, on_message also gets messages whose values are bad
+/// (a NaN vertex, sizes that disagree): a stage then calls requireValid()
+/// inside its guard, so such an input's error status carries its seq.
 template <class T>
 void subscribe(Transport& t, const std::string& channel, std::function<void(const T&, const RawMessage&)> on_message,
-               std::function<void(const std::string&, const RawMessage&)> on_error) {
-  t.subscribe(channel, [on_message, on_error](const RawMessage& raw) {
+               std::function<void(const std::string&, const RawMessage&)> on_error, bool check_values = true) {
+  t.subscribe(channel, [on_message, on_error, check_values](const RawMessage& raw) {
     T msg;
-    std::string error;
-    if (decode(raw, &msg, &error))
+    const std::string why = decodeChecked(raw.data.data(), raw.data.size(), &msg, check_values);
+    if (why.empty())
       on_message(msg, raw);
     else if (on_error)
-      on_error(error, raw);
+      on_error("undecodable message on " + raw.channel + ": not a valid " + std::string(T::getTypeName()) + " (" +
+                   std::to_string(raw.data.size()) + " bytes): " + why,
+               raw);
   });
 }
 

@@ -67,15 +67,16 @@ std::string checkDecoded(const ropecage::grasp_set_t& m);
 std::string checkDecoded(const ropecage::stage_status_t& m);
 
 /// checkEncoded, the generated decoder (which must consume every byte),
-/// then checkDecoded. Returns "" and fills `out`, or the reason.
+/// then (unless `check_values` is false) checkDecoded. Returns "" and fills
+/// `out`, or the reason.
 template <class T>
-std::string decodeChecked(const std::uint8_t* data, std::size_t size, T* out) {
+std::string decodeChecked(const std::uint8_t* data, std::size_t size, T* out, bool check_values = true) {
   std::string why = checkEncoded(data, size, static_cast<const T*>(nullptr));
   if (!why.empty()) return why;
   const int n = out->decode(data, 0, static_cast<int>(size));
   if (n < 0 || static_cast<std::size_t>(n) != size)
     return std::string(T::getTypeName()) + ": the generated decoder rejected " + std::to_string(size) + " bytes";
-  return checkDecoded(*out);
+  return check_values ? checkDecoded(*out) : std::string();
 }
 
 }  // namespace ropecage::transport
