@@ -16,6 +16,7 @@ struct Running final : pipeline::RunningStage {
   Running(transport::Transport& t, const pipeline::PipelineConfig& pc)
       : rings(pc.channels.rings), stage(t, pc.channels, configFor(pc)) {}
   int handled() const override { return stage.handled(); }
+  pipeline::StageBase& base() override { return stage; }
   std::string listeningOn() const override { return rings; }
   std::string rings;
   pipeline::GraspStage stage;

@@ -5,6 +5,9 @@
 // line by line with a "[stage]" prefix, restarts a stage that dies (with
 // exponential backoff, and says so), and on SIGINT/SIGTERM stops them all
 // cleanly: SIGTERM, a grace period, then SIGKILL for any that linger.
+// Each stage journals the seq it works on in a directory private to this
+// launch (ROPECAGE_JOURNAL_DIR, or --journal-dir), so a restarted stage
+// publishes the error status of the input it died on (pipeline/stage.hpp).
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
@@ -13,6 +16,7 @@
 
 #include <chrono>
 #include <csignal>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <iostream>
@@ -110,10 +114,14 @@ int main(int argc, char** argv) {
   std::string config;
   std::vector<std::string> only;
   double grace = 3.0, max_backoff = 10.0;
+  std::string journal_dir;
   app.add_option("PIPELINE", config, "pipeline YAML (configs/pipeline.yaml)")->required()->check(CLI::ExistingFile);
   app.add_option("--only", only, "start only these stages (default: every stage in the file)");
   app.add_option("--grace", grace, "seconds between SIGTERM and SIGKILL at shutdown")->capture_default_str();
   app.add_option("--max-backoff", max_backoff, "longest wait before restarting a dead stage (s)")->capture_default_str();
+  app.add_option("--journal-dir", journal_dir,
+                 "directory of the stages' journals, kept at exit (default: $ROPECAGE_JOURNAL_DIR, else a private "
+                 "directory under $XDG_RUNTIME_DIR or /tmp, removed at exit)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -156,6 +164,15 @@ int main(int argc, char** argv) {
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
   signal(SIGPIPE, SIG_IGN);
+  std::string own_journal_dir;  // removed at exit
+  if (journal_dir.empty() && std::getenv("ROPECAGE_JOURNAL_DIR")) journal_dir = std::getenv("ROPECAGE_JOURNAL_DIR");
+  if (journal_dir.empty()) {
+    const char* run = std::getenv("XDG_RUNTIME_DIR");
+    std::string templ = std::string(run && *run ? run : "/tmp") + "/ropecage-launch-XXXXXX";
+    if (mkdtemp(templ.data())) own_journal_dir = journal_dir = templ;
+    else say("cannot create a journal directory: a stage that crashes loses its input's status");
+  }
+  if (!journal_dir.empty()) setenv("ROPECAGE_JOURNAL_DIR", journal_dir.c_str(), 1);
   for (auto& c : children)
     if (!start(c)) say("could not start " + c.name);
 
@@ -223,6 +240,10 @@ int main(int argc, char** argv) {
       waitpid(c.pid, nullptr, 0);
       drain(c, true);
     }
+  if (!own_journal_dir.empty()) {
+    std::error_code ec;
+    std::filesystem::remove_all(own_journal_dir, ec);
+  }
   say("stopped");
   return 0;
 }

@@ -18,6 +18,7 @@ struct Running final : pipeline::RunningStage {
   Running(transport::Transport& t, const pipeline::PipelineConfig& pc)
       : on(pc.channels.cloud + " + " + pc.channels.depth), stage(t, pc.channels, optionsFor(pc), pc.views_per_mesh) {}
   int handled() const override { return stage.handled(); }
+  pipeline::StageBase& base() override { return stage; }
   std::string listeningOn() const override { return on; }
   std::string on;
   pipeline::ReconstructStage stage;

@@ -11,6 +11,7 @@ struct Running final : pipeline::RunningStage {
       : mesh(pc.channels.mesh),
         stage(t, pc.channels, pc.rings_config.empty() ? plan::PlanConfig{} : plan::loadPlanConfig(pc.rings_config)) {}
   int handled() const override { return stage.handled(); }
+  pipeline::StageBase& base() override { return stage; }
   std::string listeningOn() const override { return mesh; }
   std::string mesh;
   pipeline::RingsStage stage;

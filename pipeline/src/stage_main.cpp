@@ -20,10 +20,15 @@ int stageMain(int argc, char** argv, const std::string& name, const std::string&
   CLI::App app{name + ": " + description};
   std::string pipeline_config, lcm_url, log_level = "info";
   bool url_given = false;
+  std::string journal = journalPath(name);
   app.add_option("--config", pipeline_config, "pipeline YAML (configs/pipeline.yaml): URL, channels, stage settings");
   app.add_option("--lcm-url", lcm_url, "LCM URL (overrides the config; default LCM_DEFAULT_URL)")
       ->each([&](const std::string&) { url_given = true; });
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off")->capture_default_str();
+  app.add_option("--journal", journal,
+                 "file holding the seq being worked on, so a restart after a crash reports it (\"\" = off; default "
+                 "$ROPECAGE_JOURNAL_DIR/ropecage-<stage>.journal, which rc-launch sets)")
+      ->capture_default_str();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -37,6 +42,7 @@ int stageMain(int argc, char** argv, const std::string& name, const std::string&
     if (url_given) pc.lcm_url = lcm_url;
     auto t = transport::makeLcmTransport(pc.lcm_url);
     const auto stage = make(*t, pc);
+    stage->base().enableJournal(journal);  // publishes the error status of a seq a crashed run left behind
     std::signal(SIGINT, onSignal);
     std::signal(SIGTERM, onSignal);
     spdlog::info("listening on {} (url '{}')", stage->listeningOn(), pc.lcm_url);

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <fstream>
 #include <functional>
 #include <new>
 
@@ -77,10 +79,12 @@ TEST(RingsStage, BadMessagesGiveOneErrorStatusEachAndTheStageGoesOn) {
   const auto st = statuses(t, ch.status);
   ASSERT_EQ(st.size(), 4u);
   EXPECT_FALSE(st[0].ok);
-  EXPECT_EQ(st[0].reason, "undecodable message on ROPECAGE_MESH: not a valid mesh_t (4 bytes)");
+  EXPECT_EQ(st[0].reason,
+            "undecodable message on ROPECAGE_MESH: not a valid mesh_t (4 bytes): mesh_t fingerprint: truncated (4 bytes "
+            "left, 8 needed)");
   EXPECT_FALSE(st[1].ok);
   EXPECT_EQ(st[1].input_seq, 2);
-  EXPECT_EQ(st[1].reason, "mesh_t: vertex 3 has a non-finite coordinate");
+  EXPECT_EQ(st[1].reason, "mesh_t: vertex 3 has a non-finite coordinate");  // checked inside the guard: seq known
   EXPECT_FALSE(st[2].ok);
   EXPECT_EQ(st[2].input_seq, 3);
   EXPECT_EQ(st[2].reason, "mesh is not a closed, orientable 2-manifold: 3 border edges in 1 hole");
@@ -239,4 +243,71 @@ TEST(Stages, EveryExceptionBecomesAnErrorStatusAndTheStageGoesOn) {
     EXPECT_EQ(mine.back().input_seq, 100);
     EXPECT_EQ(stage->handled(), static_cast<int>(kinds.size()) + 1);
   }
+}
+
+// A crash cannot publish a status, so the stage journals the seq it works on:
+// the file holds it during the work and is gone after the status; a stage that
+// starts and finds one (its previous run died) reports that seq as an error.
+TEST(Stages, TheJournalReportsTheSeqACrashedRunDiedOn) {
+  const std::string path = ::testing::TempDir() + "ropecage-test-rc-rings.journal";
+  std::remove(path.c_str());
+  const auto spool = core::shapes::spool(0.05, 0.02, 0.1, 16, 32);
+  transport::InMemoryTransport t;
+  pipeline::Channels ch;
+  {
+    pipeline::RingsStage rings(t, ch, {});
+    EXPECT_EQ(rings.enableJournal(path), -1);  // no journal: nothing to report
+    std::string during;
+    rings.setInputHook([&](std::int64_t) {
+      std::ifstream j(path);
+      std::getline(j, during);
+    });
+    transport::publish(t, ch.mesh, meshMessage(spool, 41));
+    while (t.handle(0) > 0) {
+    }
+    EXPECT_EQ(during, "41 world");
+    EXPECT_FALSE(std::ifstream(path).good()) << "the journal outlived the status";
+  }
+  std::ofstream(path) << "42 world\n";  // as left by a run killed while working on seq 42
+  pipeline::RingsStage restarted(t, ch, {});
+  EXPECT_EQ(restarted.enableJournal(path), 42);
+  const auto all = statuses(t, ch.status);
+  ASSERT_FALSE(all.empty());
+  EXPECT_FALSE(all.back().ok);
+  EXPECT_EQ(all.back().input_seq, 42);
+  EXPECT_EQ(all.back().stage, "rc-rings");
+  EXPECT_EQ(all.back().reason, "stage restarted after a crash while working on seq 42");
+  EXPECT_FALSE(std::ifstream(path).good());
+}
+
+// The smallest killers of the issue (a count above 2^29, a string length of
+// -2^31) are one error status each, naming the field, and the stage goes on.
+TEST(Stages, OverClaimingMessagesAreErrorStatusesNamingTheField) {
+  transport::InMemoryTransport t;
+  pipeline::Channels ch;
+  pipeline::RingsStage rings(t, ch, {});
+  pipeline::GraspStage grasps(t, ch, {});
+  const auto spool = core::shapes::spool(0.05, 0.02, 0.1, 16, 32);
+  transport::publish(t, ch.mesh, meshMessage(spool, 1));
+  auto mesh = t.publishedOn(ch.mesh).back().data;
+  auto put = [](std::vector<std::uint8_t>& d, size_t at, std::uint32_t v) {
+    for (int i = 0; i < 4; ++i) d[at + i] = static_cast<std::uint8_t>(v >> (24 - 8 * i));
+  };
+  auto huge = mesh;
+  put(huge, 24 + 4 + 6, 1u << 29);  // num_vertices after frame_name "world"
+  auto negative = mesh;
+  put(negative, 24, 0x80000000u);  // frame_name length -2^31
+  t.inject(ch.mesh, huge);
+  t.inject(ch.mesh, negative);
+  t.inject(ch.rings, std::vector<std::uint8_t>(mesh.begin(), mesh.begin() + 28));
+  while (t.handle(0) > 0) {
+  }
+  std::vector<std::string> reasons;
+  for (const auto& s : statuses(t, ch.status))
+    if (!s.ok) reasons.push_back(s.reason);
+  ASSERT_EQ(reasons.size(), 3u);
+  EXPECT_NE(reasons[0].find("mesh_t.num_vertices: 536870912 exceeds the limit"), std::string::npos) << reasons[0];
+  EXPECT_NE(reasons[1].find("mesh_t.header.frame_name: length -2147483648"), std::string::npos) << reasons[1];
+  EXPECT_NE(reasons[2].find("not a valid ring_set_t"), std::string::npos) << reasons[2];
+  EXPECT_EQ(t.publishedOn(ch.rings).size(), 1u);  // the good mesh still got its ring set
 }

@@ -5,6 +5,13 @@
 //   any other std::exception    → error status "internal error: …";
 //   anything else thrown        → error status "internal error: unknown exception".
 // The stage then goes on with the next message.
+//
+// A crash (kill -9, SIGSEGV in a library) cannot publish that status, so a
+// stage run by stageMain journals the seq it is working on in a small file
+// (journalPath()): written before the work, removed after the status. A
+// stage that starts and finds the file publishes the error status "stage
+// restarted after a crash while working on seq N" for it, so even that
+// input ends in exactly one status.
 #pragma once
 
 #include <functional>
@@ -16,6 +23,12 @@
 
 namespace ropecage::pipeline {
 
+/// Where a stage journals the seq it works on: $ROPECAGE_JOURNAL_DIR/
+/// ropecage-<stage>.journal; "" (off) when the variable is unset or "off".
+/// rc-launch gives each pipeline it starts a private directory, so two
+/// pipelines on one host (e.g. tests in parallel) never share a journal.
+std::string journalPath(const std::string& stage);
+
 class StageBase {
  public:
   virtual ~StageBase() = default;
@@ -24,6 +37,10 @@ class StageBase {
   /// Called with the input's seq at the start of the work on every input,
   /// inside the guard: for tests and fault injection (it may throw).
   void setInputHook(std::function<void(std::int64_t seq)> hook) { hook_ = std::move(hook); }
+  /// Journals every input's seq in `path` ("" = off, the default); when the
+  /// file is there already (a previous run died mid-input), publishes the
+  /// error status for its seq first and removes it. Returns that seq or -1.
+  std::int64_t enableJournal(const std::string& path);
 
  protected:
   StageBase(transport::Transport& t, Channels channels, std::string name)
@@ -43,6 +60,7 @@ class StageBase {
  private:
   int handled_ = 0;
   std::function<void(std::int64_t)> hook_;
+  std::string journal_;
 };
 
 }  // namespace ropecage::pipeline

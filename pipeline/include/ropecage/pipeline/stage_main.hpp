@@ -1,6 +1,8 @@
 // ropecage/pipeline/stage_main.hpp — the shared main() of the LCM stage
 // executables: --config/--lcm-url/--log-level, LCM set-up, the handle loop
 // until SIGINT/SIGTERM, exit codes (0 ok, 2 bad input or options, 1 internal).
+// The stage journals the seq it works on (--journal, default journalPath()):
+// after a crash, the restarted stage reports that seq as an error.
 #pragma once
 
 #include <functional>
@@ -8,6 +10,7 @@
 #include <string>
 
 #include "ropecage/pipeline/config.hpp"
+#include "ropecage/pipeline/stage.hpp"
 #include "ropecage/transport/transport.hpp"
 
 namespace ropecage::pipeline {
@@ -18,6 +21,8 @@ struct RunningStage {
   virtual ~RunningStage() = default;
   virtual int handled() const = 0;
   virtual std::string listeningOn() const = 0;
+  /// The stage itself (stageMain enables its journal, stage.hpp).
+  virtual StageBase& base() = 0;
 };
 
 /// Builds the stage from the parsed pipeline config on the given transport;
