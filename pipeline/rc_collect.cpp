@@ -4,6 +4,10 @@
 //   frame 3: 7 rings, 12 grasps (5 accepted), latency 31.2 ms
 // It stops when --expect frames have a final result or an error status, on
 // --timeout, or on SIGINT. The LCM log of the same traffic is lcm-logger's job.
+// With --deadline S, every input seq it saw go in (on the --input channel)
+// that has neither a result nor an error status S seconds later is reported
+// by number ("frame 7: lost: ...") and rc-collect exits 4.
+#include <chrono>
 #include <csignal>
 #include <fstream>
 #include <iostream>
@@ -89,7 +93,7 @@ int main(int argc, char** argv) {
   CLI::App app{"rc-collect: write every ring/grasp set and error status of a running pipeline to JSON"};
   std::string config, out = "results.json", final_stage = "grasps", input = "cloud", lcm_url, html;
   int expect = 0;
-  double timeout_s = 60;
+  double timeout_s = 60, deadline_s = 0;
   bool url_given = false;
   app.add_option("--config", config, "pipeline YAML (channels, LCM URL)");
   app.add_option("--out", out, "JSON file to write")->capture_default_str();
@@ -102,6 +106,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--expect", expect, "stop once this many frames are done (0 = until timeout/SIGINT)");
   app.add_option("--timeout", timeout_s, "seconds to wait at most")->capture_default_str();
+  app.add_option("--deadline", deadline_s,
+                 "seconds an input may wait for its result or error; then its seq is reported lost and the exit "
+                 "status is 4 (0 = off)")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--lcm-url", lcm_url, "LCM URL (overrides the config)")->each([&](const std::string&) { url_given = true; });
   try {
     app.parse(argc, argv);
@@ -115,7 +123,13 @@ int main(int argc, char** argv) {
     auto t = transport::makeLcmTransport(pc.lcm_url);
     std::map<std::int64_t, Frame> frames;
     std::map<std::int64_t, std::int64_t> input_seen;  // seq -> receive time of the pipeline's input
-    auto onInput = [&](std::int64_t seq, const transport::RawMessage& raw) { input_seen.emplace(seq, raw.recv_utime); };
+    // --deadline: when each input arrived, and the seqs reported lost.
+    std::map<std::int64_t, std::chrono::steady_clock::time_point> arrived;
+    std::set<std::int64_t> lost;
+    auto onInput = [&](std::int64_t seq, const transport::RawMessage& raw) {
+      input_seen.emplace(seq, raw.recv_utime);
+      arrived.emplace(seq, std::chrono::steady_clock::now());
+    };
     auto latency = [&](std::int64_t seq, const transport::RawMessage& raw) {
       const auto it = input_seen.find(seq);
       return it == input_seen.end() ? -1.0 : (raw.recv_utime - it->second) / 1000.0;
@@ -201,8 +215,25 @@ int main(int argc, char** argv) {
     std::signal(SIGINT, onSignal);
     std::signal(SIGTERM, onSignal);
     std::cout << "rc-collect: listening" << std::endl;  // scripts wait for this line before replaying
+    // An input overdue (or, at the end, still open) with no result and no error.
+    auto reportLost = [&](bool at_end) {
+      const auto now = std::chrono::steady_clock::now();
+      for (const auto& [seq, when] : arrived) {
+        const auto it = frames.find(seq);
+        if (lost.count(seq) || (it != frames.end() && it->second.done)) continue;
+        if (!at_end && now - when < std::chrono::duration<double>(deadline_s)) continue;
+        lost.insert(seq);
+        std::cout << "frame " << seq << ": lost: no result and no error status within " << deadline_s
+                  << " s of its input" << std::endl;
+      }
+    };
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-    while (!g_stop && (expect == 0 || done < expect) && std::chrono::steady_clock::now() < deadline) t->handle(100);
+    while (!g_stop && (expect == 0 || done + static_cast<int>(lost.size()) < expect) &&
+           std::chrono::steady_clock::now() < deadline) {
+      t->handle(100);
+      if (deadline_s > 0) reportLost(false);
+    }
+    if (deadline_s > 0) reportLost(true);
     json j = json::array();
     for (auto& [seq, f] : frames)
       j.push_back({{"seq", seq},
@@ -213,13 +244,21 @@ int main(int argc, char** argv) {
                    {"errors", f.errors},
                    {"latency_ms", f.latency_ms}});
     std::ofstream o(out);
-    o << json{{"frames", j}}.dump(1) << '\n';
+    json out_json{{"frames", j}};
+    if (deadline_s > 0) out_json["lost"] = lost;  // seqs seen going in with no result and no error
+    o << out_json.dump(1) << '\n';
     std::cout << "collected " << done << " frame(s) into " << out << std::endl;
     if (!html.empty()) {
       std::vector<core::TriangleSoup> meshes;
       const auto page = report::writePage(html, asPlanResult(frames, meshes), meshes);
       std::cout << "page: " << html << " (" << page.components << " frame(s), " << page.rings << " rings, " << page.grasps
                 << " grasps)" << std::endl;
+    }
+    if (!lost.empty()) {
+      std::string seqs;
+      for (auto s : lost) seqs += (seqs.empty() ? "" : ", ") + std::to_string(s);
+      std::cout << "rc-collect: " << lost.size() << " input(s) lost (seq " << seqs << ")" << std::endl;
+      return 4;
     }
     return expect > 0 && done < expect ? 3 : 0;
   } catch (const core::InputError& e) {
