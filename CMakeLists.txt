@@ -13,6 +13,26 @@ endif()
 option(ROPECAGE_BUILD_TESTS "Build the gtest binaries" ON)
 option(ROPECAGE_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
 option(ROPECAGE_BUILD_LCM "Build the LCM message types, transport and pipeline stages" ON)
+option(ROPECAGE_FUZZ "Build the libFuzzer harnesses of fuzz/ (needs clang: CXX=clang++)" OFF)
+option(ROPECAGE_SANITIZE "Build with ASan + UBSan (-O1 -g); the CGAL-heavy translation units stay uninstrumented" OFF)
+
+# Sanitizers (ROPECAGE_SANITIZE) and coverage for libFuzzer (ROPECAGE_FUZZ):
+# every translation unit of the project except the CGAL-heavy ones listed in
+# ROPECAGE_UNINSTRUMENTED (template-heavy, no input parsing: under ASan
+# repair.cpp alone compiled for more than 11 minutes), see FUZZING.md.
+set(ROPECAGE_UNINSTRUMENTED modules/core/src/repair.cpp modules/reconstruct/src/cgal_ops.cpp
+    modules/sensing/src/raycast.cpp)
+if(ROPECAGE_FUZZ AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "ROPECAGE_FUZZ needs clang: configure with CC=clang CXX=clang++ (scripts/fuzz.sh does)")
+endif()
+if(ROPECAGE_SANITIZE OR ROPECAGE_FUZZ)
+  set(_rc_san -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  if(ROPECAGE_FUZZ)
+    list(APPEND _rc_san -fsanitize=fuzzer-no-link)
+  endif()
+  add_compile_options(${_rc_san} -O1 -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CGAL REQUIRED)
@@ -74,6 +94,9 @@ add_subdirectory(pipeline)
 if(ROPECAGE_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
+if(ROPECAGE_BUILD_TESTS OR ROPECAGE_FUZZ)
+  add_subdirectory(fuzz)  # replayed regression corpus (ctest -L fuzz); libFuzzer binaries with ROPECAGE_FUZZ
+endif()
 if(ROPECAGE_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
@@ -81,5 +104,13 @@ if(ROPECAGE_BUILD_TESTS)
   add_subdirectory(tests/sdk)  # the out-of-tree plugin of examples/plugin built against a staged install (ctest -R sdk)
 endif()
 
+if(ROPECAGE_SANITIZE OR ROPECAGE_FUZZ)
+  foreach(_src ${ROPECAGE_UNINSTRUMENTED})
+    get_filename_component(_dir ${_src} DIRECTORY)
+    get_filename_component(_dir ${_dir} DIRECTORY)  # the module directory that adds the target
+    set_source_files_properties(${PROJECT_SOURCE_DIR}/${_src} DIRECTORY ${PROJECT_SOURCE_DIR}/${_dir}
+                                PROPERTIES COMPILE_OPTIONS "-fno-sanitize=all;-O2")
+  endforeach()
+endif()
 ropecage_executables_need_plugins(${PROJECT_SOURCE_DIR})
 include(ropecageInstall)

@@ -1,0 +1,3 @@
+Afield:
+  method: steiner
+  steiner_points: 1000000

@@ -1,0 +1,2 @@
+Acaging:
+  sweep_levels: 2000000000

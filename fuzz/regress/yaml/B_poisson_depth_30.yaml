@@ -1,0 +1,3 @@
+Bpoisson:
+  backend: pcl_poisson
+  depth: 30
