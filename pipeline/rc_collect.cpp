@@ -156,7 +156,8 @@ int main(int argc, char** argv) {
         std::cout << "view buffered into a later frame's mesh" << std::endl;
         return;
       }
-      if (!f.errors.empty() && f.rings.is_null() && f.grasps.is_null()) {
+      // An error and no final result (e.g. rc-rings answered, then rc-grasp died on the frame).
+      if (!f.errors.empty() && (final_stage == "grasps" ? f.grasps.is_null() : f.rings.is_null())) {
         std::cout << "error from " << f.errors.back()["stage"].get<std::string>() << ": "
                   << f.errors.back()["reason"].get<std::string>() << std::endl;
         return;

@@ -172,7 +172,12 @@ int main(int argc, char** argv) {
     if (mkdtemp(templ.data())) own_journal_dir = journal_dir = templ;
     else say("cannot create a journal directory: a stage that crashes loses its input's status");
   }
-  if (!journal_dir.empty()) setenv("ROPECAGE_JOURNAL_DIR", journal_dir.c_str(), 1);
+  if (!journal_dir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(journal_dir, ec);
+    if (ec) say("cannot create the journal directory " + journal_dir + ": " + ec.message());
+    setenv("ROPECAGE_JOURNAL_DIR", journal_dir.c_str(), 1);
+  }
   for (auto& c : children)
     if (!start(c)) say("could not start " + c.name);
 

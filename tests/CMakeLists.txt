@@ -56,6 +56,15 @@ if(ROPECAGE_BUILD_LCM)
                        RUN_SERIAL TRUE)
 endif()
 
+if(ROPECAGE_BUILD_LCM)
+  # Two network namespaces joined by a veth pair, one stage group per "host"; kill -9 and the journal.
+  add_test(NAME pipeline.two_hosts
+           COMMAND ${ROPECAGE_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/two_hosts.sh
+                   $<TARGET_FILE_DIR:rc-launch> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/two_hosts)
+  set_tests_properties(pipeline.two_hosts PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 LABELS "integration;lcm"
+                       RUN_SERIAL TRUE)
+endif()
+
 # A Java program decodes messages that C++ encoded, with the types jar lcm-spy uses.
 if(ROPECAGE_BUILD_LCM AND ROPECAGE_TYPES_JAR)
   add_executable(lcm_encode_samples lcm_encode_samples.cpp)
