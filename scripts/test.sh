@@ -1,8 +1,13 @@
 #!/usr/bin/env bash
-# The README's test command: installs dependencies, builds in Release and runs every test.
+# The README's test command: installs dependencies, builds in Release and runs every test,
+# then fuzzes each LCM decoder and the log framing for FUZZ_SECONDS (default 20) per harness
+# (scripts/fuzz.sh, clang; FUZZING.md; RC_SKIP_FUZZ=1 skips it).
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD_DIR="${BUILD_DIR:-$ROOT/build}"
 "$ROOT/scripts/install-deps.sh"
 "$ROOT/scripts/build.sh" -DROPECAGE_BUILD_TESTS=ON -DROPECAGE_BUILD_BENCHMARKS=OFF
 ctest --test-dir "$BUILD_DIR" --output-on-failure -j"${JOBS:-2}" --timeout 900
+if [ "${RC_SKIP_FUZZ:-0}" != 1 ]; then
+  FUZZ_SECONDS="${FUZZ_SECONDS:-20}" "$ROOT/scripts/fuzz.sh"
+fi
