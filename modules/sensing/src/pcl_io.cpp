@@ -174,8 +174,8 @@ void checkPcd(const std::string& path) {
       bad(0, std::string("field '") + axis + "' is TYPE " + types[i] + " SIZE " + std::to_string(sizes[i]) + " COUNT " +
                  std::to_string(counts[i]) + " (expected TYPE F, SIZE 4 or 8, COUNT 1)");
   }
-  // Every product below is of values bounded by kMaxCount (2^24) or by 12
-  // decimal digits: checked against 2^63 before it is formed.
+  // Products below: POINTS <= 2^32 and a point's bytes and values <= 2^24,
+  // so none overflows 64 bits.
   if (width > kMaxPoints || height > kMaxPoints || points > kMaxPoints)
     bad(0, "WIDTH, HEIGHT or POINTS above the limit of " + std::to_string(kMaxPoints));
   if (static_cast<unsigned __int128>(width) * height != points)
@@ -188,12 +188,11 @@ void checkPcd(const std::string& path) {
   }
   const size_t remaining = pos <= bytes.size() ? bytes.size() - pos : 0;
   if (step > kMaxCount) bad(0, "a point of " + std::to_string(step) + " bytes exceeds the limit of " + std::to_string(kMaxCount));
-  // No point can take less than one byte per value (ASCII) or `step` bytes
-  // (binary); binary_compressed data compresses at most ~100:1 here (LZF).
-  const unsigned long long min_bytes = data == "ascii" ? points * values : data == "binary" ? points * step : 0;
-  if (min_bytes > remaining)
-    bad(0, "POINTS " + std::to_string(points) + " need at least " + std::to_string(min_bytes) + " bytes of " + data +
-               " data, the file holds " + std::to_string(remaining));
+  // No ASCII value takes less than one byte: a header claiming more is
+  // rejected before the values are parsed (binary sizes are checked below).
+  if (data == "ascii" && points * values > remaining)
+    bad(0, "POINTS " + std::to_string(points) + " need at least " + std::to_string(points * values) +
+               " bytes of ascii data, the file holds " + std::to_string(remaining));
   if (data == "binary") {
     if (remaining < points * step)
       bad(0, "binary data holds " + std::to_string(remaining) + " bytes, the header needs " + std::to_string(points * step));
@@ -207,7 +206,8 @@ void checkPcd(const std::string& path) {
       bad(0, "binary_compressed data says " + std::to_string(uncompressed) + " bytes uncompressed, the header needs " +
                  std::to_string(points * step));
     if (compressed == 0 && uncompressed != 0) bad(0, "binary_compressed data has a compressed size of 0");
-    // LZF expands at most ~ 1 + 32/1 per byte... bound the claim: no more than 256 x the compressed size.
+    // An LZF back-reference of 3 bytes gives at most 264: a claim above 256 x
+    // the compressed size (+ slack) is corrupt, whatever the data.
     if (uncompressed > 256ull * compressed + 64)
       bad(0, "binary_compressed data claims " + std::to_string(uncompressed) + " bytes from " +
                  std::to_string(compressed) + " compressed (more than LZF can give)");

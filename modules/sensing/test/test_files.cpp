@@ -175,6 +175,22 @@ TEST(ImportCloud, CorruptPcdNamesTheFile) {
       {"empty.pcd", "", "empty file"},
       {"infinite.pcd", std::string(kPcdHeader) + "POINTS 3\nDATA ascii\n0 0 1\n1 inf 1\n0 1 1\n", "infinite coordinate"},
       {"all_nan.pcd", std::string(kPcdHeader) + "POINTS 3\nDATA ascii\nnan nan nan\nnan nan nan\nnan nan nan\n", "every point is NaN"},
+      // Issue 13's PCD reproducers (more in fuzz/regress/pcd/).
+      {"negative_count.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 -1 1\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n",
+       "line 5: COUNT value '-1' is not a positive integer"},
+      {"data_zip.pcd", binary_header.substr(0, binary_header.size() - 12) + "DATA zip\n" + std::string(36, '\0'),
+       "DATA must be ascii, binary or binary_compressed"},
+      {"version_banana.pcd", "VERSION banana\n" + binary_header + std::string(36, '\0'), "line 1: VERSION 'banana'"},
+      {"x_uint8.pcd", "FIELDS x y z\nSIZE 1 4 4\nTYPE U F F\nWIDTH 1\nPOINTS 1\nDATA binary\n" + std::string(9, '\0'),
+       "field 'x' is TYPE U SIZE 1 COUNT 1 (expected TYPE F, SIZE 4 or 8, COUNT 1)"},
+      {"count_1e6.pcd", "FIELDS x y z w\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1000000\nWIDTH 1\nPOINTS 1\nDATA ascii\n" +
+                            std::string(10000, '1'),
+       "POINTS 1 need at least 1000003 bytes of ascii data, the file holds 10000"},
+      {"huge_points.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 99999999999\nPOINTS 99999999999\nDATA binary\n",
+       "WIDTH, HEIGHT or POINTS above the limit of 4294967296"},
+      {"compressed_claim.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 100000\nPOINTS 100000\nDATA binary_compressed\n" +
+                                   std::string("\x04\0\0\0\x80\x4f\x12\0", 8) + std::string(4, '\0'),
+       "binary_compressed data claims 1200000 bytes from 4 compressed"},
       {"bad_viewpoint.pcd", std::string(kPcdHeader) + "VIEWPOINT 0 0 0 1 0\nPOINTS 3\nDATA ascii\n0 0 1\n1 0 1\n0 1 1\n", "VIEWPOINT needs 7 numbers"},
   };
   for (const auto& k : cases) {
