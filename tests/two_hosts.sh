@@ -8,7 +8,7 @@
 # 2. kill -9 of rc-grasp on B while it works on a frame (its journal file
 #    exists): rc-launch restarts it, the restarted rc-grasp publishes the
 #    error status "stage restarted after a crash while working on seq N",
-#    a frame published while rc-grasp is down (seq 250) is reported lost by
+#    a frame queued in the dying process (seq 250) is reported lost by
 #    rc-collect --deadline (exit 4); the restart time is printed.
 # Usage: two_hosts.sh BIN_DIR SOURCE_DIR WORK_DIR
 set -euo pipefail
@@ -98,10 +98,13 @@ for _ in $(seq 1 2000); do [ -s "$J" ] && break; sleep 0.005; done
 [ -s "$J" ] || fail "rc-grasp never journalled seq 200"
 victim=$(pgrep -f "^$BIN/rc-grasp --config $CFG" | head -1)
 [ -n "$victim" ] || fail "no rc-grasp process on B"
+# Seq 250 reaches rc-grasp while it is stuck in seq 200: it waits in the socket of a
+# process about to die, so nobody will ever answer it.
+onA "$BIN/rc-source" --config "$CFG" --mesh "$M/pipe.off" --up z --first-seq 250 >/dev/null
+wait_for launchA.log "rc-rings\] .*seq 250:"
+sleep 0.5  # the ring set crosses the veth
 t0=$(date +%s.%N)
 kill -KILL "$victim"
-# Published while rc-grasp is down (rc-launch waits 0.5 s before the restart): nobody answers seq 250.
-onA "$BIN/rc-source" --config "$CFG" --mesh "$M/pipe.off" --up z --first-seq 250 >/dev/null
 wait_for launchB.log "rc-grasp\] .*listening on" 2
 t1=$(date +%s.%N)
 echo "rc-grasp killed while working on seq $(cut -d' ' -f1 "$J" 2>/dev/null || echo 200); listening again after $(python3 -c "print(f'{$t1 - $t0:.2f}')") s"
