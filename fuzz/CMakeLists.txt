@@ -10,6 +10,7 @@
 # The LCM and log harnesses compile the transport sources they test
 # themselves (wire.cpp, log.cpp, views.cpp need only the generated headers,
 # lcm, spdlog): they build in seconds, without the geometry libraries.
+# LIGHT: the harness loads no plugin, so it does not wait for them to build.
 set(ROPECAGE_LCM_FUZZ_TYPES header_t pose_t depth_frame_t point_cloud_t mesh_t ring_t ring_set_t grasp_t grasp_set_t
     stage_status_t)
 set(_tsrc ${PROJECT_SOURCE_DIR}/modules/transport/src)
@@ -51,9 +52,9 @@ if(ROPECAGE_BUILD_LCM)
                         INCLUDES ${_tinc} LINK ropecage_lcm_types Eigen3::Eigen spdlog::spdlog)
   ropecage_fuzz_harness(yaml SOURCES fuzz_yaml.cpp LINK ropecage_stages ropecage::reconstruct ropecage::sensing)
 endif()
-ropecage_fuzz_harness(mesh SOURCES fuzz_mesh.cpp LINK ropecage::core)
-ropecage_fuzz_harness(pcd SOURCES fuzz_pcd.cpp LINK ropecage::sensing)
-ropecage_fuzz_harness(depth_png SOURCES fuzz_depth_png.cpp LINK ropecage::sensing)
+ropecage_fuzz_harness(mesh LIGHT SOURCES fuzz_mesh.cpp LINK ropecage::core)
+ropecage_fuzz_harness(pcd LIGHT SOURCES fuzz_pcd.cpp LINK ropecage::sensing)
+ropecage_fuzz_harness(depth_png LIGHT SOURCES fuzz_depth_png.cpp LINK ropecage::sensing)
 
 # Writes the regression corpus's generated entries (make_regress.cpp says
 # which reproducer each is); the files are committed, this re-makes them.

@@ -52,7 +52,7 @@ ropecage::mesh_t spoolMessage() {
 
 TEST(Messages, EveryTypeRoundTripsAndRejectsCorruptBytes) {
   roundTrip(transport::makeHeader(3, "world", 123456));
-  ropecage::point_cloud_t pc;
+  ropecage::point_cloud_t pc{};  // value-initialised: the checked decoding rejects garbage in an unset field
   pc.header = transport::makeHeader(1, "world");
   pc.width = 3;
   pc.height = 1;
@@ -63,7 +63,7 @@ TEST(Messages, EveryTypeRoundTripsAndRejectsCorruptBytes) {
   pc.num_colors = 0;
   pc.sensor_pose.orientation[0] = 1;
   roundTrip(pc);
-  ropecage::depth_frame_t df;
+  ropecage::depth_frame_t df{};
   df.header = transport::makeHeader(2, "world");
   df.width = 2;
   df.height = 2;
@@ -79,7 +79,7 @@ TEST(Messages, EveryTypeRoundTripsAndRejectsCorruptBytes) {
   const auto in = transport::fromMeshMessage(mesh);
   const plan::MeshPlan plan = plan::planRingsOnMesh(in.soup, in.up, in.ground_height, {});
   roundTrip(transport::toRingSetMessage(transport::makeHeader(7, "world"), mesh, plan));
-  ropecage::grasp_set_t gs;
+  ropecage::grasp_set_t gs{};
   gs.header = transport::makeHeader(9, "world");
   gs.num_grasps = 1;
   gs.grasps.resize(1);
