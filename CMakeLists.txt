@@ -20,8 +20,13 @@ option(ROPECAGE_SANITIZE "Build with ASan + UBSan (-O1 -g); the CGAL-heavy trans
 # every translation unit of the project except the CGAL-heavy ones listed in
 # ROPECAGE_UNINSTRUMENTED (template-heavy, no input parsing: under ASan
 # repair.cpp alone compiled for more than 11 minutes), see FUZZING.md.
+# Also the TUs whose PCL clouds (Eigen::aligned_allocator) cross into the
+# prebuilt PCL libraries: under ASan, Eigen's aligned_malloc switches to its
+# "handmade" variant (Memory.h: EIGEN_MALLOC_ALREADY_ALIGNED is 0 with
+# __SANITIZE_ADDRESS__), so a cloud PCL allocated and we free is a
+# heap-buffer-overflow report (seen in tabletop.cpp's processViews).
 set(ROPECAGE_UNINSTRUMENTED modules/core/src/repair.cpp modules/reconstruct/src/cgal_ops.cpp
-    modules/sensing/src/raycast.cpp)
+    modules/sensing/src/raycast.cpp modules/sensing/src/tabletop.cpp modules/reconstruct/src/pcl_poisson.cpp)
 if(ROPECAGE_FUZZ AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "ROPECAGE_FUZZ needs clang: configure with CC=clang CXX=clang++ (scripts/fuzz.sh does)")
 endif()

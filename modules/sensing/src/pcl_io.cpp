@@ -1,6 +1,7 @@
 // PCD / PLY point-cloud files (PCL io), with their checks. The only
 // translation unit of the module that includes PCL's io.
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -93,6 +94,11 @@ void checkPcd(const std::string& path) {
     std::string line = bytes.substr(pos, end - pos);
     pos = end + 1;
     ++line_no;
+    // PCL splits header lines on spaces, tabs and CR and reads the first
+    // token as the key: a line of only "\r" or one starting with blanks made
+    // PCDReader::read dereference null (found by fuzz_pcd).
+    if (!line.empty() && std::isspace(static_cast<unsigned char>(line[0])))
+      bad(line_no, "header line starts with a space, tab or CR");
     if (!line.empty() && line.back() == '\r') line.pop_back();
     for (unsigned char c : line)
       if (c < 32 && c != '\t') bad(line_no, "binary bytes in the header: not a PCD file");
