@@ -20,13 +20,8 @@ option(ROPECAGE_SANITIZE "Build with ASan + UBSan (-O1 -g); the CGAL-heavy trans
 # every translation unit of the project except the CGAL-heavy ones listed in
 # ROPECAGE_UNINSTRUMENTED (template-heavy, no input parsing: under ASan
 # repair.cpp alone compiled for more than 11 minutes), see FUZZING.md.
-# Also the TUs whose PCL clouds (Eigen::aligned_allocator) cross into the
-# prebuilt PCL libraries: under ASan, Eigen's aligned_malloc switches to its
-# "handmade" variant (Memory.h: EIGEN_MALLOC_ALREADY_ALIGNED is 0 with
-# __SANITIZE_ADDRESS__), so a cloud PCL allocated and we free is a
-# heap-buffer-overflow report (seen in tabletop.cpp's processViews).
 set(ROPECAGE_UNINSTRUMENTED modules/core/src/repair.cpp modules/reconstruct/src/cgal_ops.cpp
-    modules/sensing/src/raycast.cpp modules/sensing/src/tabletop.cpp modules/reconstruct/src/pcl_poisson.cpp)
+    modules/sensing/src/raycast.cpp)
 if(ROPECAGE_FUZZ AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "ROPECAGE_FUZZ needs clang: configure with CC=clang CXX=clang++ (scripts/fuzz.sh does)")
 endif()
@@ -35,6 +30,14 @@ if(ROPECAGE_SANITIZE OR ROPECAGE_FUZZ)
   if(ROPECAGE_FUZZ)
     list(APPEND _rc_san -fsanitize=fuzzer-no-link)
   endif()
+  # Under ASan, Eigen's Memory.h turns EIGEN_MALLOC_ALREADY_ALIGNED off and
+  # uses its "handmade" aligned malloc, while the prebuilt PCL (not
+  # instrumented) uses plain malloc: a pcl::PointCloud allocated on one side
+  # and freed on the other was reported as a heap-buffer-overflow / bad free
+  # (test_pipeline's reconstruction tests). The prebuilt libraries already
+  # rely on the sanitizer's malloc being 16-byte aligned, so say so everywhere.
+  # (FUZZING.md: not yet re-verified with a full instrumented rebuild.)
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
   add_compile_options(${_rc_san} -O1 -g)
   add_link_options(-fsanitize=address,undefined)
 endif()
