@@ -7,8 +7,8 @@
 # 1 when any harness found a crash, a leak, a sanitizer report or an
 # uncaught exception (the input is kept in $FUZZ_BUILD_DIR/artifacts/<name>/).
 #   FUZZ_SECONDS   seconds per harness (default 25)
-#   FUZZ_TARGETS   harness names (default: every LCM type and the log; "all" adds mesh pcd depth_png yaml,
-#                  which need the whole project built with clang)
+#   FUZZ_TARGETS   harness names (default: every LCM type, the log, mesh, pcd, depth_png — these three need
+#                  core and sensing built with clang, ~8 min cold here; "all" adds yaml, which needs every library)
 #   JOBS           build jobs (default 2)
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -17,9 +17,9 @@ SECONDS_EACH="${FUZZ_SECONDS:-25}"
 LCM_TYPES="header_t pose_t depth_frame_t point_cloud_t mesh_t ring_t ring_set_t grasp_t grasp_set_t stage_status_t"
 LIGHT=""
 for t in $LCM_TYPES; do LIGHT="$LIGHT lcm_$t"; done
-LIGHT="$LIGHT log"
+LIGHT="$LIGHT log mesh pcd depth_png"
 TARGETS="${FUZZ_TARGETS:-$LIGHT}"
-[ "$TARGETS" = "all" ] && TARGETS="$LIGHT mesh pcd depth_png yaml"
+[ "$TARGETS" = "all" ] && TARGETS="$LIGHT yaml"
 command -v clang++ >/dev/null || { echo "fuzz.sh: clang++ not found (scripts/install-deps.sh installs clang)" >&2; exit 2; }
 LAUNCHER=()
 if command -v ccache >/dev/null 2>&1; then LAUNCHER=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache); fi
@@ -32,6 +32,7 @@ echo "fuzz.sh: built $(echo $TARGETS | wc -w) harness(es) in $(( $(date +%s) - b
 seeds() {  # seed files of a harness besides its regression corpus
   case "$1" in
     log) ls "$ROOT"/datasets/logs/*.lcmlog 2>/dev/null | head -2 ;;
+    pcd) echo "$ROOT/datasets/clouds/cup.pcd" ;;
   esac
 }
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:allocator_may_return_null=1}"
