@@ -13,6 +13,34 @@ endif()
 option(ROPECAGE_BUILD_TESTS "Build the gtest binaries" ON)
 option(ROPECAGE_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
 option(ROPECAGE_BUILD_LCM "Build the LCM message types, transport and pipeline stages" ON)
+option(ROPECAGE_FUZZ "Build the libFuzzer harnesses of fuzz/ (needs clang: CXX=clang++)" OFF)
+option(ROPECAGE_SANITIZE "Build with ASan + UBSan (-O1 -g); the CGAL-heavy translation units stay uninstrumented" OFF)
+
+# Sanitizers (ROPECAGE_SANITIZE) and coverage for libFuzzer (ROPECAGE_FUZZ):
+# every translation unit of the project except the CGAL-heavy ones listed in
+# ROPECAGE_UNINSTRUMENTED (template-heavy, no input parsing: under ASan
+# repair.cpp alone compiled for more than 11 minutes), see FUZZING.md.
+set(ROPECAGE_UNINSTRUMENTED modules/core/src/repair.cpp modules/reconstruct/src/cgal_ops.cpp
+    modules/sensing/src/raycast.cpp)
+if(ROPECAGE_FUZZ AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "ROPECAGE_FUZZ needs clang: configure with CC=clang CXX=clang++ (scripts/fuzz.sh does)")
+endif()
+if(ROPECAGE_SANITIZE OR ROPECAGE_FUZZ)
+  set(_rc_san -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  if(ROPECAGE_FUZZ)
+    list(APPEND _rc_san -fsanitize=fuzzer-no-link)
+  endif()
+  # Under ASan, Eigen's Memory.h turns EIGEN_MALLOC_ALREADY_ALIGNED off and
+  # uses its "handmade" aligned malloc, while the prebuilt PCL (not
+  # instrumented) uses plain malloc: a pcl::PointCloud allocated on one side
+  # and freed on the other was reported as a heap-buffer-overflow / bad free
+  # (test_pipeline's reconstruction tests). The prebuilt libraries already
+  # rely on the sanitizer's malloc being 16-byte aligned, so say so everywhere.
+  # (FUZZING.md: not yet re-verified with a full instrumented rebuild.)
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
+  add_compile_options(${_rc_san} -O1 -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CGAL REQUIRED)
@@ -74,6 +102,9 @@ add_subdirectory(pipeline)
 if(ROPECAGE_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
+if(ROPECAGE_BUILD_TESTS OR ROPECAGE_FUZZ)
+  add_subdirectory(fuzz)  # replayed regression corpus (ctest -L fuzz); libFuzzer binaries with ROPECAGE_FUZZ
+endif()
 if(ROPECAGE_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
@@ -81,5 +112,13 @@ if(ROPECAGE_BUILD_TESTS)
   add_subdirectory(tests/sdk)  # the out-of-tree plugin of examples/plugin built against a staged install (ctest -R sdk)
 endif()
 
+if(ROPECAGE_SANITIZE OR ROPECAGE_FUZZ)
+  foreach(_src ${ROPECAGE_UNINSTRUMENTED})
+    get_filename_component(_dir ${_src} DIRECTORY)
+    get_filename_component(_dir ${_dir} DIRECTORY)  # the module directory that adds the target
+    set_source_files_properties(${PROJECT_SOURCE_DIR}/${_src} DIRECTORY ${PROJECT_SOURCE_DIR}/${_dir}
+                                PROPERTIES COMPILE_OPTIONS "-fno-sanitize=all;-O2")
+  endforeach()
+endif()
 ropecage_executables_need_plugins(${PROJECT_SOURCE_DIR})
 include(ropecageInstall)

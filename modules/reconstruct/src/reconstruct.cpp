@@ -29,7 +29,8 @@ void validateOptions(const ReconstructOptions& o) {
   if (!(o.trim.max_distance_spacing >= 0) || !std::isfinite(o.trim.max_distance_spacing))
     fail("trim.max_distance_spacing must be >= 0");
   if (!std::isfinite(o.cut.offset)) fail("cut.offset must be finite");
-  if (o.repair.max_hole_edges < 3) fail("repair.max_hole_edges must be >= 3");
+  if (o.repair.max_hole_edges < 3 || o.repair.max_hole_edges > 1000000)
+    fail("repair.max_hole_edges must be in [3, 1000000] (got " + std::to_string(o.repair.max_hole_edges) + ")");
   if (o.wrap.mode != "fallback" && o.wrap.mode != "always" && o.wrap.mode != "never")
     fail("wrap.mode must be fallback, always or never (got '" + o.wrap.mode + "')");
   if (!(o.wrap.alpha_spacing > 0) || !std::isfinite(o.wrap.alpha_spacing)) fail("wrap.alpha_spacing must be > 0");
