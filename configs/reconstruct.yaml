@@ -34,7 +34,7 @@ plane:                       # support plane by RANSAC (pcl::SACSegmentation) on
   max_angle_deg: 30          # with cloud.up given: only planes whose normal is within this angle of it; 90 = any; (0, 90]
   min_inliers: 200           # a candidate plane needs at least this many inliers; >= 3
   min_inlier_fraction: 0.0   # ... and at least this fraction of the points (0 = no such limit); [0, 1]
-  max_planes: 4              # candidates: the largest planes, extracted one after the other; >= 1
+  max_planes: 4              # candidates: the largest planes, extracted one after the other; in [1, 64]
   search_leaf: 0.01          # RANSAC on a voxel-grid copy with this leaf (m), inliers counted in the full cloud; 0 = full cloud
   contact_height: 0.03       # an object stands on a plane when its lowest point is within this height of it (m); > 0
   min_support_ratio: 1.5     # ... and the plane's footprint is this many times as wide as the object (in-plane bbox diagonals); >= 0

@@ -628,7 +628,7 @@ void validateOptions(const CloudOptions& o) {
   if (!(o.plane.max_angle_deg > 0 && o.plane.max_angle_deg <= 90)) fail("plane.max_angle_deg must be in (0, 90]");
   if (o.plane.min_inliers < 3) fail("plane.min_inliers must be >= 3");
   if (!(o.plane.min_inlier_fraction >= 0 && o.plane.min_inlier_fraction <= 1)) fail("plane.min_inlier_fraction must be in [0, 1]");
-  if (o.plane.max_planes < 1) fail("plane.max_planes must be >= 1");
+  in(o.plane.max_planes, 1, 64, "plane.max_planes");
   if (!(o.plane.search_leaf >= 0) || !std::isfinite(o.plane.search_leaf)) fail("plane.search_leaf must be >= 0");
   if (!(o.plane.contact_height > 0) || !std::isfinite(o.plane.contact_height)) fail("plane.contact_height must be > 0");
   if (!(o.plane.max_below_fraction >= 0 && o.plane.max_below_fraction <= 1)) fail("plane.max_below_fraction must be in [0, 1]");

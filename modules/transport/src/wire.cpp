@@ -2,6 +2,7 @@
 // decoders run, and the decoded values checked after (wire.hpp).
 #include "ropecage/transport/wire.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -14,7 +15,7 @@ const WireLimits& L = kWireLimits;
 // Minimum encoded sizes of the nested elements of variable-length arrays
 // (every array empty, every string "" = 4-byte length + NUL).
 constexpr std::uint64_t kStringMin = 5;
-constexpr std::uint64_t kRingMin = 4 + 4 + 3 * 8 + 2 * kStringMin + 4 + 1 + 1 + 8 + 2 + 16 + 8 + kStringMin;
+constexpr std::uint64_t kRingMin = 4 + 4 + 3 * 8 + 2 * kStringMin + 4 + 4 + 1 + 1 + 8 + 2 + 16 + 8 + kStringMin;
 constexpr std::uint64_t kGraspMin = 3 * 4 + (3 + 4 + 6 + 3) * 8 + 8 + 1 + 2 * kStringMin;
 
 /// A cursor over the encoded bytes; the first failure is kept in `error`
@@ -108,7 +109,8 @@ bool walkMesh(Walker& w, const std::string& f) {
   std::int32_t nv = 0, nt = 0;
   return walkHeader(w, f + ".header") && w.count(&nv, 24, f + ".num_vertices") && w.skip(U(nv) * 24, f + ".vertices") &&
          w.count(&nt, 12, f + ".num_triangles") && w.skip(U(nt) * 12, f + ".triangles") &&
-         w.skip(24 + 8 + 1, f + ".up/ground_height/valid") && w.str(f + ".validation_summary") && w.skip(4, f + ".genus");
+         w.skip(24 + 8 + 1, f + ".up/ground_height/valid") && w.str(f + ".validation_summary") &&
+         w.skip(4 + 4 + 4, f + ".genus/object_id/num_objects");
 }
 
 bool walkRing(Walker& w, const std::string& f) {
@@ -116,7 +118,7 @@ bool walkRing(Walker& w, const std::string& f) {
   // points, normals 24 each; on_vertex 4; on_edge 8; on_t 8 per point.
   return w.skip(4, f + ".component") && w.count(&n, 24 + 24 + 4 + 8 + 8, f + ".num_points") &&
          w.skip(U(n) * 68, f + ".points..on_t") && w.skip(24, f + ".length/initial_length/isovalue") &&
-         w.str(f + ".cage") && w.str(f + ".cage_reason") && w.skip(4 + 1 + 1 + 8 + 2 + 16 + 8, f + ".rank..residual") &&
+         w.str(f + ".cage") && w.str(f + ".cage_reason") && w.skip(4 + 4 + 1 + 1 + 8 + 2 + 16 + 8, f + ".rank..residual") &&
          w.str(f + ".details_json");
 }
 
@@ -169,6 +171,9 @@ std::string meshCheck(const ropecage::mesh_t& m, const std::string& f) {
       if (m.triangles[i].size() != 3) e = f + ".triangles[" + std::to_string(i) + "] does not have 3 corners";
   if (e.empty() && !allFinite(m.up)) e = f + ".up is not finite";
   if (e.empty() && !finite(m.ground_height)) e = f + ".ground_height is not finite";
+  if (e.empty() && (m.num_objects < 1 || m.num_objects > L.max_objects || m.object_id < 0 || m.object_id >= m.num_objects))
+    e = f + ".object_id = " + std::to_string(m.object_id) + " of num_objects = " + std::to_string(m.num_objects) +
+        " (need 0 <= object_id < num_objects <= " + std::to_string(L.max_objects) + ")";
   return e;
 }
 
@@ -187,6 +192,7 @@ std::string ringCheck(const ropecage::ring_t& r, const std::string& f) {
     return f + ".length/initial_length/isovalue is not finite";
   if (!finite(r.escape_margin) || !allFinite(r.side_width) || !finite(r.residual))
     return f + ".escape_margin/side_width/residual is not finite";
+  if (r.alternate_of < -1) return f + ".alternate_of = " + std::to_string(r.alternate_of) + " (must be >= -1)";
   return "";
 }
 
@@ -261,7 +267,7 @@ std::string checkEncoded(const std::uint8_t* d, std::size_t n, const ropecage::g
     if (!(walkHeader(w, "grasp_set_t.header") && w.count(&ng, kGraspMin, "grasp_set_t.num_grasps"))) return false;
     for (std::int32_t i = 0; i < ng; ++i)
       if (!walkGrasp(w, idx("grasp_set_t.grasps", i))) return false;
-    return w.str("grasp_set_t.status");
+    return w.skip(4, "grasp_set_t.object_id") && w.str("grasp_set_t.status");
   });
 }
 
@@ -269,7 +275,7 @@ std::string checkEncoded(const std::uint8_t* d, std::size_t n, const ropecage::s
   return top(d, n, "stage_status_t", ropecage::stage_status_t::getHash(), [](Walker& w) {
     return walkHeader(w, "stage_status_t.header") && w.str("stage_status_t.stage") &&
            w.skip(8 + 1, "stage_status_t.input_seq/ok") && w.str("stage_status_t.reason") &&
-           w.skip(8, "stage_status_t.latency_ms");
+           w.skip(8 + 4 + 4, "stage_status_t.latency_ms/object_id/num_objects");
   });
 }
 
@@ -327,11 +333,18 @@ std::string checkDecoded(const ropecage::grasp_set_t& m) {
   std::string e = sizeIs("grasp_set_t.grasps", m.grasps.size(), m.num_grasps, "num_grasps");
   for (std::size_t i = 0; i < m.grasps.size() && e.empty(); ++i)
     e = graspCheck(m.grasps[i], idx("grasp_set_t.grasps", i));
+  if (e.empty() && (m.object_id < -1 || m.object_id >= L.max_objects))
+    e = "grasp_set_t.object_id = " + std::to_string(m.object_id) + " (must be in [-1, " + std::to_string(L.max_objects) + "))";
   return e;
 }
 
 std::string checkDecoded(const ropecage::stage_status_t& m) {
   if (!finite(m.latency_ms)) return "stage_status_t.latency_ms is not finite";
+  if (m.num_objects < 0 || m.num_objects > L.max_objects || m.object_id < -1 ||
+      (m.object_id >= 0 && m.object_id >= std::max(m.num_objects, 1)))
+    return "stage_status_t.object_id = " + std::to_string(m.object_id) + " of num_objects = " +
+           std::to_string(m.num_objects) + " (need -1 <= object_id < num_objects <= " + std::to_string(L.max_objects) +
+           ")";
   return "";
 }
 

@@ -53,6 +53,8 @@ ropecage::mesh_t tetra() {
   m.up[2] = 1;
   m.valid = true;
   m.validation_summary = "ok";
+  m.object_id = 0;
+  m.num_objects = 1;
   return m;
 }
 
@@ -64,6 +66,8 @@ ropecage::stage_status_t status() {
   s.ok = false;
   s.reason = "bad";
   s.latency_ms = 1.5;
+  s.object_id = -1;
+  s.num_objects = 0;
   return s;
 }
 
@@ -78,6 +82,7 @@ ropecage::ring_t ring() {
   r.on_t = {0, 0};
   r.cage = "waist";
   r.rank = 0;
+  r.alternate_of = -1;
   r.escape_margin = r.side_width[0] = r.side_width[1] = r.residual = -1;
   r.details_json = "{}";
   return r;
@@ -91,6 +96,7 @@ ropecage::grasp_set_t graspSet() {
   g.grasps[0].quaternion[0] = 1;
   g.grasps[0].accepted = true;
   g.status = "1 accepted of 1";
+  g.object_id = 0;
   return g;
 }
 
@@ -174,7 +180,7 @@ TEST(Wire, OverClaimingCountsAndStringLengthsNameTheField) {
   putInt32(r, r.size() - 4, 100000000);
   EXPECT_EQ(check<ropecage::ring_set_t>(r), "ring_set_t.num_rings: 100000000 exceeds the limit of 67108864");
   putInt32(r, r.size() - 4, 1000000);
-  EXPECT_NE(check<ropecage::ring_set_t>(r).find("ring_set_t.num_rings: 1000000 needs 87000000 bytes"),
+  EXPECT_NE(check<ropecage::ring_set_t>(r).find("ring_set_t.num_rings: 1000000 needs 91000000 bytes"),
             std::string::npos)
       << check<ropecage::ring_set_t>(r);
 

@@ -38,6 +38,7 @@ struct WireLimits {
   std::int64_t max_message_bytes = std::int64_t{1} << 30;  ///< 1 GiB: more is not a ropecage message
   std::int64_t max_string_bytes = std::int64_t{1} << 24;   ///< 16 MiB per string (details_json included)
   std::int64_t max_elements = std::int64_t{1} << 26;       ///< per array count (pixels, points, vertices, rings)
+  std::int32_t max_objects = 10000;                        ///< objects of one frame (mesh_t, stage_status_t num_objects)
 };
 inline constexpr WireLimits kWireLimits{};
 
