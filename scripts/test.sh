@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # The README's test command: installs dependencies, builds in Release and runs every test,
 # then fuzzes each LCM decoder and the log framing for FUZZ_SECONDS (default 20) per harness
-# (scripts/fuzz.sh, clang; FUZZING.md; RC_SKIP_FUZZ=1 skips it).
+# (scripts/fuzz.sh, clang; FUZZING.md; RC_SKIP_FUZZ=1 skips it), and runs the checked
+# decoding's tests and the LCM/log/mesh regression corpus under ASan + UBSan
+# (scripts/sanitize.sh, ~4 min; RC_SKIP_SANITIZE=1 skips it).
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD_DIR="${BUILD_DIR:-$ROOT/build}"
@@ -10,4 +12,7 @@ BUILD_DIR="${BUILD_DIR:-$ROOT/build}"
 ctest --test-dir "$BUILD_DIR" --output-on-failure -j"${JOBS:-2}" --timeout 900
 if [ "${RC_SKIP_FUZZ:-0}" != 1 ]; then
   FUZZ_SECONDS="${FUZZ_SECONDS:-20}" "$ROOT/scripts/fuzz.sh"
+fi
+if [ "${RC_SKIP_SANITIZE:-0}" != 1 ]; then
+  "$ROOT/scripts/sanitize.sh"
 fi
