@@ -497,22 +497,27 @@ void fillMissingDepth(ObjectCloud& o, const Cloud::Ptr& merged, const std::vecto
     closed = morph(morph(mask, true), false);
     for (std::size_t c = 0; c < count.size(); ++c) closed[c] = closed[c] || mask[c];
   }
+  // The cells connected to the grid's border through cells not `blocked` (4-neighbour flood fill).
+  auto outsideOf = [&](const auto& blocked) {
+    std::vector<char> out(count.size(), 0);
+    std::vector<std::size_t> stack;
+    for (int x = 0; x < W; ++x) stack.push_back(x), stack.push_back(static_cast<std::size_t>(H - 1) * W + x);
+    for (int y = 0; y < H; ++y) stack.push_back(static_cast<std::size_t>(y) * W), stack.push_back(static_cast<std::size_t>(y) * W + W - 1);
+    while (!stack.empty()) {
+      const std::size_t c = stack.back();
+      stack.pop_back();
+      if (out[c] || blocked(c)) continue;
+      out[c] = 1;
+      const int x = static_cast<int>(c % W), y = static_cast<int>(c / W);
+      if (x > 0) stack.push_back(c - 1);
+      if (x + 1 < W) stack.push_back(c + 1);
+      if (y > 0) stack.push_back(c - W);
+      if (y + 1 < H) stack.push_back(c + W);
+    }
+    return out;
+  };
   // Outside: the cells outside the closed silhouette connected to the border.
-  std::vector<char> outside(count.size(), 0);
-  std::vector<std::size_t> stack;
-  for (int x = 0; x < W; ++x) stack.push_back(x), stack.push_back(static_cast<std::size_t>(H - 1) * W + x);
-  for (int y = 0; y < H; ++y) stack.push_back(static_cast<std::size_t>(y) * W), stack.push_back(static_cast<std::size_t>(y) * W + W - 1);
-  while (!stack.empty()) {
-    const std::size_t c = stack.back();
-    stack.pop_back();
-    if (outside[c] || closed[c]) continue;
-    outside[c] = 1;
-    const int x = static_cast<int>(c % W), y = static_cast<int>(c / W);
-    if (x > 0) stack.push_back(c - 1);
-    if (x + 1 < W) stack.push_back(c + 1);
-    if (y > 0) stack.push_back(c - W);
-    if (y + 1 < H) stack.push_back(c + W);
-  }
+  const std::vector<char> outside = outsideOf([&](std::size_t c) { return closed[c] != 0; });
   // What the sensor saw in the hole cells: anything of the scene farther than the object there.
   std::vector<char> seen_behind(count.size(), 0);
   std::vector<char> hole(count.size(), 0);
@@ -566,22 +571,10 @@ void fillMissingDepth(ObjectCloud& o, const Cloud::Ptr& merged, const std::vecto
   // Holes the sensor saw through: enclosed holes of the silhouette itself (not openings the closing
   // made: a notch of the outline showing the floor is no hole), with something farther seen in at
   // least kMinCells of their cells.
-  std::vector<char> outside0(count.size(), 0);
-  for (int x = 0; x < W; ++x) stack.push_back(x), stack.push_back(static_cast<std::size_t>(H - 1) * W + x);
-  for (int y = 0; y < H; ++y) stack.push_back(static_cast<std::size_t>(y) * W), stack.push_back(static_cast<std::size_t>(y) * W + W - 1);
-  while (!stack.empty()) {
-    const std::size_t c = stack.back();
-    stack.pop_back();
-    if (outside0[c] || count[c]) continue;
-    outside0[c] = 1;
-    const int x = static_cast<int>(c % W), y = static_cast<int>(c / W);
-    if (x > 0) stack.push_back(c - 1);
-    if (x + 1 < W) stack.push_back(c + 1);
-    if (y > 0) stack.push_back(c - W);
-    if (y + 1 < H) stack.push_back(c + W);
-  }
+  const std::vector<char> outside0 = outsideOf([&](std::size_t c) { return count[c] != 0; });
   constexpr int kMinCells = 4;
   std::vector<char> done(count.size(), 0);
+  std::vector<std::size_t> stack;
   int holes = 0;
   for (std::size_t c0 = 0; c0 < count.size(); ++c0) {
     if (!hole[c0] || !seen_behind[c0] || outside0[c0] || done[c0]) continue;
