@@ -8,8 +8,8 @@
 # uncaught exception (the input is kept in $FUZZ_BUILD_DIR/artifacts/<name>/).
 #   FUZZ_SECONDS   seconds per harness (default 25)
 #   FUZZ_TARGETS   harness names (default: every LCM type, the log, mesh, depth_png — the last two need
-#                  core and sensing built with clang, ~8 min cold here; "all" adds pcd (an open finding,
-#                  fuzz/findings/pcd/, FUZZING.md) and yaml, which needs every library)
+#                  core and sensing built with clang, ~8 min cold here; "all" adds pcd (PCL's own parser: its findings are triaged, not CI failures;
+#                  FUZZING.md) and yaml, which needs every library)
 #   JOBS           build jobs (default 2)
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"

@@ -199,6 +199,14 @@ void checkPcd(const std::string& path) {
   if (data == "ascii" && points * values > remaining)
     bad(0, "POINTS " + std::to_string(points) + " need at least " + std::to_string(points * values) +
                " bytes of ascii data, the file holds " + std::to_string(remaining));
+  // PCL 1.13 reads the first line of a binary body as one more header line
+  // when it starts with a header keyword; a body beginning "FIELDS" made it
+  // append a 10^14-byte string and crash (fuzz/regress/pcd). No float data a
+  // sensor writes starts with these bytes in practice.
+  if (data != "ascii")
+    for (const char* kw : {"VERSION", "FIELDS", "SIZE", "TYPE", "COUNT", "WIDTH", "HEIGHT", "VIEWPOINT", "POINTS", "DATA"})
+      if (bytes.compare(pos, std::strlen(kw), kw) == 0)
+        bad(0, "the " + data + " data begins with the header keyword " + kw + " (PCL would read it as a header line)");
   if (data == "binary") {
     if (remaining < points * step)
       bad(0, "binary data holds " + std::to_string(remaining) + " bytes, the header needs " + std::to_string(points * step));

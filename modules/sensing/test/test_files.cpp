@@ -192,6 +192,8 @@ TEST(ImportCloud, CorruptPcdNamesTheFile) {
                                    std::string("\x04\0\0\0\x80\x4f\x12\0", 8) + std::string(4, '\0'),
        "binary_compressed data claims 1200000 bytes from 4 compressed"},
       {"cr_line.pcd", "\r\n" + binary_header + std::string(36, '\0'), "line 1: header line starts with a space, tab or CR"},
+      {"fields_in_body.pcd", binary_header + "FIELDS" + std::string(30, '\0'),
+       "the binary data begins with the header keyword FIELDS (PCL would read it as a header line)"},
       {"bad_viewpoint.pcd", std::string(kPcdHeader) + "VIEWPOINT 0 0 0 1 0\nPOINTS 3\nDATA ascii\n0 0 1\n1 0 1\n0 1 1\n", "VIEWPOINT needs 7 numbers"},
   };
   for (const auto& k : cases) {
