@@ -438,4 +438,9 @@ TEST(BackProject, PinholeModelAndBadFrames) {
   f.depth.push_back(0);
   f.depth_scale = 0;
   expectInputError([&] { backProject(f, "frame 9"); }, {"frame 9: depth_scale must be > 0"});
+  f.depth_scale = 0.001;
+  // Issue 13: a frame that decodes cleanly but would scatter its points kilometres away.
+  f.intrinsics = Intrinsics{4, 3, 0.01, 4, 1.5, 1.0};
+  expectInputError([&] { backProject(f, "frame 9"); },
+                   {"frame 9: field of view wider than 170 degrees (fx 0.01, fy 4 for 4x3 pixels): not a pinhole depth camera"});
 }

@@ -15,6 +15,7 @@
 // them to and from LCM messages) without linking the sensing library.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <optional>
@@ -40,8 +41,11 @@ struct Intrinsics {
   double cx = 319.5;  ///< principal point x, pixels
   double cy = 239.5;  ///< principal point y, pixels
 
+  /// tan(85°): the widest half field of view accepted.
+  static constexpr double kMaxTanHalfFov = 11.430052302761343;
   /// Throws core::InputError (prefixed with `what`) unless width, height > 0,
-  /// fx, fy > 0 and every value is finite.
+  /// fx, fy > 0, every value is finite and the field of view (from the
+  /// principal point to the farther image edge) is at most 85° each way.
   void validate(const std::string& what = "intrinsics") const {
     std::ostringstream msg;
     if (width <= 0 || height <= 0)
@@ -50,6 +54,11 @@ struct Intrinsics {
       msg << "non-finite intrinsics";
     else if (!(fx > 0 && fy > 0))
       msg << "focal lengths must be positive (fx " << fx << ", fy " << fy << ")";
+    else if (std::max(std::abs(cx), std::abs(width - cx)) > kMaxTanHalfFov * fx ||
+             std::max(std::abs(cy), std::abs(height - cy)) > kMaxTanHalfFov * fy)
+      // A tiny focal length throws the points kilometres away, and every later step pays for it.
+      msg << "field of view wider than 170 degrees (fx " << fx << ", fy " << fy << " for " << width << "x" << height
+          << " pixels): not a pinhole depth camera";
     else
       return;
     throw core::InputError(what + ": " + msg.str());
