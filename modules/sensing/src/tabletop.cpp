@@ -468,30 +468,23 @@ void fillMissingDepth(ObjectCloud& o, const Cloud::Ptr& merged, const std::vecto
   constexpr int kClose = 3;
   std::vector<char> closed(count.size(), 0);
   {
-    auto morph = [&](const std::vector<char>& in, bool dilate) {
-      std::vector<char> tmp(in.size(), 0), out(in.size(), 0);
+    // One 1-D pass of a (2·kClose + 1)-cell max (dilate) or min (erode) filter, along x or y;
+    // cells beyond the grid count as empty for a dilation and as full for an erosion.
+    auto pass = [&](const std::vector<char>& in, bool dilate, bool along_x) {
+      std::vector<char> out(in.size(), 0);
       for (int y = 0; y < H; ++y)
         for (int x = 0; x < W; ++x) {
           bool any = !dilate;
           for (int d = -kClose; d <= kClose; ++d) {
-            const int xx = x + d;
-            const bool v = xx >= 0 && xx < W ? in[static_cast<std::size_t>(y) * W + xx] != 0 : !dilate;
-            any = dilate ? (any || v) : (any && v);
-          }
-          tmp[static_cast<std::size_t>(y) * W + x] = any;
-        }
-      for (int y = 0; y < H; ++y)
-        for (int x = 0; x < W; ++x) {
-          bool any = !dilate;
-          for (int d = -kClose; d <= kClose; ++d) {
-            const int yy = y + d;
-            const bool v = yy >= 0 && yy < H ? tmp[static_cast<std::size_t>(yy) * W + x] != 0 : !dilate;
+            const int xx = along_x ? x + d : x, yy = along_x ? y : y + d;
+            const bool v = xx >= 0 && xx < W && yy >= 0 && yy < H ? in[static_cast<std::size_t>(yy) * W + xx] != 0 : !dilate;
             any = dilate ? (any || v) : (any && v);
           }
           out[static_cast<std::size_t>(y) * W + x] = any;
         }
       return out;
     };
+    auto morph = [&](const std::vector<char>& in, bool dilate) { return pass(pass(in, dilate, true), dilate, false); };
     std::vector<char> mask(count.size(), 0);
     for (std::size_t c = 0; c < count.size(); ++c) mask[c] = count[c] > 0;
     closed = morph(morph(mask, true), false);
