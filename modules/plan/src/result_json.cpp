@@ -320,7 +320,7 @@ json resultJson(const PlanReport& r, const PlanConfig& config) {
     c["rings"] = rs;
     json t = json::object();
     for (const auto& s : pl.timings.steps) t[s.first] = s.second;
-    t["total"] = pl.timings.total();
+    t["total"] = pl.wall_ms > 0 ? pl.wall_ms : pl.timings.total();  // steps overlap on 2+ threads
     if (cp.grasps_planned) {
       json gs = json::array();
       for (const auto& g : cp.grasps.grasps) gs.push_back(graspJson(g));

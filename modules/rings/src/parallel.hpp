@@ -1,11 +1,20 @@
 // Private helper: run fn(i, worker) for i in [0, n) on up to `threads`
-// std::threads (work handed out one index at a time). Results must go to
+// threads (work handed out one index at a time). Results must go to
 // per-index slots so that they do not depend on the number of threads.
+//
+// The threads are a process-wide pool kept between calls (parallel.cpp):
+// the stretching hands out waves of two rings about a hundred times per
+// mesh, and starting a std::thread for each wave cost more than the second
+// core gave back (knot1: 14.8 ms stretching on 2 threads, 10.1 ms on 1). A
+// call made while the pool is busy (another planner in another thread, or a
+// parallelFor inside a parallelFor) runs on the calling thread alone: same
+// result, no waiting.
 #pragma once
 
 #include <algorithm>
 #include <atomic>
 #include <exception>
+#include <functional>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -18,13 +27,18 @@ inline int resolveThreads(int requested) {
   return hw > 0 ? static_cast<int>(hw) : 1;
 }
 
+/// Runs job(worker) for worker in [0, workers) at once: worker 0 on the
+/// calling thread, the others on pool threads. Returns false, having run
+/// nothing, when the pool is busy.
+bool runOnPool(int workers, const std::function<void(int)>& job);
+
 template <class F>
 void parallelFor(int n, int threads, F&& fn) {
   const int workers = std::max(1, std::min(threads, n));
-  if (workers <= 1) {
+  auto serial = [&] {
     for (int i = 0; i < n; ++i) fn(i, 0);
-    return;
-  }
+  };
+  if (workers <= 1) return serial();
   std::atomic<int> next{0};
   std::exception_ptr error;
   std::mutex error_mutex;
@@ -42,11 +56,24 @@ void parallelFor(int n, int threads, F&& fn) {
       }
     }
   };
-  std::vector<std::thread> pool;
-  for (int w = 1; w < workers; ++w) pool.emplace_back(run, w);
-  run(0);
-  for (auto& t : pool) t.join();
+  if (!runOnPool(workers, run)) return serial();
   if (error) std::rethrow_exception(error);
+}
+
+/// a() and b() at the same time when threads > 1 (b on a pool thread), else
+/// one after the other. The first exception (a's before b's) is rethrown.
+template <class A, class B>
+void concurrently(int threads, A&& a, B&& b) {
+  std::exception_ptr ea, eb;
+  parallelFor(2, threads, [&](int i, int) {
+    try {
+      i == 0 ? a() : b();
+    } catch (...) {
+      (i == 0 ? ea : eb) = std::current_exception();
+    }
+  });
+  if (ea) std::rethrow_exception(ea);
+  if (eb) std::rethrow_exception(eb);
 }
 
 }  // namespace ropecage::rings::detail

@@ -167,35 +167,50 @@ struct Stage {
 
 std::vector<detail::Candidate> initialAndStretched(const Stage& in, const PlannerOptions& o,
                                                    const std::vector<double>& isovalues, double g_max, int threads,
-                                                   topology::HomologyBasis* basis, int* iso_rings,
+                                                   topology::HomologyBasis* basis, bool have_basis, int* iso_rings,
                                                    int* homology_rings, detail::StepStats& st, core::Timings& t,
                                                    core::Progress* progress) {
   const double diag = in.mesh.bbox().diagonal();
-  core::Stopwatch sw;
-  const IsoLoopSet iso = extractIsoLoopSet(in.mesh, in.field, isovalues);
-  const std::vector<char> keep = loopsToStretch(iso, o.isovalues, g_max);
-  *iso_rings = static_cast<int>(std::count(keep.begin(), keep.end(), 1));
-  t.add("isocurves", sw.elapsedMs());
-
-  sw.reset();
-  topology::HomologyOptions ho;
-  ho.push_fraction = o.homology.push_fraction;
-  *basis = topology::computeHomology(in.mesh, in.root, ho);
+  // The isocurves (thread a) and the homology loops (thread b) do not depend
+  // on each other: run at the same time, each timed on its own.
+  IsoLoopSet iso;
+  std::vector<char> keep;
   std::vector<topology::LinkedLoop> linked;
-  if (o.homology.enabled) {
-    topology::LoopSearchOptions lo;
-    lo.max_classes = o.homology.classes_per_genus * basis->genus;
-    lo.per_class = o.homology.loops_per_class;
-    lo.max_linking = o.homology.max_linking;
-    lo.cover_radius = o.homology.root_spacing * diag;
-    lo.max_roots = std::min(o.homology.roots,
-                            std::max(2, static_cast<int>(o.homology.root_budget / std::max(1, in.mesh.numVertices()))));
-    lo.roots = in.critical;
-    linked = topology::shortLinkedLoops(in.mesh, *basis, lo);
-  }
+  double iso_ms = 0, homology_ms = 0;
+  detail::concurrently(
+      threads,
+      [&] {
+        core::Stopwatch sw;
+        iso = extractIsoLoopSet(in.mesh, in.field, isovalues);
+        keep = loopsToStretch(iso, o.isovalues, g_max);
+        iso_ms = sw.elapsedMs();
+      },
+      [&] {
+        core::Stopwatch sw;
+        if (!have_basis) {
+          topology::HomologyOptions ho;
+          ho.push_fraction = o.homology.push_fraction;
+          *basis = topology::computeHomology(in.mesh, in.root, ho);
+        }
+        if (o.homology.enabled) {
+          topology::LoopSearchOptions lo;
+          lo.max_classes = o.homology.classes_per_genus * basis->genus;
+          lo.per_class = o.homology.loops_per_class;
+          lo.max_linking = o.homology.max_linking;
+          lo.cover_radius = o.homology.root_spacing * diag;
+          lo.max_roots = std::min(
+              o.homology.roots, std::max(2, static_cast<int>(o.homology.root_budget / std::max(1, in.mesh.numVertices()))));
+          lo.roots = in.critical;
+          linked = topology::shortLinkedLoops(in.mesh, *basis, lo);
+        }
+        homology_ms = sw.elapsedMs();
+      });
+  *iso_rings = static_cast<int>(std::count(keep.begin(), keep.end(), 1));
+  t.add("isocurves", iso_ms);
+  core::Stopwatch sw;
   const std::vector<detail::InitialRing> initial = initialRings(in.mesh, iso, keep, linked);
   *homology_rings = static_cast<int>(initial.size()) - *iso_rings;
-  t.add("homology", sw.elapsedMs());
+  t.add("homology", homology_ms + sw.elapsedMs());
 
   sw.reset();
   std::unique_ptr<core::Progress> stretch_progress;
@@ -303,6 +318,7 @@ std::vector<double> liftField(const SurfaceMesh& fine, const SimplifiedMesh& s, 
 
 PlanResult planRings(const SurfaceMesh& mesh, const Vec3& up, const PlannerOptions& o) {
   validateOptions(o);
+  const core::Stopwatch wall;
   PlanResult r;
   const double diag = mesh.bbox().diagonal();
   const int threads = detail::resolveThreads(o.threads);
@@ -373,7 +389,7 @@ PlanResult planRings(const SurfaceMesh& mesh, const Vec3& up, const PlannerOptio
       if (s.mesh.position(c).dot(up_unit) < s.mesh.position(root).dot(up_unit)) root = c;
     topology::HomologyBasis coarse_basis;
     rings = initialAndStretched({s.mesh, fc.values, critical, root}, o, r.isovalues, fc.max_value, threads,
-                                &coarse_basis, &r.initial_rings, &r.homology_rings, st, r.timings, progress.get());
+                                &coarse_basis, false, &r.initial_rings, &r.homology_rings, st, r.timings, progress.get());
     sw.reset();
     std::vector<int> descents;
     std::vector<char> stable;
@@ -387,20 +403,38 @@ PlanResult planRings(const SurfaceMesh& mesh, const Vec3& up, const PlannerOptio
     r.homology = topology::computeHomology(mesh, lowestVertex(mesh, up_unit), ho);
     r.timings.add("homology", sw.elapsedMs());
   } else {
-    step("field");
-    r.field = topology::computeField(mesh, up, o.field);
-    r.timings.add("field", sw.elapsedMs());
-    sw.reset();
-    step("flooding");
-    r.flood = topology::floodCriticalPoints(mesh, r.field.values, r.field.sources);
-    r.timings.add("flooding", sw.elapsedMs());
+    // The field and flooding (thread a) and the homology basis (thread b,
+    // a tree from the lowest vertex) do not depend on each other.
+    step("field, flooding and homology basis");
+    double field_ms = 0, flood_ms = 0, basis_ms = 0;
+    detail::concurrently(
+        threads,
+        [&] {
+          core::Stopwatch w;
+          r.field = topology::computeField(mesh, up, o.field);
+          field_ms = w.elapsedMs();
+          w.reset();
+          r.flood = topology::floodCriticalPoints(mesh, r.field.values, r.field.sources);
+          flood_ms = w.elapsedMs();
+        },
+        [&] {
+          core::Stopwatch w;
+          topology::HomologyOptions ho;
+          ho.push_fraction = o.homology.push_fraction;
+          r.homology = topology::computeHomology(mesh, lowestVertex(mesh, up_unit), ho);
+          basis_ms = w.elapsedMs();
+        });
+    r.timings.add("field", field_ms);
+    r.timings.add("flooding", flood_ms);
     std::vector<double> crit;
     for (const auto& c : r.flood.points) crit.push_back(c.value);
     r.isovalues = ringIsovalues(o.isovalues, r.field.max_value, crit, o.missed_branches);
     step("isocurves, homology and stretching");
+    core::Timings inner;
     rings = initialAndStretched({mesh, r.field.values, splitsAndMerges(r.flood), lowestVertex(mesh, up_unit)}, o,
-                                r.isovalues, r.field.max_value, threads, &r.homology, &r.initial_rings,
-                                &r.homology_rings, st, r.timings, progress.get());
+                                r.isovalues, r.field.max_value, threads, &r.homology, true, &r.initial_rings,
+                                &r.homology_rings, st, inner, progress.get());
+    for (const auto& [name, ms] : inner.steps) r.timings.add(name, name == "homology" ? ms + basis_ms : ms);
   }
 
   sw.reset();
@@ -423,6 +457,7 @@ PlanResult planRings(const SurfaceMesh& mesh, const Vec3& up, const PlannerOptio
   r.rings = detail::buildCages({mesh, r.homology, analyzer, o, threads}, std::move(rings), descents, stable, r);
   r.timings.add("caging", sw.elapsedMs());
   if (progress) progress->finish();
+  r.wall_ms = wall.elapsedMs();
   return r;
 }
 

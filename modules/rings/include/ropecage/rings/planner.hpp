@@ -198,8 +198,12 @@ struct PlanResult {
   /// the mesh was small enough). The counts above then refer to it.
   int coarse_faces = 0;
   /// field, flooding, [simplify], isocurves, homology, stretching, [refine,
-  /// homology of the full mesh], stability, merging, caging (ms).
+  /// homology of the full mesh], stability, merging, caging (ms). With more
+  /// than one thread the field and flooding run beside the homology basis,
+  /// and the isocurves beside the homology loops: the steps can add up to
+  /// more than wall_ms.
   core::Timings timings;
+  double wall_ms = 0;  ///< planRings' wall-clock time (ms)
 };
 
 PlanResult planRings(const core::SurfaceMesh& mesh, const Vec3& up, const PlannerOptions& options = {});
