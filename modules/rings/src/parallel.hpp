@@ -17,6 +17,7 @@
 #include <functional>
 #include <mutex>
 #include <thread>
+#include <utility>
 #include <vector>
 
 namespace ropecage::rings::detail {
@@ -75,5 +76,38 @@ void concurrently(int threads, A&& a, B&& b) {
   if (ea) std::rethrow_exception(ea);
   if (eb) std::rethrow_exception(eb);
 }
+
+/// fn() on its own std::thread (not the pool, which stays free for the
+/// caller's parallelFor); an empty fn starts nothing and is done at once.
+/// join() waits and rethrows fn's exception; the destructor joins too.
+class Background {
+ public:
+  explicit Background(std::function<void()> fn) {
+    if (!fn) return;
+    thread_ = std::thread([this, fn = std::move(fn)] {
+      try {
+        fn();
+      } catch (...) {
+        error_ = std::current_exception();
+      }
+      done_.store(true, std::memory_order_release);
+    });
+  }
+  Background(const Background&) = delete;
+  Background& operator=(const Background&) = delete;
+  ~Background() {
+    if (thread_.joinable()) thread_.join();
+  }
+  bool done() const { return !thread_.joinable() || done_.load(std::memory_order_acquire); }
+  void join() {
+    if (thread_.joinable()) thread_.join();
+    if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
+  }
+
+ private:
+  std::atomic<bool> done_{false};
+  std::exception_ptr error_;
+  std::thread thread_;
+};
 
 }  // namespace ropecage::rings::detail

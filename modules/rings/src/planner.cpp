@@ -80,11 +80,8 @@ int lowestVertex(const SurfaceMesh& m, const Vec3& up) {
   return best;
 }
 
-/// Initial rings: every isocurve loop (shortest first), then the shortest
-/// loops of the linked classes (shortest first).
-std::vector<detail::InitialRing> initialRings(const SurfaceMesh& mesh, const IsoLoopSet& iso,
-                                              const std::vector<char>& keep,
-                                              const std::vector<topology::LinkedLoop>& linked) {
+/// Initial rings from the isocurves: every loop kept, shortest first.
+std::vector<detail::InitialRing> isocurveRings(const IsoLoopSet& iso, const std::vector<char>& keep) {
   std::vector<detail::InitialRing> out;
   std::vector<int> order;
   for (int i = 0; i < static_cast<int>(iso.loops.size()); ++i)
@@ -99,6 +96,13 @@ std::vector<detail::InitialRing> initialRings(const SurfaceMesh& mesh, const Iso
     r.arc = iso.arc[i];
     out.push_back(std::move(r));
   }
+  return out;
+}
+
+/// Initial rings from the shortest loops of the linked classes, shortest
+/// first; each its own branch (ids from `first_arc` on).
+std::vector<detail::InitialRing> homologyRings(const SurfaceMesh& mesh, const std::vector<topology::LinkedLoop>& linked,
+                                               int first_arc) {
   std::vector<detail::InitialRing> hom;
   for (const auto& l : linked) {
     detail::InitialRing r;
@@ -106,13 +110,12 @@ std::vector<detail::InitialRing> initialRings(const SurfaceMesh& mesh, const Iso
     if (r.sleeve.portals.size() < 3) continue;
     r.length = l.loop.length;
     r.homology = true;
-    r.arc = iso.arcs + static_cast<int>(hom.size());  // its own branch
+    r.arc = first_arc + static_cast<int>(hom.size());
     hom.push_back(std::move(r));
   }
   std::stable_sort(hom.begin(), hom.end(),
                    [](const detail::InitialRing& a, const detail::InitialRing& b) { return a.length < b.length; });
-  for (auto& r : hom) out.push_back(std::move(r));
-  return out;
+  return hom;
 }
 
 /// The isocurve loops to stretch: every loop of a uniform isovalue, and of
@@ -167,61 +170,66 @@ struct Stage {
 
 std::vector<detail::Candidate> initialAndStretched(const Stage& in, const PlannerOptions& o,
                                                    const std::vector<double>& isovalues, double g_max, int threads,
-                                                   topology::HomologyBasis* basis, bool have_basis, int* iso_rings,
+                                                   const topology::HomologyBasis& basis, int* iso_rings,
                                                    int* homology_rings, detail::StepStats& st, core::Timings& t,
                                                    core::Progress* progress) {
   const double diag = in.mesh.bbox().diagonal();
-  // The isocurves (thread a) and the homology loops (thread b) do not depend
-  // on each other: run at the same time, each timed on its own.
-  IsoLoopSet iso;
-  std::vector<char> keep;
+  // The homology loops (thread b) and the isocurves and their rings' stretching
+  // (thread a) are independent: the homology rings are stretched after every
+  // isocurve ring (they see them all, as a later wave would). Thread a runs
+  // its waves on one core until b is done, then on all of them.
   std::vector<topology::LinkedLoop> linked;
-  double iso_ms = 0, homology_ms = 0;
-  detail::concurrently(
-      threads,
-      [&] {
-        core::Stopwatch sw;
-        iso = extractIsoLoopSet(in.mesh, in.field, isovalues);
-        keep = loopsToStretch(iso, o.isovalues, g_max);
-        iso_ms = sw.elapsedMs();
-      },
-      [&] {
-        core::Stopwatch sw;
-        if (!have_basis) {
-          topology::HomologyOptions ho;
-          ho.push_fraction = o.homology.push_fraction;
-          *basis = topology::computeHomology(in.mesh, in.root, ho);
-        }
-        if (o.homology.enabled) {
-          topology::LoopSearchOptions lo;
-          lo.max_classes = o.homology.classes_per_genus * basis->genus;
-          lo.per_class = o.homology.loops_per_class;
-          lo.max_linking = o.homology.max_linking;
-          lo.cover_radius = o.homology.root_spacing * diag;
-          lo.max_roots = std::min(
-              o.homology.roots, std::max(2, static_cast<int>(o.homology.root_budget / std::max(1, in.mesh.numVertices()))));
-          lo.roots = in.critical;
-          linked = topology::shortLinkedLoops(in.mesh, *basis, lo);
-        }
-        homology_ms = sw.elapsedMs();
-      });
-  *iso_rings = static_cast<int>(std::count(keep.begin(), keep.end(), 1));
-  t.add("isocurves", iso_ms);
+  double homology_ms = 0;
+  auto loops = [&] {
+    core::Stopwatch sw;
+    if (o.homology.enabled) {
+      topology::LoopSearchOptions lo;
+      lo.max_classes = o.homology.classes_per_genus * basis.genus;
+      lo.per_class = o.homology.loops_per_class;
+      lo.max_linking = o.homology.max_linking;
+      lo.cover_radius = o.homology.root_spacing * diag;
+      lo.max_roots = std::min(o.homology.roots, std::max(2, static_cast<int>(o.homology.root_budget /
+                                                                             std::max(1, in.mesh.numVertices()))));
+      lo.roots = in.critical;
+      linked = topology::shortLinkedLoops(in.mesh, basis, lo);
+    }
+    homology_ms = sw.elapsedMs();
+  };
+  detail::Background b(threads > 1 ? std::function<void()>(loops) : std::function<void()>());
+
   core::Stopwatch sw;
-  const std::vector<detail::InitialRing> initial = initialRings(in.mesh, iso, keep, linked);
-  *homology_rings = static_cast<int>(initial.size()) - *iso_rings;
-  t.add("homology", homology_ms + sw.elapsedMs());
+  const IsoLoopSet iso = extractIsoLoopSet(in.mesh, in.field, isovalues);
+  const std::vector<char> keep = loopsToStretch(iso, o.isovalues, g_max);
+  const std::vector<detail::InitialRing> iso_initial = isocurveRings(iso, keep);
+  *iso_rings = static_cast<int>(iso_initial.size());
+  t.add("isocurves", sw.elapsedMs());
 
   sw.reset();
   std::unique_ptr<core::Progress> stretch_progress;
-  if (progress)
-    stretch_progress = std::make_unique<core::Progress>("rings: stretching", static_cast<double>(initial.size()));
+  if (progress) {
+    const int most = iso_initial.size() + o.homology.classes_per_genus * basis.genus * o.homology.loops_per_class;
+    stretch_progress = std::make_unique<core::Progress>("rings: stretching", static_cast<double>(most));
+  }
   const double merge_before = st.merge_ms;
-  std::vector<detail::Candidate> rings =
-      detail::stretchAll(in.mesh, initial, o, diag, threads, st, stretch_progress.get(), basis);
+  detail::Stretcher stretcher(in.mesh, o, diag, threads, st, &basis);
+  stretcher.run(iso_initial, threads, stretch_progress.get(), [&] { return b.done(); });
+  double stretch_ms = sw.elapsedMs();
+
+  if (threads > 1)
+    b.join();  // rethrows b's error
+  else
+    loops();
+  sw.reset();
+  const std::vector<detail::InitialRing> hom_initial = homologyRings(in.mesh, linked, iso.arcs);
+  *homology_rings = static_cast<int>(hom_initial.size());
+  t.add("homology", homology_ms + sw.elapsedMs());
+
+  sw.reset();
+  stretcher.run(hom_initial, threads, stretch_progress.get());
   if (stretch_progress) stretch_progress->finish();
-  t.add("stretching", sw.elapsedMs() - (st.merge_ms - merge_before));
-  return rings;
+  stretch_ms += sw.elapsedMs();
+  t.add("stretching", stretch_ms - (st.merge_ms - merge_before));
+  return stretcher.take();
 }
 
 /// The rings found on the simplification, carried to the fine mesh: each
@@ -351,17 +359,33 @@ PlanResult planRings(const SurfaceMesh& mesh, const Vec3& up, const PlannerOptio
     r.timings.add("simplify", sw.elapsedMs());
 
     sw.reset();
-    step("field");
+    step("field and homology basis");
     if (!(up.norm() > 0) || !up.allFinite()) throw InputError("up direction must be a finite non-zero vector");
+    int root = 0;
+    for (int c = 1; c < s.mesh.numVertices(); ++c)
+      if (s.mesh.position(c).dot(up_unit) < s.mesh.position(root).dot(up_unit)) root = c;
     topology::FieldResult fc;
-    fc.method = o.field.method;
-    for (int c = 0; c < s.mesh.numVertices(); ++c)
-      if (is_ground[s.fine_of[c]]) fc.sources.push_back(c);
-    fc.values = topology::makeFieldSolver(o.field)->distances(s.mesh, fc.sources, &fc.graph_nodes);
-    for (double v : fc.values) {
-      if (!std::isfinite(v)) throw InputError("field: a vertex is unreachable from the ground (disconnected mesh)");
-      fc.max_value = std::max(fc.max_value, v);
-    }
+    topology::HomologyBasis coarse_basis;
+    double basis_ms = 0;
+    detail::concurrently(
+        threads,
+        [&] {
+          fc.method = o.field.method;
+          for (int c = 0; c < s.mesh.numVertices(); ++c)
+            if (is_ground[s.fine_of[c]]) fc.sources.push_back(c);
+          fc.values = topology::makeFieldSolver(o.field)->distances(s.mesh, fc.sources, &fc.graph_nodes);
+          for (double v : fc.values) {
+            if (!std::isfinite(v)) throw InputError("field: a vertex is unreachable from the ground (disconnected mesh)");
+            fc.max_value = std::max(fc.max_value, v);
+          }
+        },
+        [&] {
+          core::Stopwatch w;
+          topology::HomologyOptions ho;
+          ho.push_fraction = o.homology.push_fraction;
+          coarse_basis = topology::computeHomology(s.mesh, root, ho);
+          basis_ms = w.elapsedMs();
+        });
     r.field = fc;
     r.field.sources = ground;
     topology::groundVertices(mesh, up_unit, o.field.ground_tolerance, &r.field.ground_height);
@@ -384,12 +408,10 @@ PlanResult planRings(const SurfaceMesh& mesh, const Vec3& up, const PlannerOptio
     r.timings.add("flooding", sw.elapsedMs());
 
     step("stretching on the simplification");
-    int root = 0;
-    for (int c = 1; c < s.mesh.numVertices(); ++c)
-      if (s.mesh.position(c).dot(up_unit) < s.mesh.position(root).dot(up_unit)) root = c;
-    topology::HomologyBasis coarse_basis;
+    core::Timings inner;
     rings = initialAndStretched({s.mesh, fc.values, critical, root}, o, r.isovalues, fc.max_value, threads,
-                                &coarse_basis, false, &r.initial_rings, &r.homology_rings, st, r.timings, progress.get());
+                                coarse_basis, &r.initial_rings, &r.homology_rings, st, inner, progress.get());
+    for (const auto& [name, ms] : inner.steps) r.timings.add(name, name == "homology" ? ms + basis_ms : ms);
     sw.reset();
     std::vector<int> descents;
     std::vector<char> stable;
@@ -432,7 +454,7 @@ PlanResult planRings(const SurfaceMesh& mesh, const Vec3& up, const PlannerOptio
     step("isocurves, homology and stretching");
     core::Timings inner;
     rings = initialAndStretched({mesh, r.field.values, splitsAndMerges(r.flood), lowestVertex(mesh, up_unit)}, o,
-                                r.isovalues, r.field.max_value, threads, &r.homology, true, &r.initial_rings,
+                                r.isovalues, r.field.max_value, threads, r.homology, &r.initial_rings,
                                 &r.homology_rings, st, inner, progress.get());
     for (const auto& [name, ms] : inner.steps) r.timings.add(name, name == "homology" ? ms + basis_ms : ms);
   }

@@ -1,6 +1,8 @@
 // Private: the steps of planRings (planner.hpp), one function each.
 #pragma once
 
+#include <functional>
+#include <memory>
 #include <vector>
 
 #include "ropecage/rings/planner.hpp"
@@ -44,6 +46,27 @@ class RingMatcher {
 
  private:
   double tol_;
+};
+
+/// Step 5, in batches: rings of a later batch see every ring of the earlier
+/// ones (as a later wave does), so one run over A then one over B gives the
+/// same rings as stretchAll over A + B when A ends a wave. The isocurve
+/// rings are stretched while the homology loops are still being searched.
+class Stretcher {
+ public:
+  Stretcher(const core::SurfaceMesh& mesh, const PlannerOptions& options, double diagonal, int max_threads,
+            StepStats& stats, const topology::HomologyBasis* basis);
+  ~Stretcher();
+  /// Stretches the rings of one batch in waves on up to `threads` threads;
+  /// a wave runs on one thread while go_parallel() says false.
+  void run(const std::vector<InitialRing>& initial, int threads, core::Progress* progress,
+           const std::function<bool()>& go_parallel = {});
+  /// The distinct converged rings, in order of first convergence.
+  std::vector<Candidate> take();
+
+ private:
+  struct State;
+  std::unique_ptr<State> s_;
 };
 
 /// Step 5: stretches every initial ring (in waves, on `threads` threads),

@@ -1,6 +1,8 @@
 // Step 5 of planRings: stretching every initial ring, with early stops.
 #include <algorithm>
 #include <array>
+#include <functional>
+#include <memory>
 #include <cmath>
 
 #include <spdlog/spdlog.h>
@@ -91,17 +93,59 @@ int RingMatcher::find(const std::vector<SurfacePoint>& pts, double len, const st
   return -1;
 }
 
-std::vector<Candidate> stretchAll(const SurfaceMesh& mesh, const std::vector<InitialRing>& initial,
-                                  const PlannerOptions& o, double diag, int threads, StepStats& st,
-                                  core::Progress* progress, const topology::HomologyBasis* basis) {
-  const int n = static_cast<int>(initial.size());
-  const RingMatcher matcher(o.merge_tolerance * diag);
+struct Stretcher::State {
+  State(const SurfaceMesh& m, const PlannerOptions& opts, double d, int threads, StepStats& stats,
+        const topology::HomologyBasis* b)
+      : mesh(m), o(opts), diag(d), st(stats), basis(b), matcher(opts.merge_tolerance * d), marks(m.numFaces()),
+        stamps(std::max(1, threads)) {
+    for (auto& s : stamps) s.assign(m.numFaces(), -1);
+  }
+  const SurfaceMesh& mesh;
+  const PlannerOptions& o;
+  double diag;
+  StepStats& st;
+  const topology::HomologyBasis* basis;
+  RingMatcher matcher;
   std::vector<Candidate> kept;
-  std::vector<int> kept_result;   // kept index -> its result id
-  std::vector<int> result_kept;   // result id -> kept index, −1 = collapsed
+  std::vector<int> kept_result;  // kept index -> its result id
+  std::vector<int> result_kept;  // result id -> kept index, −1 = collapsed
   // result id -> homology class of its ring (canonical sign); empty when it
   // collapsed or is separating (then only its own branch may stop on its sweep).
   std::vector<std::vector<int>> result_class;
+  // Sweep marks: two inline per face, more in an overflow map.
+  std::vector<std::array<Mark, 2>> marks;
+  std::unordered_map<int, std::vector<Mark>> overflow;
+  std::vector<std::vector<int>> stamps;  // per worker: face -> last ring that swept it
+  int rings_seen = 0;                    // over every batch: the rings' ids, for the stamps
+};
+
+Stretcher::Stretcher(const SurfaceMesh& mesh, const PlannerOptions& o, double diag, int max_threads, StepStats& st,
+                     const topology::HomologyBasis* basis)
+    : s_(std::make_unique<State>(mesh, o, diag, max_threads, st, basis)) {}
+
+Stretcher::~Stretcher() = default;
+
+std::vector<Candidate> Stretcher::take() { return std::move(s_->kept); }
+
+void Stretcher::run(const std::vector<InitialRing>& initial, int threads, core::Progress* progress,
+                    const std::function<bool()>& go_parallel) {
+  State& S = *s_;
+  const SurfaceMesh& mesh = S.mesh;
+  const PlannerOptions& o = S.o;
+  const double diag = S.diag;
+  StepStats& st = S.st;
+  const topology::HomologyBasis* basis = S.basis;
+  const RingMatcher& matcher = S.matcher;
+  std::vector<Candidate>& kept = S.kept;
+  std::vector<int>& kept_result = S.kept_result;
+  std::vector<int>& result_kept = S.result_kept;
+  std::vector<std::vector<int>>& result_class = S.result_class;
+  auto& marks = S.marks;
+  auto& overflow = S.overflow;
+  const int n = static_cast<int>(initial.size());
+  const int first_id = S.rings_seen;
+  S.rings_seen += n;
+  threads = std::min(threads, static_cast<int>(S.stamps.size()));
   auto classOf = [&](const Sleeve& sl) {
     std::vector<int> c;
     if (!basis || basis->genus == 0) return c;
@@ -109,12 +153,6 @@ std::vector<Candidate> stretchAll(const SurfaceMesh& mesh, const std::vector<Ini
     if (std::all_of(c.begin(), c.end(), [](int x) { return x == 0; })) c.clear();
     return c;
   };
-  // Sweep marks: two inline per face, more in an overflow map.
-  std::vector<std::array<Mark, 2>> marks(mesh.numFaces());
-  std::unordered_map<int, std::vector<Mark>> overflow;
-  std::vector<std::vector<int>> stamps(std::max(1, threads));
-  for (auto& s : stamps) s.assign(mesh.numFaces(), -1);
-
   auto markFaces = [&](const std::vector<int>& faces, int arc, int result) {
     if (arc < 0) return;
     for (int f : faces) {
@@ -132,7 +170,6 @@ std::vector<Candidate> stretchAll(const SurfaceMesh& mesh, const std::vector<Ini
     }
   };
 
-
   for (int w0 = 0, w1 = 0; w0 < n; w0 = w1) {
     // A wave ends after kWave rings, or before a second ring of a branch
     // already in it: rings of one branch then see each other's sweeps.
@@ -146,11 +183,12 @@ std::vector<Candidate> stretchAll(const SurfaceMesh& mesh, const std::vector<Ini
     }
     const size_t committed = kept.size();
     std::vector<WaveResult> res(w1 - w0);
-    parallelFor(w1 - w0, threads, [&](int i, int worker) {
+    const int wave_threads = go_parallel && !go_parallel() ? 1 : threads;
+    parallelFor(w1 - w0, wave_threads, [&](int i, int worker) {
       const InitialRing& ir = initial[w0 + i];
       WaveResult& out = res[i];
-      std::vector<int>& stamp = stamps[worker];
-      const int token = w0 + i;
+      std::vector<int>& stamp = S.stamps[worker];
+      const int token = first_id + w0 + i;
       // Records the strip's faces as swept; returns the result of an earlier
       // ring whose sweep holds at least half of the strip: of this branch,
       // or of another one when its ring has this strip's homology class
@@ -285,9 +323,16 @@ std::vector<Candidate> stretchAll(const SurfaceMesh& mesh, const std::vector<Ini
       markFaces(wr.swept, ir.arc, result);
     }
     st.merge_ms += msw.elapsedMs();
-    if (progress) progress->update(w1, "stretching rings");
+    if (progress) progress->update(first_id + w1, "stretching rings");
   }
-  return kept;
+}
+
+std::vector<Candidate> stretchAll(const SurfaceMesh& mesh, const std::vector<InitialRing>& initial,
+                                  const PlannerOptions& o, double diag, int threads, StepStats& st,
+                                  core::Progress* progress, const topology::HomologyBasis* basis) {
+  Stretcher s(mesh, o, diag, threads, st, basis);
+  s.run(initial, threads, progress);
+  return s.take();
 }
 
 std::vector<Candidate> settleAll(const SurfaceMesh& mesh, std::vector<Candidate> rings, const PlannerOptions& o,

@@ -10,7 +10,8 @@ namespace ropecage::topology {
 namespace {
 
 /// Indexed 4-ary min-heap with decrease-key (no stale entries); keys are the
-/// caller's distances.
+/// caller's distances, copied into the heap's entries when pushed (so that
+/// comparing the four children reads one cache line, not four random ones).
 class IndexedHeap {
  public:
   IndexedHeap(int n, const std::vector<double>& key) : pos_(n, -1), key_(key) { heap_.reserve(1024); }
@@ -20,14 +21,14 @@ class IndexedHeap {
     int i = pos_[v];
     if (i < 0) {
       i = static_cast<int>(heap_.size());
-      heap_.push_back(v);
+      heap_.push_back({key_[v], v});
     }
-    up(i, v);
+    up(i, {key_[v], v});
   }
   int pop() {
-    const int top = heap_.front();
+    const int top = heap_.front().v;
     pos_[top] = -2;  // settled
-    const int last = heap_.back();
+    const Entry last = heap_.back();
     heap_.pop_back();
     if (!heap_.empty()) down(0, last);
     return top;
@@ -35,19 +36,23 @@ class IndexedHeap {
   bool settled(int v) const { return pos_[v] == -2; }
 
  private:
-  bool less(int a, int b) const { return key_[a] < key_[b] || (key_[a] == key_[b] && a < b); }
-  void up(int i, int v) {
+  struct Entry {
+    double k;
+    int v;
+  };
+  static bool less(const Entry& a, const Entry& b) { return a.k < b.k || (a.k == b.k && a.v < b.v); }
+  void up(int i, Entry e) {
     while (i > 0) {
       const int p = (i - 1) / 4;
-      if (!less(v, heap_[p])) break;
+      if (!less(e, heap_[p])) break;
       heap_[i] = heap_[p];
-      pos_[heap_[i]] = i;
+      pos_[heap_[i].v] = i;
       i = p;
     }
-    heap_[i] = v;
-    pos_[v] = i;
+    heap_[i] = e;
+    pos_[e.v] = i;
   }
-  void down(int i, int v) {
+  void down(int i, Entry e) {
     const int n = static_cast<int>(heap_.size());
     for (;;) {
       const int c0 = 4 * i + 1;
@@ -56,15 +61,15 @@ class IndexedHeap {
       const int c1 = std::min(c0 + 4, n);
       for (int c = c0 + 1; c < c1; ++c)
         if (less(heap_[c], heap_[best])) best = c;
-      if (!less(heap_[best], v)) break;
+      if (!less(heap_[best], e)) break;
       heap_[i] = heap_[best];
-      pos_[heap_[i]] = i;
+      pos_[heap_[i].v] = i;
       i = best;
     }
-    heap_[i] = v;
-    pos_[v] = i;
+    heap_[i] = e;
+    pos_[e.v] = i;
   }
-  std::vector<int> heap_;
+  std::vector<Entry> heap_;
   std::vector<int> pos_;  // index in heap_, −1 never pushed, −2 settled
   const std::vector<double>& key_;
 };
