@@ -161,12 +161,6 @@ void funnel(const Unfolding& u, double t, Path& path) {
   path.derivative = -first.dot(u.R[0] - u.L[0]) + last.dot(u.R[n] - u.L[n]);
 }
 
-Path funnel(const Unfolding& u, double t) {
-  Path p;
-  funnel(u, t, p);
-  return p;
-}
-
 /// Crossing parameter s (0 = left endpoint, 1 = right) of the path on every
 /// portal 0..n−1. Exact 0 or 1 where the path passes through the vertex.
 std::vector<double> crossings(const Unfolding& u, const Path& path, double t) {
@@ -247,7 +241,7 @@ double straightT(const Unfolding& u, const Vec2& q1, const Vec2& qm) {
 /// first and last corners, recompute the funnel, repeat until the corners
 /// stop changing (usually two or three funnels). Returns −1 if it does not
 /// settle, leaving the search to optimiseT.
-double combinatorialT(const Unfolding& u, double t0, Path& work) {
+double combinatorialT(const Unfolding& u, double t0, Path& work, double& work_t) {
   const int n = static_cast<int>(u.L.size()) - 1;
   double t = t0;
   auto ends = [&](const Path& p, Vec2& q1, Vec2& qm) {
@@ -267,6 +261,7 @@ double combinatorialT(const Unfolding& u, double t0, Path& work) {
   std::pair<int, int> prev{-1, -1};
   for (int it = 0; it < 8; ++it) {
     funnel(u, t, work);
+    work_t = t;
     const std::pair<int, int> key =
         work.corners.empty() ? std::pair<int, int>{-3, -3}
                              : std::pair<int, int>{2 * work.corners.front().portal + work.corners.front().left,
@@ -282,19 +277,23 @@ double combinatorialT(const Unfolding& u, double t0, Path& work) {
   return -1;
 }
 
-double optimiseT(const Unfolding& u, int iterations, bool* at_end, double hint, double tolerance) {
-  thread_local Path work;
+/// `work` ends as funnel(u, work_t): the caller reuses it when work_t is
+/// the t returned (most rounds: the combinatorial search's last funnel).
+double optimiseT(const Unfolding& u, int iterations, bool* at_end, double hint, double tolerance, Path& work,
+                 double& work_t) {
   auto D = [&](double t) {
     funnel(u, t, work);
+    work_t = t;
     return work.derivative;
   };
   auto L = [&](double t) {
     funnel(u, t, work);
+    work_t = t;
     return work.length;
   };
   *at_end = true;
   {
-    const double tc = combinatorialT(u, hint > 0 && hint < 1 ? hint : 0.5, work);
+    const double tc = combinatorialT(u, hint > 0 && hint < 1 ? hint : 0.5, work, work_t);
     // Near an endpoint the minimum may be a kink at the vertex: leave that
     // to the bracketed search below.
     if (tc > 1e-9 && tc < 1 - 1e-9) {
@@ -504,8 +503,10 @@ StretchResult stretchRing(const SurfaceMesh& m, const Sleeve& initial, double di
     }
     Unfolding u = unfold(m, p);
     bool at_end = false;
-    double t = optimiseT(u, o.bisection_iterations, &at_end, p[0] == last_portal0 ? last_t : -1, 1e-15);
-    Path path = funnel(u, t);
+    thread_local Path path;
+    double path_t = -1;
+    double t = optimiseT(u, o.bisection_iterations, &at_end, p[0] == last_portal0 ? last_t : -1, 1e-15, path, path_t);
+    if (path_t != t) funnel(u, t, path);
     std::vector<double> s = crossings(u, path, t);
     if (at_end) {
       // The ring passes through an endpoint of portal 0: start the strip at
@@ -516,8 +517,8 @@ StretchResult stretchRing(const SurfaceMesh& m, const Sleeve& initial, double di
         if (s[j] > 1e-9 && s[j] < 1 - 1e-9) {
           std::rotate(p.begin(), p.begin() + j, p.end());
           u = unfold(m, p);
-          t = optimiseT(u, o.bisection_iterations, &at_end, -1, 1e-15);
-          path = funnel(u, t);
+          t = optimiseT(u, o.bisection_iterations, &at_end, -1, 1e-15, path, path_t);
+          if (path_t != t) funnel(u, t, path);
           s = crossings(u, path, t);
           break;
         }
