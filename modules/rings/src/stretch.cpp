@@ -272,6 +272,7 @@ double combinatorialT(const Unfolding& u, double t0, Path& work, double& work_t)
     const double direct = ends(work, q1, qm);
     const double next = direct > -2.0 ? direct : straightT(u, q1, qm);
     if (next < 0) return -1;
+    if (next == t) return t;  // the funnel at next is `work` itself: same corners, same t
     t = next;
   }
   return -1;
