@@ -340,7 +340,15 @@ std::vector<Candidate> settleAll(const SurfaceMesh& mesh, std::vector<Candidate>
                                  std::vector<char>* stable) {
   const int n = static_cast<int>(rings.size());
   std::vector<StabilityResult> res(n);
-  parallelFor(n, threads, [&](int i, int) {
+  // Longest rings first (their tests cost the most: the longest-processing-
+  // time rule), so that no thread is left with one long test at the end.
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return rings[a].ring.sleeve.portals.size() > rings[b].ring.sleeve.portals.size();
+  });
+  parallelFor(n, threads, [&](int k, int) {
+    const int i = order[k];
     if (rings[i].ring.converged)
       res[i] = settleRing(mesh, rings[i].ring, diag, o.stretch, o.stability);
     else
