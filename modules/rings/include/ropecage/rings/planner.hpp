@@ -108,7 +108,9 @@ struct PlannerOptions {
   StabilityOptions stability;
   CoarseOptions coarse;
   CagingOptions caging;
-  /// Threads for stretching, stability and caging: 0 = std::thread::hardware_concurrency().
+  /// Threads for stretching, stability and caging (with two or more, the field
+  /// and flooding also run beside the homology basis, and the isocurve rings
+  /// beside the search for homology loops): 0 = std::thread::hardware_concurrency().
   /// The result is the same for every value.
   int threads = 0;
   /// Log progress (step, fraction, elapsed, ETA) at info level for meshes
