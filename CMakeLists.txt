@@ -14,6 +14,13 @@ option(ROPECAGE_BUILD_TESTS "Build the gtest binaries" ON)
 option(ROPECAGE_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
 option(ROPECAGE_BUILD_LCM "Build the LCM message types, transport and pipeline stages" ON)
 option(ROPECAGE_FUZZ "Build the libFuzzer harnesses of fuzz/ (needs clang: CXX=clang++)" OFF)
+# Test hooks (fault injection through the environment, e.g. ROPECAGE_FAULT_HOLD_SEQ in
+# the stage loop) are compiled only with this option: OFF by default, so no build
+# that is shipped or installed carries them; scripts/test.sh turns it on for CI.
+option(ROPECAGE_TEST_HOOKS "Compile the fault-injection hooks the crash tests use (tests/two_hosts.sh); never in a shipped build" OFF)
+if(ROPECAGE_TEST_HOOKS)
+  message(STATUS "ropecage: test hooks compiled in (ROPECAGE_TEST_HOOKS=ON): not for a shipped build")
+endif()
 option(ROPECAGE_SANITIZE "Build with ASan + UBSan (-O1 -g); the CGAL-heavy translation units stay uninstrumented" OFF)
 
 # Sanitizers (ROPECAGE_SANITIZE) and coverage for libFuzzer (ROPECAGE_FUZZ):

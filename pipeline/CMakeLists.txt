@@ -23,6 +23,9 @@ if(ROPECAGE_BUILD_LCM)
   target_include_directories(ropecage_stages PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
   target_link_libraries(ropecage_stages PUBLIC ropecage::plan ropecage::transport PRIVATE yaml-cpp CLI11::CLI11 spdlog::spdlog)
   target_compile_options(ropecage_stages PRIVATE -Wall -Wextra)
+  if(ROPECAGE_TEST_HOOKS)
+    set_source_files_properties(src/stage_main.cpp PROPERTIES COMPILE_DEFINITIONS ROPECAGE_TEST_HOOKS=1)
+  endif()
 
   # The reconstruction stage (PCL, Open3D, OpenCV): rc-reconstruct only.
   add_library(ropecage_reconstruct_stage src/reconstruct_stage.cpp)

@@ -8,7 +8,7 @@ set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD_DIR="${BUILD_DIR:-$ROOT/build}"
 "$ROOT/scripts/install-deps.sh"
-"$ROOT/scripts/build.sh" -DROPECAGE_BUILD_TESTS=ON -DROPECAGE_BUILD_BENCHMARKS=OFF
+"$ROOT/scripts/build.sh" -DROPECAGE_BUILD_TESTS=ON -DROPECAGE_TEST_HOOKS=ON -DROPECAGE_BUILD_BENCHMARKS=OFF
 ctest --test-dir "$BUILD_DIR" --output-on-failure -j"${JOBS:-2}" --timeout 900
 if [ "${RC_SKIP_FUZZ:-0}" != 1 ]; then
   FUZZ_SECONDS="${FUZZ_SECONDS:-20}" "$ROOT/scripts/fuzz.sh"

@@ -57,10 +57,12 @@ if(ROPECAGE_BUILD_LCM)
 endif()
 
 if(ROPECAGE_BUILD_LCM)
-  # Two network namespaces joined by a veth pair, one stage group per "host"; kill -9 and the journal.
+  # Two network namespaces joined by a veth pair, one stage group per "host"; kill -9 and the journal
+  # (that part needs -DROPECAGE_TEST_HOOKS=ON, else the test reports a skip after part 1).
   add_test(NAME pipeline.two_hosts
            COMMAND ${ROPECAGE_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/two_hosts.sh
-                   $<TARGET_FILE_DIR:rc-launch> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/two_hosts)
+                   $<TARGET_FILE_DIR:rc-launch> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/two_hosts
+                   $<IF:$<BOOL:${ROPECAGE_TEST_HOOKS}>,hooks,no-hooks>)
   set_tests_properties(pipeline.two_hosts PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 LABELS "integration;lcm"
                        RUN_SERIAL TRUE)
 endif()

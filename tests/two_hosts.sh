@@ -10,9 +10,15 @@
 #    error status "stage restarted after a crash while working on seq N",
 #    a frame queued in the dying process (seq 250) is reported lost by
 #    rc-collect --deadline (exit 4); the restart time is printed.
-# Usage: two_hosts.sh BIN_DIR SOURCE_DIR WORK_DIR
+#    Part 2 needs the fault-injection hook ROPECAGE_FAULT_HOLD_SEQ, compiled only
+#    with -DROPECAGE_TEST_HOOKS=ON (scripts/test.sh sets it); without it the test
+#    runs part 1 and then reports a skip (exit 77) saying so.
+# Usage: two_hosts.sh BIN_DIR SOURCE_DIR WORK_DIR [hooks|no-hooks]  (default: look for the hook in rc-grasp)
 set -euo pipefail
-BIN="$1"; SRC="$2"; WORK="$3"
+BIN="$1"; SRC="$2"; WORK="$3"; HOOKS="${4:-}"
+if [ -z "$HOOKS" ]; then
+  if grep -q ROPECAGE_FAULT_HOLD_SEQ "$BIN/rc-grasp"; then HOOKS=hooks; else HOOKS=no-hooks; fi
+fi
 if [ "${RC_IN_NETNS:-}" != 1 ]; then
   if ! command -v unshare >/dev/null || ! unshare -n true 2>/dev/null || ! command -v ip >/dev/null; then
     echo "SKIP: cannot create network namespaces (needs root, unshare and iproute2)"; exit 77
@@ -87,6 +93,14 @@ for i in range(2):
     assert a == b, f"frame {i}: {len(a)} grasps offline, {len(b)} on host B"
     print(f"frame {i}: {len(b)} grasp candidates on host B, identical to rc-plan")
 PY
+
+if [ "$HOOKS" != hooks ]; then
+  kill -INT $launchA $launchB; wait $launchA || fail "rc-launch A"; wait $launchB || fail "rc-launch B"
+  pids=()
+  echo "two hosts: part 1 OK; SKIP part 2 (kill -9 mid-frame): rc-grasp was built without the test hook" \
+       "ROPECAGE_FAULT_HOLD_SEQ (configure with -DROPECAGE_TEST_HOOKS=ON)"
+  exit 77
+fi
 
 # 2. kill -9 rc-grasp on B mid-frame.
 ip netns exec $B "$BIN/rc-collect" --config "$CFG" --input mesh --final grasps --expect 4 --timeout 120 --deadline 5 \

@@ -46,14 +46,18 @@ int stageMain(int argc, char** argv, const std::string& name, const std::string&
     auto t = transport::makeLcmTransport(pc.lcm_url);
     const auto stage = make(*t, pc);
     stage->base().enableJournal(journal);  // publishes the error status of a seq a crashed run left behind
-    // Fault injection for the crash tests (tests/two_hosts.sh): the stage
-    // stalls on this seq, so a kill -9 lands mid-frame for certain.
+#ifdef ROPECAGE_TEST_HOOKS
+    // Fault injection for the crash tests (tests/two_hosts.sh), compiled only
+    // with -DROPECAGE_TEST_HOOKS=ON (scripts/test.sh): the stage stalls on
+    // this seq, so a kill -9 lands mid-frame for certain.
     if (const char* hold = std::getenv("ROPECAGE_FAULT_HOLD_SEQ")) {
       const std::int64_t seq = std::atoll(hold);
+      spdlog::warn("test hook: ROPECAGE_FAULT_HOLD_SEQ={}: this stage stalls 60 s on that seq", seq);
       stage->base().setInputHook([seq](std::int64_t s) {
         if (s == seq) std::this_thread::sleep_for(std::chrono::seconds(60));
       });
     }
+#endif
     std::signal(SIGINT, onSignal);
     std::signal(SIGTERM, onSignal);
     spdlog::info("listening on {} (url '{}')", stage->listeningOn(), pc.lcm_url);
