@@ -43,8 +43,19 @@ if(ROPECAGE_SANITIZE OR ROPECAGE_FUZZ)
   # and freed on the other was reported as a heap-buffer-overflow / bad free
   # (test_pipeline's reconstruction tests). The prebuilt libraries already
   # rely on the sanitizer's malloc being 16-byte aligned, so say so everywhere.
-  # (FUZZING.md: not yet re-verified with a full instrumented rebuild.)
+  # Verified by the full instrumented run of 2026-12-20 (FUZZING.md): the
+  # heap-buffer-overflow / bad free are gone.
   add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
+  # That run then showed the second half of the same split: Debian's PCL and
+  # Open3D are built as C++14, where PCL_MAKE_ALIGNED_OPERATOR_NEW gives
+  # pcl::PointCloud an operator new/delete (Eigen's aligned malloc/free); in
+  # our C++17 code Eigen leaves those out (EIGEN_HAS_CXX17_OVERALIGN), so a
+  # cloud made with `new` here and deleted inside PCL was reported as
+  # alloc-dealloc-mismatch (operator new vs free) in every pcl_poisson run
+  # (13 test_reconstruct tests, ReconstructStage, rc-plan on views). Harmless
+  # with glibc (operator new is malloc), so the Release build is unchanged;
+  # under the sanitizers, use the class allocators the prebuilt libraries use.
+  add_compile_definitions(EIGEN_HAS_CXX17_OVERALIGN=0)
   add_compile_options(${_rc_san} -O1 -g)
   add_link_options(-fsanitize=address,undefined)
 endif()
@@ -119,6 +130,23 @@ if(ROPECAGE_BUILD_TESTS)
   add_subdirectory(tests/sdk)  # the out-of-tree plugin of examples/plugin built against a staged install (ctest -R sdk)
 endif()
 
+# GCC 12's -fsanitize=vptr miscompiles the pointer-to-member call in liblcm's
+# header (lcm-cpp-impl.hpp:108, LCMMHUntypedSubscription::cb_func): it checks
+# a wrong address, reports "does not point to an object of type
+# LCMMHUntypedSubscription" and then calls the handler on a null object, so
+# every instrumented LCM stage died on its first message. Reproduced with a
+# 20-line program (GCC -fsanitize=undefined fails at -O0 and -O1; clang's
+# vptr check and GCC without vptr pass). transport.cpp is the only file that
+# subscribes; it keeps every other check.
+set(ROPECAGE_NO_VPTR_CHECK modules/transport/src/transport.cpp)
+if((ROPECAGE_SANITIZE OR ROPECAGE_FUZZ) AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  foreach(_src ${ROPECAGE_NO_VPTR_CHECK})
+    get_filename_component(_dir ${_src} DIRECTORY)
+    get_filename_component(_dir ${_dir} DIRECTORY)
+    set_source_files_properties(${PROJECT_SOURCE_DIR}/${_src} DIRECTORY ${PROJECT_SOURCE_DIR}/${_dir}
+                                PROPERTIES COMPILE_OPTIONS "-fno-sanitize=vptr")
+  endforeach()
+endif()
 if(ROPECAGE_SANITIZE OR ROPECAGE_FUZZ)
   foreach(_src ${ROPECAGE_UNINSTRUMENTED})
     get_filename_component(_dir ${_src} DIRECTORY)
