@@ -15,6 +15,7 @@ include(${CMAKE_CURRENT_LIST_DIR}/ropecagePlugin.cmake)
 set_property(GLOBAL PROPERTY ROPECAGE_EXPORTED_MODULES "")
 # Every in-tree plugin; every test and executable depends on it, so
 # `cmake --build build --target test_rings` builds the plugins it loads.
+# Every test carries the label of its binary (ctest -L '^test_rings$').
 add_custom_target(ropecage_plugins)
 
 function(ropecage_module name)
@@ -42,13 +43,20 @@ function(ropecage_module name)
     add_executable(test_${name} ${M_TESTS})
     target_link_libraries(test_${name} PRIVATE ropecage_${name} ${M_TEST_DEPS} GTest::gtest GTest::gtest_main)
     target_compile_definitions(test_${name} PRIVATE ROPECAGE_DATA_DIR="${ROPECAGE_DATA_DIR}")
-    gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+    gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS test_${name})
   endif()
 endfunction()
 
 # Makes every executable target defined under `dir` (recursively) depend on
 # ropecage_plugins (called once, at the end of the top-level CMakeLists.txt).
+# ROPECAGE_PLUGIN_DEPS=OFF drops these dependencies: a build of chosen test
+# targets must then name the plugins they load (scripts/sanitize.sh does, so its
+# CI set does not compile the PCL/Open3D back-ends it never loads).
+option(ROPECAGE_PLUGIN_DEPS "Every executable and test depends on every in-tree plugin" ON)
 function(ropecage_executables_need_plugins dir)
+  if(NOT ROPECAGE_PLUGIN_DEPS)
+    return()
+  endif()
   get_property(_targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
   foreach(_t ${_targets})
     get_target_property(_type ${_t} TYPE)

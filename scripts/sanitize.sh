@@ -1,33 +1,48 @@
 #!/usr/bin/env bash
-# ASan + UBSan in CI (issue 13, FUZZING.md "Sanitizers"): builds the project's
-# input-facing code with -DROPECAGE_SANITIZE=ON in $SAN_BUILD_DIR and runs, under
-# the sanitizers, the checked LCM decoding's unit tests (test_wire) and the
-# regression corpus of every LCM type, the log framing and the mesh readers
-# (ctest fuzz.regress.*). Any sanitizer report fails the run
+# ASan + UBSan in CI (issue 13, FUZZING.md "Sanitizers"): a Debug build with
+# -DROPECAGE_SANITIZE=ON in $SAN_BUILD_DIR of the unit tests of the modules that
+# parse or decode input and of the algorithm modules, and the replays of the
+# regression corpus, run under the sanitizers. Any sanitizer report fails the run
 # (-fno-sanitize-recover, halt_on_error).
-#   SAN_TARGETS  extra ctest regex and build targets: "full" builds and runs every unit test
-#                and replay (about 30 min on 2 cores; FUZZING.md)
-#   JOBS         build jobs (default 2)
+#   default ("ci")  test_core test_topology test_rings test_grasp test_sensing test_transport
+#                   test_wire and the replays of every LCM type, the log framing, the mesh,
+#                   PCD and depth PNG readers (~16 min cold on 2 cores; FUZZING.md). Left out:
+#                   test_reconstruct, test_pipeline, test_report, replay_yaml and the tools
+#                   (PCL/Open3D/CGAL back-ends, the stages: FUZZING.md says why).
+#   SAN_TARGETS=full  builds and runs everything (~25 min cold on 2 cores)
+#   JOBS            build and test jobs (default 2)
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD="${SAN_BUILD_DIR:-$ROOT/build-asan}"
 LAUNCHER=()
 if command -v ccache >/dev/null 2>&1; then LAUNCHER=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache); fi
+full=0
+[ "${SAN_TARGETS:-ci}" = full ] && full=1
+# The CI set names the plugins its tests load (ROPECAGE_PLUGIN_DEPS=OFF), so it
+# does not build the PCL/Open3D reconstruction back-ends it never opens.
+plugin_deps=ON
+[ $full = 1 ] || plugin_deps=OFF
 cmake -S "$ROOT" -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Debug -DROPECAGE_SANITIZE=ON -DROPECAGE_BUILD_TESTS=ON \
-  -DROPECAGE_BUILD_BENCHMARKS=OFF "${LAUNCHER[@]}" >/dev/null
+  -DROPECAGE_TEST_HOOKS=ON -DROPECAGE_BUILD_BENCHMARKS=OFF -DROPECAGE_PLUGIN_DEPS=$plugin_deps "${LAUNCHER[@]}" >/dev/null
 start=$(date +%s)
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:halt_on_error=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
-if [ "${SAN_TARGETS:-}" = full ]; then
+if [ $full = 1 ]; then
   cmake --build "$BUILD" -j"${JOBS:-2}"
-  regex='.'
+  select=()
 else
-  targets="test_wire replay_log replay_mesh"
+  # Every test is labelled with its binary (ctest -L), so the list below is both
+  # what is built and what is run.
+  binaries="test_core test_topology test_rings test_grasp test_sensing test_transport test_wire"
+  binaries="$binaries replay_log replay_mesh replay_pcd replay_depth_png"
   for t in header_t pose_t depth_frame_t point_cloud_t mesh_t ring_t ring_set_t grasp_t grasp_set_t stage_status_t; do
-    targets="$targets replay_lcm_$t"
+    binaries="$binaries replay_lcm_$t"
   done
-  cmake --build "$BUILD" -j"${JOBS:-2}" --target $targets
-  regex='^(Wire\.|fuzz\.regress\.(lcm_|log$|mesh$))'
+  plugins="ropecage_field_solvers ropecage_grippers ropecage_fcl_checker"
+  cmake --build "$BUILD" -j"${JOBS:-2}" --target $binaries $plugins
+  select=(-L "^($(echo $binaries | tr ' ' '|'))\$")
 fi
-echo "sanitize.sh: built in $(( $(date +%s) - start )) s"
-ctest --test-dir "$BUILD" --output-on-failure -j"${JOBS:-2}" -R "$regex" --timeout 600
+built=$(date +%s)
+echo "sanitize.sh: built in $(( built - start )) s"
+ctest --test-dir "$BUILD" --output-on-failure -j"${JOBS:-2}" "${select[@]}" --timeout 600
+echo "sanitize.sh: tests ran in $(( $(date +%s) - built )) s"
