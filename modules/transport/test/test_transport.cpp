@@ -140,6 +140,30 @@ TEST(InMemoryTransport, DeliversTypedMessagesAndReportsUndecodableOnes) {
   EXPECT_EQ(t.handle(0), 0);
 }
 
+// The real LCM transport, in-process (memq://, no network): each subscriber
+// gets the bytes published on its channel and only those. This runs liblcm's
+// C++ subscription callback, which GCC's -fsanitize=vptr once miscompiled (a
+// null handler object: every instrumented stage died on its first message;
+// CMakeLists.txt ROPECAGE_NO_VPTR_CHECK), so the sanitizer CI set covers it.
+TEST(LcmTransport, DeliversEachChannelToItsSubscriberInProcess) {
+  const auto t = transport::makeLcmTransport("memq://");
+  std::vector<RawMessage> a, b;
+  t->subscribe("A", [&](const RawMessage& m) { a.push_back(m); });
+  t->subscribe("B", [&](const RawMessage& m) { b.push_back(m); });
+  const std::uint8_t bytes_a[] = {1, 2, 3, 4, 5};
+  const std::uint8_t bytes_b[] = {9, 8};
+  t->publish("A", bytes_a, sizeof bytes_a);
+  t->publish("B", bytes_b, sizeof bytes_b);
+  t->publish("C", bytes_b, sizeof bytes_b);  // nobody listens
+  for (int i = 0; i < 50 && (a.empty() || b.empty()); ++i) t->handle(100);
+  ASSERT_EQ(a.size(), 1u);
+  ASSERT_EQ(b.size(), 1u);
+  EXPECT_EQ(a[0].channel, "A");
+  EXPECT_EQ(a[0].data, std::vector<std::uint8_t>(bytes_a, bytes_a + sizeof bytes_a));
+  EXPECT_EQ(b[0].channel, "B");
+  EXPECT_EQ(b[0].data, std::vector<std::uint8_t>(bytes_b, bytes_b + sizeof bytes_b));
+}
+
 // The ring set carries what the grasp stage plans with: back from the
 // message, every ring has its component, cage kind, rank, lengths, sides and
 // surface locations (which reproduce its positions on the mesh), and its
