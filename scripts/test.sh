@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # The README's test command: installs dependencies, builds in Release and runs every test,
 # then fuzzes each LCM decoder and the log framing for FUZZ_SECONDS (default 20) per harness
-# (scripts/fuzz.sh, clang; FUZZING.md; RC_SKIP_FUZZ=1 skips it), and runs the checked
-# decoding's tests and the LCM/log/mesh regression corpus under ASan + UBSan
-# (scripts/sanitize.sh, ~4 min; RC_SKIP_SANITIZE=1 skips it).
+# (scripts/fuzz.sh, clang; FUZZING.md; RC_SKIP_FUZZ=1 skips it), and runs the unit tests of
+# core, topology, rings, grasp, sensing and transport, the checked decoding's tests and the
+# regression corpus (LCM, log, mesh, PCD, depth PNG) under ASan + UBSan (scripts/sanitize.sh,
+# ~16 min cold on 2 cores; RC_SKIP_SANITIZE=1 skips it). The Release build has the test hooks
+# (-DROPECAGE_TEST_HOOKS=ON) the crash test tests/two_hosts.sh needs.
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD_DIR="${BUILD_DIR:-$ROOT/build}"
