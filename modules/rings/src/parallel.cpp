@@ -35,7 +35,8 @@ class Pool {
     try {
       while (static_cast<int>(threads_.size()) < extra) {
         const int id = static_cast<int>(threads_.size()) + 1;
-        threads_.emplace_back([this, id] { loop(id); });
+        const unsigned long now = generation_.load();  // a new thread waits for the next generation
+        threads_.emplace_back([this, id, now] { loop(id, now); });
       }
     } catch (const std::system_error&) {  // no more threads: run with those there are
     }
@@ -55,8 +56,7 @@ class Pool {
   }
 
  private:
-  void loop(int id) {
-    unsigned long seen = 0;
+  void loop(int id, unsigned long seen) {
     for (;;) {
       const auto spin_until = std::chrono::steady_clock::now() + kSpin;
       while (generation_.load(std::memory_order_acquire) == seen && std::chrono::steady_clock::now() < spin_until)
