@@ -7,9 +7,10 @@
 # 1 when any harness found a crash, a leak, a sanitizer report or an
 # uncaught exception (the input is kept in $FUZZ_BUILD_DIR/artifacts/<name>/).
 #   FUZZ_SECONDS   seconds per harness (default 25)
-#   FUZZ_TARGETS   harness names (default: every LCM type, the log, mesh, depth_png — the last two need
-#                  core and sensing built with clang, ~8 min cold here; "all" adds pcd (PCL's own parser: its findings are triaged, not CI failures;
-#                  FUZZING.md) and yaml, which needs every library)
+#   FUZZ_TARGETS   harness names (default: every LCM type, the log, mesh, depth_png, pcd — the last three
+#                  need core and sensing built with clang, ~8 min cold here; a pcd finding is a crash a
+#                  user's file can cause through PCL's parser, so it fails CI like any other; "all" adds
+#                  yaml, which needs every library)
 #   JOBS           build jobs (default 2)
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -18,9 +19,9 @@ SECONDS_EACH="${FUZZ_SECONDS:-25}"
 LCM_TYPES="header_t pose_t depth_frame_t point_cloud_t mesh_t ring_t ring_set_t grasp_t grasp_set_t stage_status_t"
 LIGHT=""
 for t in $LCM_TYPES; do LIGHT="$LIGHT lcm_$t"; done
-LIGHT="$LIGHT log mesh depth_png"
+LIGHT="$LIGHT log mesh depth_png pcd"
 TARGETS="${FUZZ_TARGETS:-$LIGHT}"
-[ "$TARGETS" = "all" ] && TARGETS="$LIGHT pcd yaml"
+[ "$TARGETS" = "all" ] && TARGETS="$LIGHT yaml"
 command -v clang++ >/dev/null || { echo "fuzz.sh: clang++ not found (scripts/install-deps.sh installs clang)" >&2; exit 2; }
 LAUNCHER=()
 if command -v ccache >/dev/null 2>&1; then LAUNCHER=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache); fi
