@@ -6,7 +6,7 @@
 # (-fno-sanitize-recover, halt_on_error).
 #   default ("ci")  test_core test_topology test_rings test_grasp test_sensing test_transport
 #                   test_wire and the replays of every LCM type, the log framing, the mesh,
-#                   PCD and depth PNG readers (~16 min cold on 2 cores; FUZZING.md). Left out:
+#                   PCD and depth PNG readers (10–16 min cold on 2 cores; FUZZING.md). Left out:
 #                   test_reconstruct, test_pipeline, test_report, replay_yaml and the tools
 #                   (PCL/Open3D/CGAL back-ends, the stages: FUZZING.md says why).
 #   SAN_TARGETS=full  builds and runs everything (~25 min cold on 2 cores)

@@ -4,7 +4,7 @@
 # (scripts/fuzz.sh, clang; FUZZING.md; RC_SKIP_FUZZ=1 skips it), and runs the unit tests of
 # core, topology, rings, grasp, sensing and transport, the checked decoding's tests and the
 # regression corpus (LCM, log, mesh, PCD, depth PNG) under ASan + UBSan (scripts/sanitize.sh,
-# ~16 min cold on 2 cores; RC_SKIP_SANITIZE=1 skips it). The Release build has the test hooks
+# 10–16 min cold on 2 cores; RC_SKIP_SANITIZE=1 skips it). The Release build has the test hooks
 # (-DROPECAGE_TEST_HOOKS=ON) the crash test tests/two_hosts.sh needs.
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
