@@ -50,8 +50,10 @@ class RingMatcher {
 
 /// Step 5, in batches: rings of a later batch see every ring of the earlier
 /// ones (as a later wave does), so one run over A then one over B gives the
-/// same rings as stretchAll over A + B when A ends a wave. The isocurve
-/// rings are stretched while the homology loops are still being searched.
+/// same rings as one run over A + B when A ends a wave. The isocurve rings
+/// are stretched while the homology loops are still being searched; the
+/// homology rings are the second batch. `basis` (may be null) lets rings of
+/// different branches stop on each other's sweeps when their classes agree.
 class Stretcher {
  public:
   Stretcher(const core::SurfaceMesh& mesh, const PlannerOptions& options, double diagonal, int max_threads,
@@ -68,14 +70,6 @@ class Stretcher {
   struct State;
   std::unique_ptr<State> s_;
 };
-
-/// Step 5: stretches every initial ring (in waves, on `threads` threads),
-/// returns the distinct converged rings in order of first convergence.
-/// `basis` (may be null) lets rings of different branches stop on each
-/// other's sweeps when their homology classes agree.
-std::vector<Candidate> stretchAll(const core::SurfaceMesh& mesh, const std::vector<InitialRing>& initial,
-                                  const PlannerOptions& options, double diagonal, int threads, StepStats& stats,
-                                  core::Progress* progress, const topology::HomologyBasis* basis = nullptr);
 
 /// Step 6 and 7: stability test of every ring, then merging of rings that
 /// became the same.

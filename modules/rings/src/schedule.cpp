@@ -327,14 +327,6 @@ void Stretcher::run(const std::vector<InitialRing>& initial, int threads, core::
   }
 }
 
-std::vector<Candidate> stretchAll(const SurfaceMesh& mesh, const std::vector<InitialRing>& initial,
-                                  const PlannerOptions& o, double diag, int threads, StepStats& st,
-                                  core::Progress* progress, const topology::HomologyBasis* basis) {
-  Stretcher s(mesh, o, diag, threads, st, basis);
-  s.run(initial, threads, progress);
-  return s.take();
-}
-
 std::vector<Candidate> settleAll(const SurfaceMesh& mesh, std::vector<Candidate> rings, const PlannerOptions& o,
                                  double diag, int threads, StepStats& st, std::vector<int>* descents,
                                  std::vector<char>* stable) {
