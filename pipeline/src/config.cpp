@@ -10,7 +10,26 @@ namespace ropecage::pipeline {
 
 using core::InputError;
 
+namespace {
+PipelineConfig readPipelineConfig(const std::string& path);
+}  // namespace
+
+// A node of the wrong kind (a scalar where a mapping belongs, a sequence
+// where a string does) makes yaml-cpp throw from operator[] or as<>(); every
+// such case is the file's fault, so it is an InputError naming the file
+// (fuzz_yaml found a scalar root ending the tool with an uncaught
+// YAML::BadSubscript; fuzz/regress/yaml/found_scalar_root_pipeline.yaml).
 PipelineConfig loadPipelineConfig(const std::string& path) {
+  try {
+    return readPipelineConfig(path);
+  } catch (const YAML::Exception& e) {
+    throw InputError("pipeline config: '" + path + "' has a value of the wrong kind: " + e.what());
+  }
+}
+
+namespace {
+
+PipelineConfig readPipelineConfig(const std::string& path) {
   YAML::Node root;
   try {
     root = YAML::LoadFile(path);
@@ -19,6 +38,11 @@ PipelineConfig loadPipelineConfig(const std::string& path) {
   } catch (const YAML::Exception& e) {
     throw InputError("pipeline config: '" + path + "' is not valid YAML: " + e.what());
   }
+  if (root && !root.IsNull() && !root.IsMap())
+    throw InputError("pipeline config: '" + path + "' must be a mapping (lcm_url, channels, stages)");
+  for (const char* section : {"channels", "stages"})
+    if (root && root.IsMap() && root[section] && !root[section].IsMap())
+      throw InputError(std::string("pipeline config: '") + section + "' must be a mapping");
   PipelineConfig c;
   c.base_dir = std::filesystem::absolute(path).parent_path().string();
   auto str = [&](const YAML::Node& n, const std::string& key, std::string& out) {
@@ -87,5 +111,7 @@ PipelineConfig loadPipelineConfig(const std::string& path) {
   }
   return c;
 }
+
+}  // namespace
 
 }  // namespace ropecage::pipeline
