@@ -60,8 +60,28 @@ Eigen::Isometry3d parsePose(const YAML::Node& node, const std::string& where, co
 
 }  // namespace
 
+namespace {
+FrameMeta readFrameMeta(const YAML::Node& root, const std::string& where,
+                        const std::initializer_list<const char*>& extra_keys);
+}  // namespace
+
+// A node of the wrong kind (a sequence as a key, a map where a number
+// belongs) makes yaml-cpp throw from as<>(): the file's fault, so an
+// InputError naming it (found by fuzz_yaml under libFuzzer;
+// fuzz/regress/yaml/found_key_not_scalar_frame.yaml).
 FrameMeta frameMetaFromYaml(const YAML::Node& root, const std::string& where,
                             const std::initializer_list<const char*>& extra_keys) {
+  try {
+    return readFrameMeta(root, where, extra_keys);
+  } catch (const YAML::Exception& e) {
+    throw InputError(where + ": a value of the wrong kind: " + e.msg);
+  }
+}
+
+namespace {
+
+FrameMeta readFrameMeta(const YAML::Node& root, const std::string& where,
+                        const std::initializer_list<const char*>& extra_keys) {
   if (!root.IsMap()) throw InputError(where + ": expected a YAML map of keys (utime, seq, frame_name, sensor_pose, ...)");
   std::set<std::string> known = {"utime", "seq", "frame_name", "sensor_pose", "width", "height",
                                  "fx",    "fy",  "cx",         "cy",          "depth_scale"};
@@ -101,6 +121,8 @@ FrameMeta frameMetaFromYaml(const YAML::Node& root, const std::string& where,
   }
   return m;
 }
+
+}  // namespace
 
 FrameMeta loadFrameMeta(const std::string& path) {
   std::error_code ec;
