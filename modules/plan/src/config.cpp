@@ -12,7 +12,25 @@ namespace ropecage::plan {
 using core::InputError;
 using Section = core::YamlSection;
 
+namespace {
+PlanConfig readPlanConfig(const std::string& path);
+}  // namespace
+
+// A node of the wrong kind that no section reader names (e.g. a section key
+// that is not a scalar) makes yaml-cpp throw from as<>(): the file's fault,
+// so an InputError naming it (found by fuzz_yaml under libFuzzer;
+// fuzz/regress/yaml/found_key_not_scalar_plan.yaml).
 PlanConfig loadPlanConfig(const std::string& path) {
+  try {
+    return readPlanConfig(path);
+  } catch (const YAML::Exception& e) {
+    throw InputError("config: '" + path + "' has a value of the wrong kind: " + e.what());
+  }
+}
+
+namespace {
+
+PlanConfig readPlanConfig(const std::string& path) {
   const YAML::Node root = core::loadYamlFile(path);
   PlanConfig c;
   if (!root || root.IsNull()) return c;
@@ -80,5 +98,7 @@ PlanConfig loadPlanConfig(const std::string& path) {
   rings::validateOptions(p);
   return c;
 }
+
+}  // namespace
 
 }  // namespace ropecage::plan
