@@ -5,6 +5,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "ropecage/core/direction.hpp"
+#include "ropecage/core/yaml.hpp"
 
 namespace ropecage::pipeline {
 
@@ -14,17 +15,10 @@ namespace {
 PipelineConfig readPipelineConfig(const std::string& path);
 }  // namespace
 
-// A node of the wrong kind (a scalar where a mapping belongs, a sequence
-// where a string does) makes yaml-cpp throw from operator[] or as<>(); every
-// such case is the file's fault, so it is an InputError naming the file
-// (fuzz_yaml found a scalar root ending the tool with an uncaught
-// YAML::BadSubscript; fuzz/regress/yaml/found_scalar_root_pipeline.yaml).
+// fuzz/regress/yaml/found_scalar_root_pipeline.yaml: a scalar root (checked
+// below); any other node of the wrong kind is caught by the net.
 PipelineConfig loadPipelineConfig(const std::string& path) {
-  try {
-    return readPipelineConfig(path);
-  } catch (const YAML::Exception& e) {
-    throw InputError("pipeline config: '" + path + "' has a value of the wrong kind: " + e.what());
-  }
+  return core::wrongKindIsInputError("pipeline config: '" + path + "'", [&] { return readPipelineConfig(path); });
 }
 
 namespace {

@@ -16,16 +16,9 @@ namespace {
 PlanConfig readPlanConfig(const std::string& path);
 }  // namespace
 
-// A node of the wrong kind that no section reader names (e.g. a section key
-// that is not a scalar) makes yaml-cpp throw from as<>(): the file's fault,
-// so an InputError naming it (found by fuzz_yaml under libFuzzer;
-// fuzz/regress/yaml/found_key_not_scalar_plan.yaml).
+// fuzz/regress/yaml/found_key_not_scalar_plan.yaml: a section key that is not a scalar.
 PlanConfig loadPlanConfig(const std::string& path) {
-  try {
-    return readPlanConfig(path);
-  } catch (const YAML::Exception& e) {
-    throw InputError("config: '" + path + "' has a value of the wrong kind: " + e.what());
-  }
+  return core::wrongKindIsInputError("config: '" + path + "'", [&] { return readPlanConfig(path); });
 }
 
 namespace {

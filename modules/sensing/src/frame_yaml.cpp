@@ -7,6 +7,7 @@
 #include <set>
 
 #include <yaml-cpp/yaml.h>
+#include "ropecage/core/yaml.hpp"
 
 namespace ropecage::sensing {
 
@@ -65,17 +66,10 @@ FrameMeta readFrameMeta(const YAML::Node& root, const std::string& where,
                         const std::initializer_list<const char*>& extra_keys);
 }  // namespace
 
-// A node of the wrong kind (a sequence as a key, a map where a number
-// belongs) makes yaml-cpp throw from as<>(): the file's fault, so an
-// InputError naming it (found by fuzz_yaml under libFuzzer;
-// fuzz/regress/yaml/found_key_not_scalar_frame.yaml).
+// fuzz/regress/yaml/found_key_not_scalar_frame.yaml: a key that is not a scalar.
 FrameMeta frameMetaFromYaml(const YAML::Node& root, const std::string& where,
                             const std::initializer_list<const char*>& extra_keys) {
-  try {
-    return readFrameMeta(root, where, extra_keys);
-  } catch (const YAML::Exception& e) {
-    throw InputError(where + ": a value of the wrong kind: " + e.msg);
-  }
+  return core::wrongKindIsInputError(where, [&] { return readFrameMeta(root, where, extra_keys); });
 }
 
 namespace {

@@ -25,6 +25,20 @@ inline YAML::Node loadYamlFile(const std::string& path) {
   }
 }
 
+/// read() with a last net under it: a yaml-cpp error that escapes every
+/// reader's own checks (a node of the wrong kind nobody names, e.g. a key
+/// that is not a scalar) is the file's fault, so it becomes an InputError
+/// "<what> has a value of the wrong kind: <yaml-cpp's message>" (the YAML
+/// readers' fuzz findings, fuzz/regress/yaml/found_*).
+template <class Read>
+auto wrongKindIsInputError(const std::string& what, Read&& read) -> decltype(read()) {
+  try {
+    return read();
+  } catch (const YAML::Exception& e) {
+    throw InputError(what + " has a value of the wrong kind: " + e.what());
+  }
+}
+
 /// Typed keys of one YAML section (`root[name]`, a mapping or absent/empty);
 /// finish() rejects keys nobody asked for, listing the known ones.
 class YamlSection {
