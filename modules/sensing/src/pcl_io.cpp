@@ -199,14 +199,35 @@ void checkPcd(const std::string& path) {
   if (data == "ascii" && points * values > remaining)
     bad(0, "POINTS " + std::to_string(points) + " need at least " + std::to_string(points * values) +
                " bytes of ascii data, the file holds " + std::to_string(remaining));
-  // PCL 1.13 reads the first line of a binary body as one more header line
-  // when it starts with a header keyword; a body beginning "FIELDS" made it
-  // append a 10^14-byte string and crash (fuzz/regress/pcd). No float data a
+  // PCL 1.13's header loop does not stop at DATA: it goes on reading lines,
+  // skips empty ones and "#" comments, and takes any line whose first token
+  // (after trimming) starts with a header keyword as one more header line,
+  // until a line that does not. A binary body beginning "FIELDS" or "COLUMNS"
+  // (PCL's old name for FIELDS) made it append a 10^14-byte string and crash
+  // (found by fuzz_pcd, fuzz/regress/pcd/found_*_in_body_*). Walk the body the
+  // way PCL does and reject what it would read as header. No float data a
   // sensor writes starts with these bytes in practice.
-  if (data != "ascii")
-    for (const char* kw : {"VERSION", "FIELDS", "SIZE", "TYPE", "COUNT", "WIDTH", "HEIGHT", "VIEWPOINT", "POINTS", "DATA"})
-      if (bytes.compare(pos, std::strlen(kw), kw) == 0)
-        bad(0, "the " + data + " data begins with the header keyword " + kw + " (PCL would read it as a header line)");
+  if (data != "ascii") {
+    static const char* kKeywords[] = {"VERSION", "FIELDS", "COLUMNS", "SIZE",   "TYPE", "COUNT",
+                                      "WIDTH",   "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
+    size_t at = pos;
+    while (at < bytes.size()) {
+      size_t end = bytes.find('\n', at);
+      if (end == std::string::npos) end = bytes.size();
+      const size_t line_begin = at;
+      at = end + 1;
+      if (end == line_begin) continue;  // empty line: PCL skips it
+      size_t t = line_begin;            // boost::trim, then the first token
+      while (t < end && std::isspace(static_cast<unsigned char>(bytes[t]))) ++t;
+      if (t < end && bytes[t] == '#') continue;  // a comment: PCL skips it
+      const char* hit = nullptr;
+      for (const char* kw : kKeywords)
+        if (bytes.compare(t, std::strlen(kw), kw) == 0) hit = kw;
+      if (!hit) break;  // PCL stops here and reads the body from the DATA line on
+      bad(0, "the " + data + " data " + (line_begin == pos ? "begins" : "has a line beginning") + " with the header keyword " +
+                 hit + " (PCL would read it as a header line)");
+    }
+  }
   if (data == "binary") {
     if (remaining < points * step)
       bad(0, "binary data holds " + std::to_string(remaining) + " bytes, the header needs " + std::to_string(points * step));

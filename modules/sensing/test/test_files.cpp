@@ -133,6 +133,24 @@ TEST(ImportCloud, OrganizedBinaryPcdRoundTrip) {
   EXPECT_TRUE(back.sensor_pose.isApprox(c.sensor_pose, 1e-6));
 }
 
+// PCL's header loop reads on past DATA, skipping empty and "#" lines: binary
+// data that merely starts with such bytes is still data, read exactly.
+TEST(ImportCloud, BinaryBodyStartingWithCommentOrNewlineBytesIsData) {
+  for (const char* first : {"#\n\0\0", "\n\n\0\0", "\n#\n\0"}) {
+    std::string body(first, 4);
+    const float rest[8] = {1.0f, 2.0f, 3.0f, 4.0f, 5.0f, 6.0f, 7.0f, 8.0f};
+    body.append(reinterpret_cast<const char*>(rest), sizeof rest);
+    const std::string path = writeFile("body_bytes.pcd", std::string(kPcdHeader) + "POINTS 3\nDATA binary\n" + body);
+    SCOPED_TRACE(::testing::PrintToString(std::string(first, 4)));
+    const View v = readPcd(path);
+    ASSERT_EQ(v.size(), 3);
+    float x0 = 0;
+    std::memcpy(&x0, first, 4);
+    EXPECT_EQ(v.points[0], Vec3(static_cast<double>(x0), 1.0, 2.0));
+    EXPECT_EQ(v.points[2], Vec3(6.0, 7.0, 8.0));
+  }
+}
+
 TEST(ImportCloud, PlyVerticesAreTheCloud) {
   const std::string path = tempPath("sphere.ply");
   const core::TriangleSoup s = core::shapes::icosphere(0.1, 1);
@@ -194,6 +212,10 @@ TEST(ImportCloud, CorruptPcdNamesTheFile) {
       {"cr_line.pcd", "\r\n" + binary_header + std::string(36, '\0'), "line 1: header line starts with a space, tab or CR"},
       {"fields_in_body.pcd", binary_header + "FIELDS" + std::string(30, '\0'),
        "the binary data begins with the header keyword FIELDS (PCL would read it as a header line)"},
+      {"columns_in_body.pcd", binary_header + "COLUMNS" + std::string(29, '\0'),
+       "the binary data begins with the header keyword COLUMNS (PCL would read it as a header line)"},
+      {"comment_then_size_in_body.pcd", binary_header + "#\n  SIZE" + std::string(28, '\0'),
+       "the binary data has a line beginning with the header keyword SIZE (PCL would read it as a header line)"},
       {"bad_viewpoint.pcd", std::string(kPcdHeader) + "VIEWPOINT 0 0 0 1 0\nPOINTS 3\nDATA ascii\n0 0 1\n1 0 1\n0 1 1\n", "VIEWPOINT needs 7 numbers"},
   };
   for (const auto& k : cases) {
