@@ -1,6 +1,8 @@
 // fuzz/fuzz_yaml.cpp — every YAML the tools read: the first byte picks the
-// reader (plan config, reconstruct config, pipeline config, gripper, frame
-// pose/intrinsics), the rest is the file.
+// reader (byte % 5: plan config, reconstruct config, pipeline config,
+// gripper, frame pose/intrinsics; 'F': the views file of rc-plan --views,
+// kept apart so that the regression corpus keeps its readers), the rest is
+// the file.
 #include "common.hpp"
 #include "ropecage/grasp/gripper.hpp"
 #include "ropecage/pipeline/config.hpp"
@@ -13,6 +15,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (size < 1) return 0;
   const std::string path = fuzz::writeInput(data + 1, size - 1, ".yaml");
   return fuzz::expectOnlyInputErrors([&] {
+    if (data[0] == 'F') {
+      sensing::loadViewSpecs(path);
+      return;
+    }
     switch (data[0] % 5) {
       case 0: plan::loadPlanConfig(path); break;
       case 1: reconstruct::loadReconstructOptions(path); break;

@@ -7,6 +7,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "ropecage/core/yaml.hpp"
 #include "ropecage/grasp/rope.hpp"
 #include "ropecage/grasp/soft_two_finger.hpp"
 #include "yaml_keys.hpp"
@@ -189,7 +190,7 @@ GripperModel gripperFromYaml(const std::string& text, const std::string& source)
   } catch (const YAML::Exception& e) {
     throw InputError("gripper: '" + source + "' is not valid YAML: " + e.what());
   }
-  return fromNode(root, source);
+  return core::wrongKindIsInputError("gripper: '" + source + "'", [&] { return fromNode(root, source); });
 }
 
 GripperModel loadGripper(const std::string& path) {
@@ -201,7 +202,7 @@ GripperModel loadGripper(const std::string& path) {
   } catch (const YAML::Exception& e) {
     throw InputError("gripper: '" + path + "' is not valid YAML: " + e.what());
   }
-  return fromNode(root, path);
+  return core::wrongKindIsInputError("gripper: '" + path + "'", [&] { return fromNode(root, path); });
 }
 
 }  // namespace ropecage::grasp

@@ -146,6 +146,9 @@ TEST(Gripper, RejectsMissingUnknownAndMistypedKeys) {
             "gripper: unknown key 'finger' (known: hand, name, placement, ranking, reach, rope, type)");
   EXPECT_EQ(errorOf(with("nms_distance", "nms_dist")),
             "gripper: unknown key 'ranking.nms_dist' (known: nms_angle_deg, nms_distance)");
+  // A key that is not a scalar (fuzz_yaml's finding, fuzz/regress/yaml/found_gripper_key_not_scalar.yaml).
+  EXPECT_EQ(errorOf(kSoft + "? [a, b]\n: 1\n").rfind("gripper: '<string>' has a value of the wrong kind: ", 0), 0u)
+      << errorOf(kSoft + "? [a, b]\n: 1\n");
   EXPECT_EQ(errorOf(with("length: 0.08", "length: long")), "gripper: 'finger.length' must be a number (got 'long')");
   EXPECT_EQ(errorOf(with("length: 0.08", "length: [1, 2]")),
             "gripper: 'finger.length' must be a number (got a sequence)");

@@ -17,9 +17,17 @@ namespace {
 
 using Section = core::YamlSection;
 
+ReconstructOptions readReconstructOptions(const std::string& path);
+
 }  // namespace
 
 ReconstructOptions loadReconstructOptions(const std::string& path) {
+  return core::wrongKindIsInputError("config: '" + path + "'", [&] { return readReconstructOptions(path); });
+}
+
+namespace {
+
+ReconstructOptions readReconstructOptions(const std::string& path) {
   const YAML::Node root = core::loadYamlFile(path);
   ReconstructOptions o;
   if (!root || root.IsNull()) return o;
@@ -122,5 +130,7 @@ ReconstructOptions loadReconstructOptions(const std::string& path) {
   validateOptions(o);
   return o;
 }
+
+}  // namespace
 
 }  // namespace ropecage::reconstruct

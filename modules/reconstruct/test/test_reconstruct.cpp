@@ -292,6 +292,9 @@ TEST(ReconstructConfig, RejectsUnknownKeysWrongTypesAndBadValues) {
   EXPECT_EQ(load("meshing:\n  depth: 8\n"),
             "config: unknown section 'meshing' (known: cloud, cluster, complete, component, crop, cut, normals, outliers, "
             "plane, plugins, poisson, repair, target, trim, voxel, workspace, wrap)");
+  // A section key that is not a scalar (the YAML readers' fuzz findings): an InputError naming the file.
+  EXPECT_EQ(load("? [cloud]\n: 1\n").rfind("config: '" + (dir / "c.yaml").string() + "' has a value of the wrong kind: ", 0), 0u)
+      << load("? [cloud]\n: 1\n");
   EXPECT_EQ(load("poisson:\n  backend: meshlab\n").rfind("reconstructor: unknown back-end 'meshlab' (known: ", 0), 0u);
   EXPECT_EQ(load("wrap:\n  alpha_spacing: 0\n"), "reconstruct options: wrap.alpha_spacing must be > 0");
   EXPECT_EQ(load("target:\n  choice: nearest\n"),

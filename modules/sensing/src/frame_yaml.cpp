@@ -176,6 +176,12 @@ void writeTextFile(const std::string& path, const std::string& text) {
   if (!out) throw InputError(path + ": write failed");
 }
 
+namespace {
+
+std::map<std::string, FrameMeta> readViewSpecs(const YAML::Node& root, const std::string& path);
+
+}  // namespace
+
 std::map<std::string, FrameMeta> loadViewSpecs(const std::string& path) {
   YAML::Node root;
   try {
@@ -185,6 +191,12 @@ std::map<std::string, FrameMeta> loadViewSpecs(const std::string& path) {
   } catch (const YAML::Exception& e) {
     throw InputError("views: '" + path + "' is not valid YAML: " + e.what());
   }
+  return core::wrongKindIsInputError("views '" + path + "'", [&] { return readViewSpecs(root, path); });
+}
+
+namespace {
+
+std::map<std::string, FrameMeta> readViewSpecs(const YAML::Node& root, const std::string& path) {
   const std::string where = "views '" + path + "'";
   if (!root.IsMap() || !root["views"]) throw InputError(where + ": expected a mapping with a 'views' list");
   for (const auto& kv : root)
@@ -204,5 +216,7 @@ std::map<std::string, FrameMeta> loadViewSpecs(const std::string& path) {
   }
   return specs;
 }
+
+}  // namespace
 
 }  // namespace ropecage::sensing

@@ -440,6 +440,9 @@ TEST(Views, ViewsFileRejectsWhatItDoesNotKnow) {
   expectInputError([&] { loadViewSpecs(writeFile("bad4.yaml", "cameras: []\n")); },
                    {"bad4.yaml", "expected a mapping with a 'views' list"});
   expectInputError([&] { loadViewSpecs(tempPath("none.yaml")); }, {"views: cannot read", "none.yaml"});
+  // A key that is not a scalar: the file's fault, not an uncaught yaml-cpp error.
+  expectInputError([&] { loadViewSpecs(writeFile("bad5.yaml", "? [a]\n: 1\nviews: []\n")); },
+                   {"views '", "bad5.yaml' has a value of the wrong kind: "});
   expectInputError([&] { loadViews({tempPath("a.xyz")}); }, {"a.xyz", "unknown view extension '.xyz' (known: .pcd, .ply, .png)"});
   expectInputError([&] { loadViews({}); }, {"no view files given"});
 }
