@@ -15,6 +15,8 @@ CagingAnalyzer::CagingAnalyzer(const SurfaceMesh& mesh, const std::vector<double
   const int s = std::max(1, o.sweep_levels);
   const double gmax = *std::max_element(field.begin(), field.end());
   for (int j = 0; j < s; ++j) levels_.push_back((j + 0.5) / s * gmax);
+  for (int v = 0; v < mesh.numVertices(); ++v)
+    if (field[v] == 0.0) ground_.push_back(v);
   for (int f = 0; f < mesh.numFaces(); ++f) {
     const core::Tri& t = mesh.face(f);
     double lo = field[t[0]], hi = lo;
@@ -42,82 +44,139 @@ CagingAnalyzer::CagingAnalyzer(const SurfaceMesh& mesh, const std::vector<double
   }
 }
 
+namespace {
+
+/// Per-thread scratch of analyze(), cleared by stamps instead of refilled.
+struct CutScratch {
+  std::vector<unsigned> face_stamp;   // face -> stamp when the ring crosses it
+  std::vector<int> face_portal;       // face -> portal index (valid with the stamp)
+  std::vector<unsigned> piece_stamp;  // piece -> stamp when reached
+  std::vector<unsigned char> piece_side;
+  std::vector<int> queue[2];
+  unsigned stamp = 0;
+  unsigned next(size_t faces, size_t pieces) {
+    if (face_stamp.size() < faces) {
+      face_stamp.assign(faces, 0);
+      face_portal.assign(faces, -1);
+    }
+    if (piece_stamp.size() < pieces) {
+      piece_stamp.assign(pieces, 0);
+      piece_side.assign(pieces, 0);
+    }
+    if (++stamp == 0) {
+      std::fill(face_stamp.begin(), face_stamp.end(), 0);
+      std::fill(piece_stamp.begin(), piece_stamp.end(), 0);
+      stamp = 1;
+    }
+    return stamp;
+  }
+};
+
+}  // namespace
+
 CagingAnalysis CagingAnalyzer::analyze(const Sleeve& sleeve, const std::vector<SurfacePoint>& ring) const {
   CagingAnalysis r;
   const auto& p = sleeve.portals;
   const int n = static_cast<int>(p.size());
   const int nf = mesh_.numFaces();
-  std::vector<int> visit(nf, -1);
+  thread_local CutScratch S;
+  const unsigned token = S.next(nf, static_cast<size_t>(nf) + 2 * n);
   for (int i = 0; i < n; ++i) {
     const int f = SurfaceMesh::faceOf(p[i]);
-    if (visit[f] >= 0) r.simple = false;
-    visit[f] = i;
+    if (S.face_stamp[f] == token) r.simple = false;
+    S.face_stamp[f] = token;
+    S.face_portal[f] = i;
   }
   if (!r.simple) {
     r.escape_margin = std::numeric_limits<double>::quiet_NaN();
     return r;
   }
-  std::vector<int> parent(nf + 2 * n);
-  std::iota(parent.begin(), parent.end(), 0);
-  auto find = [&](int x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  };
-  auto unite = [&](int a, int b) { parent[find(a)] = find(b); };
-  auto leftPiece = [&](int i) { return nf + 2 * i; };
-  auto rightPiece = [&](int i) { return nf + 2 * i + 1; };
+  // The surface cut along the ring's strip: every uncut face is a piece, and
+  // every face the ring crosses is split into its left and right piece
+  // (nf + 2i, nf + 2i + 1); pieces meet across uncut edges and, along the
+  // strip, left meets left and right meets right.
+  auto visit = [&](int f) { return S.face_stamp[f] == token ? S.face_portal[f] : -1; };
   auto exitsNext = [&](int i) { return mesh_.twin(p[(i + 1) % n]) == SurfaceMesh::next(p[i]); };
   // Piece of face(h) that holds the whole of edge(h) (h is not a portal edge).
   auto pieceOf = [&](int h) {
     const int g = SurfaceMesh::faceOf(h);
-    const int i = visit[g];
+    const int i = visit(g);
     if (i < 0) return g;
-    return exitsNext(i) ? leftPiece(i) : rightPiece(i);  // third edge: left when exiting through next
+    return nf + 2 * i + (exitsNext(i) ? 0 : 1);  // third edge: left when exiting through next
   };
-  std::vector<int> portal_index(mesh_.numHalfedges(), -1);
-  for (int i = 0; i < n; ++i) portal_index[p[i]] = i;
-  for (int e = 0; e < mesh_.numEdges(); ++e) {
-    const int h = mesh_.edgeHalfedge(e);
-    const int ht = mesh_.twin(h);
-    const int i = portal_index[h] >= 0 ? portal_index[h] : portal_index[ht];
-    if (i >= 0) {
-      const int prev = (i + n - 1) % n;
-      unite(leftPiece(i), leftPiece(prev));
-      unite(rightPiece(i), rightPiece(prev));
-    } else {
-      unite(pieceOf(h), pieceOf(ht));
+  // Flood the left and the right side in turns from the two pieces of the
+  // first crossed face: when one side's flood ends without meeting the
+  // other, that side is complete and every piece not reached is the other's
+  // (a connected surface cut along a simple closed curve falls into at most
+  // two parts). Costs the smaller side, not the whole mesh.
+  for (int k = 0; k < 2; ++k) {
+    S.queue[k].clear();
+    S.queue[k].push_back(nf + k);
+    S.piece_stamp[nf + k] = token;
+    S.piece_side[nf + k] = static_cast<unsigned char>(k);
+  }
+  size_t head[2] = {0, 0};
+  bool met = false;
+  int done = -1;  // the side whose flood ended
+  auto reach = [&](int piece, int k) {
+    if (S.piece_stamp[piece] == token) {
+      if (S.piece_side[piece] != k) met = true;
+      return;
+    }
+    S.piece_stamp[piece] = token;
+    S.piece_side[piece] = static_cast<unsigned char>(k);
+    S.queue[k].push_back(piece);
+  };
+  while (!met && done < 0) {
+    for (int k = 0; k < 2 && !met && done < 0; ++k) {
+      if (head[k] == S.queue[k].size()) {
+        done = k;
+        break;
+      }
+      const int x = S.queue[k][head[k]++];
+      if (x < nf) {
+        for (int c = 0; c < 3; ++c) reach(pieceOf(mesh_.twin(3 * x + c)), k);
+        continue;
+      }
+      const int i = (x - nf) / 2;
+      const bool is_left = (x - nf) % 2 == 0;
+      reach(nf + 2 * ((i + n - 1) % n) + (is_left ? 0 : 1), k);
+      reach(nf + 2 * ((i + 1) % n) + (is_left ? 0 : 1), k);
+      const bool exits_next = exitsNext(i);
+      if (exits_next == is_left) {  // this piece holds the face's third edge
+        const int third = exits_next ? SurfaceMesh::prev(p[i]) : SurfaceMesh::next(p[i]);
+        reach(pieceOf(mesh_.twin(third)), k);
+      }
     }
   }
-  const int left = find(leftPiece(0)), right = find(rightPiece(0));
-  r.separating = left != right;
+  r.separating = !met;
   if (!r.separating) {
     r.escape_margin = std::numeric_limits<double>::infinity();
     return r;
   }
-  // Side of every vertex: 0 left, 1 right.
-  const int nv = mesh_.numVertices();
-  std::vector<signed char> side(nv, -1);
-  for (int v = 0; v < nv; ++v) {
+  // Side of a piece: the side that reached it, else the side whose flood did not end.
+  auto sideOfPiece = [&](int piece) {
+    return S.piece_stamp[piece] == token ? static_cast<int>(S.piece_side[piece]) : 1 - done;
+  };
+  // Side of a vertex (0 left, 1 right): the side of the piece holding it at
+  // its first halfedge's face.
+  auto sideOf = [&](int v) {
     const int h = mesh_.vertexHalfedge(v);
     const int g = SurfaceMesh::faceOf(h);
-    const int i = visit[g];
-    int piece;
-    if (i < 0) {
-      piece = g;
-    } else {
-      const bool is_left = v == mesh_.tail(p[i]) || (v != mesh_.head(p[i]) && exitsNext(i));
-      piece = is_left ? leftPiece(i) : rightPiece(i);
-    }
-    const int c = find(piece);
-    side[v] = c == left ? 0 : (c == right ? 1 : -1);
-    if (side[v] >= 0 && field_[v] == 0.0) r.sides[side[v]].touches_ground = true;
-  }
-  for (int v : landmarks_) r.landmark_sides.push_back(side[v]);
-  for (int f = 0; f < nf; ++f) {
-    if (visit[f] >= 0) continue;
-    const int c = find(f);
-    if (c == left) ++r.sides[0].faces;
-    if (c == right) ++r.sides[1].faces;
+    const int i = visit(g);
+    if (i < 0) return sideOfPiece(g);
+    const bool is_left = v == mesh_.tail(p[i]) || (v != mesh_.head(p[i]) && exitsNext(i));
+    return sideOfPiece(nf + 2 * i + (is_left ? 0 : 1));
+  };
+  for (int v : ground_)
+    r.sides[sideOf(v)].touches_ground = true;
+  for (int v : landmarks_) r.landmark_sides.push_back(static_cast<signed char>(sideOf(v)));
+  {
+    int counted = 0;  // uncut faces of the completed side; the rest are the other's
+    for (int x : S.queue[done])
+      if (x < nf) ++counted;
+    r.sides[done].faces = counted;
+    r.sides[1 - done].faces = nf - n - counted;
   }
   // Ring's own field range (interpolated at its points).
   double rmin = std::numeric_limits<double>::infinity(), rmax = -rmin;
@@ -135,8 +194,8 @@ CagingAnalysis CagingAnalyzer::analyze(const Sleeve& sleeve, const std::vector<S
     int v = -1;
     for (int k = 0; k < 3; ++k)
       if ((c > rmax && field_[t[k]] > c) || (c < rmin && field_[t[k]] < c)) v = t[k];
-    if (v < 0 || side[v] < 0) continue;
-    acc[side[v] * s + en.level] += en.length;
+    if (v < 0) continue;
+    acc[sideOf(v) * s + en.level] += en.length;
   }
   const double len = closedLength(ring);
   r.escape_margin = std::numeric_limits<double>::infinity();

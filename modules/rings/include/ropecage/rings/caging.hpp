@@ -72,6 +72,7 @@ class CagingAnalyzer {
   std::vector<double> levels_;
   std::vector<Entry> entries_;
   std::vector<int> landmarks_;
+  std::vector<int> ground_;  ///< vertices where the field is 0
 };
 
 }  // namespace ropecage::rings
