@@ -7,10 +7,14 @@
 # 1 when any harness found a crash, a leak, a sanitizer report or an
 # uncaught exception (the input is kept in $FUZZ_BUILD_DIR/artifacts/<name>/).
 #   FUZZ_SECONDS   seconds per harness (default 25)
-#   FUZZ_TARGETS   harness names (default: every LCM type, the log, mesh, depth_png, pcd — the last three
-#                  need core and sensing built with clang, ~8 min cold here; a pcd finding is a crash a
-#                  user's file can cause through PCL's parser, so it fails CI like any other; "all" adds
-#                  yaml, which needs every library)
+#   FUZZ_TARGETS   harness names (default and "all": every LCM type, the log, mesh, depth_png, pcd, yaml —
+#                  mesh/depth_png/pcd need core and sensing built with clang, yaml every library the
+#                  tools' YAML readers live in; a pcd finding is a crash a user's file can cause through
+#                  PCL's parser, so it fails CI like any other)
+#   FUZZ_SEED      libFuzzer's -seed (default 1: CI runs are reproducible — the same commit on a machine
+#                  like CI's explores the same inputs, so a run checked by hand before a submission is the
+#                  run CI does, and a CI finding replays here with the same seed; 0 = a random seed, for
+#                  exploration by hand, whose findings join fuzz/regress/ and FUZZING.md)
 #   JOBS           build jobs (default 2)
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -19,9 +23,9 @@ SECONDS_EACH="${FUZZ_SECONDS:-25}"
 LCM_TYPES="header_t pose_t depth_frame_t point_cloud_t mesh_t ring_t ring_set_t grasp_t grasp_set_t stage_status_t"
 LIGHT=""
 for t in $LCM_TYPES; do LIGHT="$LIGHT lcm_$t"; done
-LIGHT="$LIGHT log mesh depth_png pcd"
+LIGHT="$LIGHT log mesh depth_png pcd yaml"
 TARGETS="${FUZZ_TARGETS:-$LIGHT}"
-[ "$TARGETS" = "all" ] && TARGETS="$LIGHT yaml"
+[ "$TARGETS" = "all" ] && TARGETS="$LIGHT"
 command -v clang++ >/dev/null || { echo "fuzz.sh: clang++ not found (scripts/install-deps.sh installs clang)" >&2; exit 2; }
 LAUNCHER=()
 if command -v ccache >/dev/null 2>&1; then LAUNCHER=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache); fi
@@ -45,12 +49,15 @@ printf '%-22s %12s %8s %s\n' harness executions cov result
 for t in $TARGETS; do
   corpus="$BUILD/corpus/$t"
   art="$BUILD/artifacts/$t"
+  # A seeded run starts from the seeds alone, as CI's fresh clone does; an
+  # exploration run (FUZZ_SEED=0) keeps growing the corpus of earlier ones.
+  [ "${FUZZ_SEED:-1}" != 0 ] && rm -rf "$corpus"
   mkdir -p "$corpus" "$art"
   cp -n "$ROOT/fuzz/regress/$t/"* "$corpus/" 2>/dev/null || true
   for s in $(seeds "$t"); do cp -n "$s" "$corpus/" ; done
   log="$BUILD/fuzz_$t.log"
   set +e
-  "$BUILD/fuzz/fuzz_$t" -max_total_time="$SECONDS_EACH" -rss_limit_mb=2048 -malloc_limit_mb=1024 -timeout=10 \
+  "$BUILD/fuzz/fuzz_$t" -seed="${FUZZ_SEED:-1}" -max_total_time="$SECONDS_EACH" -rss_limit_mb=2048 -malloc_limit_mb=1024 -timeout=10 \
     -max_len=65536 -print_final_stats=1 -artifact_prefix="$art/" "$corpus" >"$log" 2>&1
   rc=$?
   set -e

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The README's test command: installs dependencies, builds in Release and runs every test,
-# then fuzzes each LCM decoder and the log framing for FUZZ_SECONDS (default 20) per harness
-# (scripts/fuzz.sh, clang; FUZZING.md; RC_SKIP_FUZZ=1 skips it), and runs the unit tests of
+# then fuzzes every harness (each LCM decoder, the log framing, the mesh, PCD, depth-PNG and YAML
+# readers) for FUZZ_SECONDS (default 20) each with a fixed seed (scripts/fuzz.sh, clang;
+# FUZZING.md; RC_SKIP_FUZZ=1 skips it), and runs the unit tests of
 # core, topology, rings, grasp, sensing and transport, the checked decoding's tests and the
 # regression corpus (LCM, log, mesh, PCD, depth PNG) under ASan + UBSan (scripts/sanitize.sh,
 # 10–16 min cold on 2 cores; RC_SKIP_SANITIZE=1 skips it). The Release build has the test hooks
