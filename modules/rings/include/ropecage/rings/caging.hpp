@@ -2,10 +2,13 @@
 //
 // Separating vs not: the surface is cut along the ring's strip (every face
 // the ring crosses split into its left and right piece, a ring through a
-// vertex taken as pushed infinitesimally to its strip's side) and the pieces
-// are joined through uncut edges with union–find. If both sides of the ring
-// stay connected the ring is non-separating: it goes around a handle and a
-// closed rope there cannot slip off without passing through the object.
+// vertex taken as pushed infinitesimally to its strip's side) and the two
+// sides are flooded in turns through uncut edges from the ring's first face
+// (the flood that ends first bounds the smaller side, so a ring costs its
+// smaller side, not the mesh). If the floods meet, the ring is
+// non-separating: it goes around a handle and a closed rope there cannot
+// slip off without passing through the object. The mesh must be connected
+// (the planner analyses one component at a time).
 //
 // Escape margin of a separating ring (isocurve-sweep estimate, documented
 // in docs/output-format.md): for each side, the side's *width* — the
