@@ -19,5 +19,8 @@ ropecage_module(reconstruct
   TESTS test/test_surface.cpp test/test_backends.cpp test/test_reconstruct.cpp test/test_scenes.cpp
   TEST_DEPS ropecage::sensing ropecage::testing ropecage::rings)
 
+# PCL 1.13's Poisson leaks a table per call; libropecage_sensing (loaded
+# before libpcl_surface: libropecage_reconstruct needs it) replaces the
+# leaking call, modules/sensing/src/pcl_poisson_leak.cpp.
 ropecage_in_tree_plugin(ropecage_pcl_poisson SOURCES src/pcl_poisson.cpp LINK ropecage::reconstruct pcl_common pcl_surface)
 ropecage_in_tree_plugin(ropecage_open3d_poisson SOURCES src/open3d_poisson.cpp LINK ropecage::reconstruct Open3D::Open3D)

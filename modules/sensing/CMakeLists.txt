@@ -26,7 +26,7 @@ install(TARGETS ropecage_sensing_types EXPORT ropecageTargets)
 
 ropecage_module(sensing
   SOURCES src/backproject.cpp src/depth_png.cpp src/frame_yaml.cpp src/pcl_io.cpp src/views.cpp src/raycast.cpp
-          src/simulator.cpp src/tabletop.cpp
+          src/simulator.cpp src/tabletop.cpp src/pcl_poisson_leak.cpp
   DEPS ropecage::sensing_types ropecage::core Eigen3::Eigen
   PRIVATE_DEPS ${PCL_LIBRARIES} ${OpenCV_LIBS} CGAL::CGAL yaml-cpp
   TESTS test/test_files.cpp test/test_simulator.cpp test/test_tabletop.cpp

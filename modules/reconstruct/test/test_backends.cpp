@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <malloc.h>
+
 #include <thread>
 
 #include "ropecage/core/plugin.hpp"
@@ -110,3 +112,20 @@ TEST_P(Backend, IsDeterministicAndSafeFromSeveralThreads) {
 
 INSTANTIATE_TEST_SUITE_P(AllBackends, Backend, ::testing::Values("pcl_poisson", "open3d_poisson"),
                          [](const ::testing::TestParamInfo<std::string>& info) { return info.param; });
+
+// PCL 1.13's Poisson lost a B-spline dot table on every call
+// (BSplineData::clearDotTables frees the DV and DD tables only together with
+// VV; fixed upstream in PCL 1.14, PointCloudLibrary/pcl#5832): 260 KB a frame
+// at depth 7, about 0.9 GB an hour for a stage at 1 frame/s. The plugin
+// replaces the leaking call; repeated reconstructions must not grow the heap.
+TEST(PclPoisson, RepeatedReconstructionsDoNotGrowTheHeap) {
+  const auto pcl = reconstruct::makeReconstructor("pcl_poisson", YAML::Load("{depth: 7}"));
+  const auto in = spherePoints(0.05, Vec3::Zero(), 3000);
+  pcl->reconstruct(in);  // warm-up: PCL's and our one-time allocations
+  pcl->reconstruct(in);
+  const std::size_t before = mallinfo2().uordblks;
+  for (int k = 0; k < 3; ++k) pcl->reconstruct(in);
+  const std::size_t after = mallinfo2().uordblks;
+  // The leak was (2^(depth+1) − 1)² floats per call: 3 × 260 100 bytes here.
+  EXPECT_LT(after, before + 64 * 1024) << "heap in use grew by " << (after - before) << " bytes over 3 calls";
+}
