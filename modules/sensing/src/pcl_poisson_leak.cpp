@@ -60,9 +60,11 @@ void BSplineData<2, float>::setDotTables(int flags) {
   thread_local bool inside = false;  // RTLD_NEXT finding this very function again
   if (!original || inside)
     throw std::runtime_error("pcl_poisson: PCL's BSplineData<2, float>::setDotTables not found after the leak fix");
-  inside = true;
+  struct Inside {  // reset also when PCL throws (std::bad_alloc)
+    Inside() { inside = true; }
+    ~Inside() { inside = false; }
+  } guard;
   original(this, flags);
-  inside = false;
 }
 
 }  // namespace pcl::poisson
