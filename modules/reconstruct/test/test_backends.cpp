@@ -118,6 +118,7 @@ INSTANTIATE_TEST_SUITE_P(AllBackends, Backend, ::testing::Values("pcl_poisson", 
 // VV; fixed upstream in PCL 1.14, PointCloudLibrary/pcl#5832): 260 KB a frame
 // at depth 7, about 0.9 GB an hour for a stage at 1 frame/s. The plugin
 // replaces the leaking call; repeated reconstructions must not grow the heap.
+// (Under ASan mallinfo2 does not see the heap; LeakSanitizer checks it there.)
 TEST(PclPoisson, RepeatedReconstructionsDoNotGrowTheHeap) {
   const auto pcl = reconstruct::makeReconstructor("pcl_poisson", YAML::Load("{depth: 7}"));
   const auto in = spherePoints(0.05, Vec3::Zero(), 3000);
