@@ -80,6 +80,13 @@ int lowestVertex(const SurfaceMesh& m, const Vec3& up) {
   return best;
 }
 
+/// The homology basis (a tree from `root`, the lowest vertex) with the planner's options.
+topology::HomologyBasis homologyBasis(const SurfaceMesh& m, int root, const PlannerOptions& o) {
+  topology::HomologyOptions ho;
+  ho.push_fraction = o.homology.push_fraction;
+  return topology::computeHomology(m, root, ho);
+}
+
 /// Initial rings from the isocurves: every loop kept, shortest first.
 std::vector<detail::InitialRing> isocurveRings(const IsoLoopSet& iso, const std::vector<char>& keep) {
   std::vector<detail::InitialRing> out;
@@ -361,9 +368,7 @@ PlanResult planRings(const SurfaceMesh& mesh, const Vec3& up, const PlannerOptio
     sw.reset();
     step("field and homology basis");
     if (!(up.norm() > 0) || !up.allFinite()) throw InputError("up direction must be a finite non-zero vector");
-    int root = 0;
-    for (int c = 1; c < s.mesh.numVertices(); ++c)
-      if (s.mesh.position(c).dot(up_unit) < s.mesh.position(root).dot(up_unit)) root = c;
+    const int root = lowestVertex(s.mesh, up_unit);
     topology::FieldResult fc;
     topology::HomologyBasis coarse_basis;
     double basis_ms = 0;
@@ -381,9 +386,7 @@ PlanResult planRings(const SurfaceMesh& mesh, const Vec3& up, const PlannerOptio
         },
         [&] {
           core::Stopwatch w;
-          topology::HomologyOptions ho;
-          ho.push_fraction = o.homology.push_fraction;
-          coarse_basis = topology::computeHomology(s.mesh, root, ho);
+          coarse_basis = homologyBasis(s.mesh, root, o);
           basis_ms = w.elapsedMs();
         });
     r.field = fc;
@@ -420,14 +423,13 @@ PlanResult planRings(const SurfaceMesh& mesh, const Vec3& up, const PlannerOptio
     rings = refine(mesh, s, std::move(rings), o, threads, st);
     r.timings.add("refine", sw.elapsedMs());
     sw.reset();
-    topology::HomologyOptions ho;
-    ho.push_fraction = o.homology.push_fraction;
-    r.homology = topology::computeHomology(mesh, lowestVertex(mesh, up_unit), ho);
+    r.homology = homologyBasis(mesh, lowestVertex(mesh, up_unit), o);
     r.timings.add("homology", sw.elapsedMs());
   } else {
     // The field and flooding (thread a) and the homology basis (thread b,
     // a tree from the lowest vertex) do not depend on each other.
     step("field, flooding and homology basis");
+    const int root = lowestVertex(mesh, up_unit);
     double field_ms = 0, flood_ms = 0, basis_ms = 0;
     detail::concurrently(
         threads,
@@ -441,9 +443,7 @@ PlanResult planRings(const SurfaceMesh& mesh, const Vec3& up, const PlannerOptio
         },
         [&] {
           core::Stopwatch w;
-          topology::HomologyOptions ho;
-          ho.push_fraction = o.homology.push_fraction;
-          r.homology = topology::computeHomology(mesh, lowestVertex(mesh, up_unit), ho);
+          r.homology = homologyBasis(mesh, root, o);
           basis_ms = w.elapsedMs();
         });
     r.timings.add("field", field_ms);
@@ -453,7 +453,7 @@ PlanResult planRings(const SurfaceMesh& mesh, const Vec3& up, const PlannerOptio
     r.isovalues = ringIsovalues(o.isovalues, r.field.max_value, crit, o.missed_branches);
     step("isocurves, homology and stretching");
     core::Timings inner;
-    rings = initialAndStretched({mesh, r.field.values, splitsAndMerges(r.flood), lowestVertex(mesh, up_unit)}, o,
+    rings = initialAndStretched({mesh, r.field.values, splitsAndMerges(r.flood), root}, o,
                                 r.isovalues, r.field.max_value, threads, r.homology, &r.initial_rings,
                                 &r.homology_rings, st, inner, progress.get());
     for (const auto& [name, ms] : inner.steps) r.timings.add(name, name == "homology" ? ms + basis_ms : ms);
