@@ -12,16 +12,6 @@ namespace ropecage::pipeline {
 using core::InputError;
 
 namespace {
-PipelineConfig readPipelineConfig(const std::string& path);
-}  // namespace
-
-// fuzz/regress/yaml/found_scalar_root_pipeline.yaml: a scalar root (checked
-// below); any other node of the wrong kind is caught by the net.
-PipelineConfig loadPipelineConfig(const std::string& path) {
-  return core::wrongKindIsInputError("pipeline config: '" + path + "'", [&] { return readPipelineConfig(path); });
-}
-
-namespace {
 
 PipelineConfig readPipelineConfig(const std::string& path) {
   YAML::Node root;
@@ -107,5 +97,11 @@ PipelineConfig readPipelineConfig(const std::string& path) {
 }
 
 }  // namespace
+
+// fuzz/regress/yaml/found_scalar_root_pipeline.yaml: a scalar root (checked
+// below); any other node of the wrong kind is caught by the net.
+PipelineConfig loadPipelineConfig(const std::string& path) {
+  return core::wrongKindIsInputError("pipeline config: '" + path + "'", [&] { return readPipelineConfig(path); });
+}
 
 }  // namespace ropecage::pipeline

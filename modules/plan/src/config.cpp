@@ -13,15 +13,6 @@ using core::InputError;
 using Section = core::YamlSection;
 
 namespace {
-PlanConfig readPlanConfig(const std::string& path);
-}  // namespace
-
-// fuzz/regress/yaml/found_key_not_scalar_plan.yaml: a section key that is not a scalar.
-PlanConfig loadPlanConfig(const std::string& path) {
-  return core::wrongKindIsInputError("config: '" + path + "'", [&] { return readPlanConfig(path); });
-}
-
-namespace {
 
 PlanConfig readPlanConfig(const std::string& path) {
   const YAML::Node root = core::loadYamlFile(path);
@@ -93,5 +84,10 @@ PlanConfig readPlanConfig(const std::string& path) {
 }
 
 }  // namespace
+
+// fuzz/regress/yaml/found_key_not_scalar_plan.yaml: a section key that is not a scalar.
+PlanConfig loadPlanConfig(const std::string& path) {
+  return core::wrongKindIsInputError("config: '" + path + "'", [&] { return readPlanConfig(path); });
+}
 
 }  // namespace ropecage::plan

@@ -17,16 +17,6 @@ namespace {
 
 using Section = core::YamlSection;
 
-ReconstructOptions readReconstructOptions(const std::string& path);
-
-}  // namespace
-
-ReconstructOptions loadReconstructOptions(const std::string& path) {
-  return core::wrongKindIsInputError("config: '" + path + "'", [&] { return readReconstructOptions(path); });
-}
-
-namespace {
-
 ReconstructOptions readReconstructOptions(const std::string& path) {
   const YAML::Node root = core::loadYamlFile(path);
   ReconstructOptions o;
@@ -132,5 +122,9 @@ ReconstructOptions readReconstructOptions(const std::string& path) {
 }
 
 }  // namespace
+
+ReconstructOptions loadReconstructOptions(const std::string& path) {
+  return core::wrongKindIsInputError("config: '" + path + "'", [&] { return readReconstructOptions(path); });
+}
 
 }  // namespace ropecage::reconstruct

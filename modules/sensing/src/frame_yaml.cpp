@@ -59,21 +59,6 @@ Eigen::Isometry3d parsePose(const YAML::Node& node, const std::string& where, co
   return pose;
 }
 
-}  // namespace
-
-namespace {
-FrameMeta readFrameMeta(const YAML::Node& root, const std::string& where,
-                        const std::initializer_list<const char*>& extra_keys);
-}  // namespace
-
-// fuzz/regress/yaml/found_key_not_scalar_frame.yaml: a key that is not a scalar.
-FrameMeta frameMetaFromYaml(const YAML::Node& root, const std::string& where,
-                            const std::initializer_list<const char*>& extra_keys) {
-  return core::wrongKindIsInputError(where, [&] { return readFrameMeta(root, where, extra_keys); });
-}
-
-namespace {
-
 FrameMeta readFrameMeta(const YAML::Node& root, const std::string& where,
                         const std::initializer_list<const char*>& extra_keys) {
   if (!root.IsMap()) throw InputError(where + ": expected a YAML map of keys (utime, seq, frame_name, sensor_pose, ...)");
@@ -117,6 +102,12 @@ FrameMeta readFrameMeta(const YAML::Node& root, const std::string& where,
 }
 
 }  // namespace
+
+// fuzz/regress/yaml/found_key_not_scalar_frame.yaml: a key that is not a scalar.
+FrameMeta frameMetaFromYaml(const YAML::Node& root, const std::string& where,
+                            const std::initializer_list<const char*>& extra_keys) {
+  return core::wrongKindIsInputError(where, [&] { return readFrameMeta(root, where, extra_keys); });
+}
 
 FrameMeta loadFrameMeta(const std::string& path) {
   std::error_code ec;
@@ -178,24 +169,6 @@ void writeTextFile(const std::string& path, const std::string& text) {
 
 namespace {
 
-std::map<std::string, FrameMeta> readViewSpecs(const YAML::Node& root, const std::string& path);
-
-}  // namespace
-
-std::map<std::string, FrameMeta> loadViewSpecs(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw InputError("views: cannot read '" + path + "'");
-  } catch (const YAML::Exception& e) {
-    throw InputError("views: '" + path + "' is not valid YAML: " + e.what());
-  }
-  return core::wrongKindIsInputError("views '" + path + "'", [&] { return readViewSpecs(root, path); });
-}
-
-namespace {
-
 std::map<std::string, FrameMeta> readViewSpecs(const YAML::Node& root, const std::string& path) {
   const std::string where = "views '" + path + "'";
   if (!root.IsMap() || !root["views"]) throw InputError(where + ": expected a mapping with a 'views' list");
@@ -218,5 +191,17 @@ std::map<std::string, FrameMeta> readViewSpecs(const YAML::Node& root, const std
 }
 
 }  // namespace
+
+std::map<std::string, FrameMeta> loadViewSpecs(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw InputError("views: cannot read '" + path + "'");
+  } catch (const YAML::Exception& e) {
+    throw InputError("views: '" + path + "' is not valid YAML: " + e.what());
+  }
+  return core::wrongKindIsInputError("views '" + path + "'", [&] { return readViewSpecs(root, path); });
+}
 
 }  // namespace ropecage::sensing
