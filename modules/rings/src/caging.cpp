@@ -16,6 +16,15 @@ CagingAnalyzer::CagingAnalyzer(const SurfaceMesh& mesh, const std::vector<double
   for (int j = 0; j < s; ++j) levels_.push_back((j + 0.5) / s * gmax);
   for (int v = 0; v < mesh.numVertices(); ++v)
     if (field[v] == 0.0) ground_.push_back(v);
+  // Isocurve segments per (face, level), joined into pieces across the
+  // edges they cross (union-find on the (edge, level) keys).
+  struct Segment {
+    int level;
+    float length;
+    int above, below;
+  };
+  std::vector<Segment> segments;
+  std::vector<std::pair<long long, int>> keys;  // (edge · s + level, segment)
   for (int f = 0; f < mesh.numFaces(); ++f) {
     const core::Tri& t = mesh.face(f);
     double lo = field[t[0]], hi = lo;
@@ -29,17 +38,42 @@ CagingAnalyzer::CagingAnalyzer(const SurfaceMesh& mesh, const std::vector<double
       const double c = levels_[j];
       if (c <= lo) continue;
       Vec3 pts[2];
+      int edges[2];
       int np = 0;
       for (int k = 0; k < 3 && np < 2; ++k) {
         const int a = t[k], b = t[(k + 1) % 3];
         const double ga = field[a], gb = field[b];
         if ((ga > c) != (gb > c)) {
           const double u = (ga - c) / (ga - gb);
+          edges[np] = mesh.edge(3 * f + k);
           pts[np++] = (1 - u) * mesh.position(a) + u * mesh.position(b);
         }
       }
-      if (np == 2) entries_.push_back({f, j, static_cast<float>((pts[1] - pts[0]).norm())});
+      if (np != 2) continue;
+      Segment g{j, static_cast<float>((pts[1] - pts[0]).norm()), -1, -1};
+      for (int k = 0; k < 3; ++k) (field[t[k]] > c ? g.above : g.below) = t[k];
+      if (g.above < 0 || g.below < 0) continue;
+      for (int e : edges) keys.emplace_back(static_cast<long long>(e) * s + j, static_cast<int>(segments.size()));
+      segments.push_back(g);
     }
+  }
+  std::vector<int> parent(segments.size());
+  for (size_t i = 0; i < parent.size(); ++i) parent[i] = static_cast<int>(i);
+  auto find = [&](int x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  std::sort(keys.begin(), keys.end());
+  for (size_t i = 0; i + 1 < keys.size(); ++i)
+    if (keys[i].first == keys[i + 1].first) parent[find(keys[i].second)] = find(keys[i + 1].second);
+  std::vector<int> piece_of(segments.size(), -1);
+  for (size_t i = 0; i < segments.size(); ++i) {
+    const int root = find(static_cast<int>(i));
+    if (piece_of[root] < 0) {
+      piece_of[root] = static_cast<int>(pieces_.size());
+      pieces_.push_back({segments[i].level, 0.0, segments[i].above, segments[i].below});
+    }
+    pieces_[piece_of[root]].length += segments[i].length;
   }
 }
 
@@ -186,15 +220,10 @@ CagingAnalysis CagingAnalyzer::analyze(const Sleeve& sleeve, const std::vector<S
   }
   const int s = static_cast<int>(levels_.size());
   std::vector<double> acc(2 * s, 0.0);
-  for (const Entry& en : entries_) {
-    const double c = levels_[en.level];
+  for (const Piece& piece : pieces_) {
+    const double c = levels_[piece.level];
     if (c >= rmin && c <= rmax) continue;
-    const core::Tri& t = mesh_.face(en.face);
-    int v = -1;
-    for (int k = 0; k < 3; ++k)
-      if ((c > rmax && field_[t[k]] > c) || (c < rmin && field_[t[k]] < c)) v = t[k];
-    if (v < 0) continue;
-    acc[sideOf(v) * s + en.level] += en.length;
+    acc[sideOf(c > rmax ? piece.above : piece.below) * s + piece.level] += piece.length;
   }
   const double len = closedLength(ring);
   r.escape_margin = std::numeric_limits<double>::infinity();

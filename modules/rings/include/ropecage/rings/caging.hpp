@@ -65,15 +65,19 @@ class CagingAnalyzer {
   CagingAnalysis analyze(const Sleeve& sleeve, const std::vector<SurfacePoint>& ring) const;
 
  private:
-  struct Entry {
-    int face;
+  /// One connected piece of a sweep level's isocurve: a ring outside the
+  /// level's range does not meet it, so the whole piece lies on one side,
+  /// that of `above` (a vertex over the level next to it) when the ring is
+  /// below the level and of `below` when it is above.
+  struct Piece {
     int level;
-    float length;
+    double length;
+    int above, below;
   };
   const core::SurfaceMesh& mesh_;
   const std::vector<double>& field_;
   std::vector<double> levels_;
-  std::vector<Entry> entries_;
+  std::vector<Piece> pieces_;
   std::vector<int> landmarks_;
   std::vector<int> ground_;  ///< vertices where the field is 0
 };
