@@ -20,16 +20,18 @@ SurfacePoint vertexPoint(const SurfaceMesh& mesh, int v) {
   return p;
 }
 
-bool isValidSleeve(const SurfaceMesh& mesh, const Sleeve& s) {
-  const int n = static_cast<int>(s.portals.size());
+bool isValidStrip(const SurfaceMesh& mesh, const std::vector<int>& portals) {
+  const int n = static_cast<int>(portals.size());
   if (n < 2) return false;
   for (int i = 0; i < n; ++i) {
-    const int p = s.portals[i];
-    const int q = mesh.twin(s.portals[(i + 1) % n]);
+    const int p = portals[i];
+    const int q = mesh.twin(portals[i + 1 < n ? i + 1 : 0]);
     if (q != SurfaceMesh::next(p) && q != SurfaceMesh::prev(p)) return false;
   }
   return true;
 }
+
+bool isValidSleeve(const SurfaceMesh& mesh, const Sleeve& s) { return isValidStrip(mesh, s.portals); }
 
 double closedLength(const std::vector<SurfacePoint>& pts) {
   double l = 0;

@@ -26,9 +26,8 @@ struct Unfolding {
   std::vector<int> nodeL, nodeR;
 };
 
-Unfolding unfold(const SurfaceMesh& m, const std::vector<int>& p) {
+void unfold(const SurfaceMesh& m, const std::vector<int>& p, Unfolding& u) {
   const int n = static_cast<int>(p.size());
-  Unfolding u;
   u.L.resize(n + 1);
   u.R.resize(n + 1);
   u.nodeL.resize(n + 1);
@@ -42,12 +41,13 @@ Unfolding unfold(const SurfaceMesh& m, const std::vector<int>& p) {
     const int h = p[i];
     const int a = m.tail(h);
     const int c = m.head(SurfaceMesh::next(h));
-    const Vec2 dir = (u.R[i] - u.L[i]).normalized();
-    const Vec2 perp(-dir.y(), dir.x());
+    // C in the frame of the portal's 2D edge e (its length is |ab|).
+    const Vec2 e = u.R[i] - u.L[i];
+    const Vec2 perp(-e.y(), e.x());
     const Vec3 ab = m.position(m.head(h)) - m.position(a);
     const Vec3 ac = m.position(c) - m.position(a);
-    const double lab = ab.norm();
-    const Vec2 C = u.L[i] + (ac.dot(ab) / lab) * dir + (ac.cross(ab).norm() / lab) * perp;
+    const double inv = 1.0 / ab.squaredNorm();
+    const Vec2 C = u.L[i] + (ac.dot(ab) * inv) * e + (ac.cross(ab).norm() * inv) * perp;
     const int exit = m.twin(p[(i + 1) % n]);
     if (exit == SurfaceMesh::next(h)) {  // leaves through b→c: next portal c→b
       u.L[i + 1] = C;
@@ -61,7 +61,6 @@ Unfolding unfold(const SurfaceMesh& m, const std::vector<int>& p) {
       u.nodeR[i + 1] = node++;
     }
   }
-  return u;
 }
 
 struct Corner {
@@ -83,6 +82,8 @@ Vec2 onPortal(const Unfolding& u, int i, double t) {
   if (t == 1.0) return u.R[i];
   return u.L[i] + t * (u.R[i] - u.L[i]);
 }
+
+void measure(const Unfolding& u, double t, Path& path);
 
 void funnel(const Unfolding& u, double t, Path& path) {
   const int n = static_cast<int>(u.L.size()) - 1;
@@ -137,7 +138,16 @@ void funnel(const Unfolding& u, double t, Path& path) {
       }
     }
   }
-  // Length and its derivative in t (first variation at both ends).
+  measure(u, t, path);
+}
+
+/// Length of the path with these corners from portal 0 at t to portal n at t,
+/// and its derivative in t (first variation at both ends).
+void measure(const Unfolding& u, double t, Path& path) {
+  const int n = static_cast<int>(u.L.size()) - 1;
+  const Vec2 p0 = onPortal(u, 0, t);
+  const Vec2 pn = onPortal(u, n, t);
+  path.length = 0;
   const size_t nc = path.corners.size();
   auto corner = [&](size_t k) -> Vec2 {  // k = 0: P0, 1..nc: corners, nc+1: Pn
     if (k == 0) return p0;
@@ -163,10 +173,10 @@ void funnel(const Unfolding& u, double t, Path& path) {
 
 /// Crossing parameter s (0 = left endpoint, 1 = right) of the path on every
 /// portal 0..n−1. Exact 0 or 1 where the path passes through the vertex.
-std::vector<double> crossings(const Unfolding& u, const Path& path, double t) {
+void crossings(const Unfolding& u, const Path& path, double t, std::vector<double>& s) {
   const int n = static_cast<int>(u.L.size()) - 1;
   constexpr double kSnap = 1e-8;  // relative to the edge: far below any mesh feature
-  std::vector<double> s(n, 0.0);
+  s.assign(n, 0.0);
   s[0] = t;
   // Polyline: P0 (portal 0), corners, Pn (portal n).
   struct Q {
@@ -175,7 +185,8 @@ std::vector<double> crossings(const Unfolding& u, const Path& path, double t) {
     int node;  // node id of the vertex the path touches there, -1 none
     int side;  // 0 left, 1 right
   };
-  std::vector<Q> q;
+  thread_local std::vector<Q> q;
+  q.clear();
   const int n0 = t == 0.0 ? u.nodeL[0] : (t == 1.0 ? u.nodeR[0] : -1);
   const int nn = t == 0.0 ? u.nodeL[n] : (t == 1.0 ? u.nodeR[n] : -1);
   q.push_back({onPortal(u, 0, t), 0, n0, t == 1.0});
@@ -212,7 +223,6 @@ std::vector<double> crossings(const Unfolding& u, const Path& path, double t) {
     // through the vertex.
     s[i] = si <= kSnap ? 0.0 : (si >= 1 - kSnap ? 1.0 : si);
   }
-  return s;
 }
 
 /// Best crossing t on portal 0: the length is convex in t, so bisect on
@@ -235,6 +245,60 @@ double straightT(const Unfolding& u, const Vec2& q1, const Vec2& qm) {
   const double den = cross2(e0, d);
   if (std::abs(den) < 1e-300) return -1;
   return std::clamp(cross2(q1 - u.L[0], d) / den, 0.0, 1.0);
+}
+
+/// The funnel at t when it has the same corners as `path` (the funnel at
+/// another t): only the two end segments move, and the corners between
+/// them form the shortest path from the first corner to the last whatever
+/// t is. That holds when each end segment crosses the portals before its
+/// corner strictly inside, and the path still wraps round the first and
+/// last corner (turns towards its vertex). Then `path` is re-measured at t
+/// and true is returned; false (path unchanged) when that cannot be
+/// shown, for the full funnel to decide.
+bool keepCorners(const Unfolding& u, double t, Path& path) {
+  const int n = static_cast<int>(u.L.size()) - 1;
+  const size_t nc = path.corners.size();
+  if (nc == 0 || !(t > 1e-9 && t < 1 - 1e-9)) return false;
+  const Vec2 p0 = onPortal(u, 0, t);
+  const Vec2 pn = onPortal(u, n, t);
+  auto at = [&](const Corner& c) -> const Vec2& { return c.left ? u.L[c.portal] : u.R[c.portal]; };
+  auto node = [&](int i, bool left) { return left ? u.nodeL[i] : u.nodeR[i]; };
+  constexpr double kInside = 1e-9;  // crossing parameter margin from either endpoint
+  // The segment a→b crosses portals [from, to] strictly inside.
+  auto inside = [&](const Vec2& a, const Vec2& b, int from, int to) {
+    const Vec2 d = b - a;
+    for (int i = from; i <= to; ++i) {
+      const Vec2 e = u.R[i] - u.L[i];
+      const double den = cross2(e, d);
+      if (!(std::abs(den) > 0)) return false;
+      const double si = cross2(a - u.L[i], d) / den;
+      if (!(si > kInside && si < 1 - kInside)) return false;
+    }
+    return true;
+  };
+  // Turn at corner c from a to b: towards its vertex (left: counter-clockwise).
+  auto wraps = [&](const Corner& c, const Vec2& a, const Vec2& b) {
+    const Vec2 q = at(c);
+    const Vec2 in = q - a, out = b - q;
+    const double turn = cross2(in, out);
+    const double scale = in.norm() * out.norm();
+    return c.left ? turn > 1e-12 * scale : turn < -1e-12 * scale;
+  };
+  const Corner& f = path.corners.front();
+  const Corner& l = path.corners.back();
+  int first = f.portal;  // first portal with the first corner's vertex
+  while (first > 1 && node(first - 1, f.left) == node(f.portal, f.left)) --first;
+  int last = l.portal;  // last portal with the last corner's vertex
+  while (last < n - 1 && node(last + 1, l.left) == node(l.portal, l.left)) ++last;
+  // A corner at an endpoint of portal 0 (n): the end segment would run along that portal.
+  if (node(first - 1, f.left) == node(f.portal, f.left) || node(last + 1, l.left) == node(l.portal, l.left))
+    return false;
+  const Vec2& second = nc > 1 ? at(path.corners[1]) : pn;
+  const Vec2& before_last = nc > 1 ? at(path.corners[nc - 2]) : p0;
+  if (!inside(p0, at(f), 1, first - 1) || !inside(at(l), pn, last + 1, n - 1)) return false;
+  if (!wraps(f, p0, second) || !wraps(l, before_last, pn)) return false;
+  measure(u, t, path);
+  return true;
 }
 
 /// Fixed point on the funnel's combinatorics: solve for t with the current
@@ -274,6 +338,10 @@ double combinatorialT(const Unfolding& u, double t0, Path& work, double& work_t)
     if (next < 0) return -1;
     if (next == t) return t;  // the funnel at next is `work` itself: same corners, same t
     t = next;
+    if (keepCorners(u, t, work)) {  // the funnel at next has these corners too: the fixed point
+      work_t = t;
+      return t;
+    }
   }
   return -1;
 }
@@ -350,10 +418,14 @@ double optimiseT(const Unfolding& u, int iterations, bool* at_end, double hint, 
   return t;
 }
 
+/// A ring whose pushes stall is converged when no vertex angle is below
+/// π − this: the residual a certified ring may have (certificate.hpp).
+constexpr double kStallResidual = 1e-6;
+
 /// Removes U-turns (a portal followed by its own twin) until none is left.
 void cancelUturns(const SurfaceMesh& m, std::vector<int>& p) {
-  std::vector<int> st;
-  st.reserve(p.size());
+  thread_local std::vector<int> st;
+  st.clear();
   for (int h : p) {
     if (!st.empty() && h == m.twin(st.back()))
       st.pop_back();
@@ -411,8 +483,14 @@ bool otherSide(const SurfaceMesh& m, const std::vector<int>& p, int first, int l
 
 
 /// The sleeve with every chosen run replaced by the other side of its vertex.
+/// `s` (the crossings of this round) picks where the new sleeve starts: at
+/// the portal crossed farthest inside, away from every push, so that the
+/// next round's portal 0 is crossed in its interior again (no restart at a
+/// vertex) and this crossing is a good first guess for it. Returns that
+/// portal and its crossing through `start` (portal −1: none found, the
+/// start is arbitrary).
 bool applyPushes(const SurfaceMesh& m, const std::vector<int>& p, const std::vector<Run>& chosen,
-                 std::vector<int>& next_p) {
+                 const std::vector<double>& s, std::vector<int>& next_p, std::pair<int, double>& start) {
   const int n = static_cast<int>(p.size());
   // run_at[i]: the chosen run starting at portal i; inside[i]: i is in a run.
   thread_local std::vector<int> run_at;
@@ -425,16 +503,33 @@ bool applyPushes(const SurfaceMesh& m, const std::vector<int>& p, const std::vec
     const int len = (run.last - run.first + n) % n + 1;
     for (int j = 0; j < len; ++j) inside[(run.first + j) % n] = 1;
   }
-  // Start at a portal outside every chosen run.
-  int origin = 0;
-  for (int i = 0; i < n; ++i)
-    if (!inside[i]) {
+  // Start at a portal outside every chosen run and not next to one, crossed
+  // nearest to its middle; failing that, the first portal outside every run.
+  int origin = -1;
+  start = {-1, -1.0};
+  double best = 0.5 - 1e-6;  // |s − ½| below this: crossed at least 1e-6 of the edge inside
+  for (int i = 0; i < n; ++i) {
+    if (inside[i] || inside[(i + 1) % n] || inside[(i + n - 1) % n]) continue;
+    const double d = std::abs(s[i] - 0.5);
+    if (d < best) {
+      best = d;
       origin = i;
-      break;
+      if (d < 0.25) break;  // good enough: well inside the edge
     }
+  }
+  if (origin >= 0) {
+    start = {p[origin], s[origin]};
+  } else {
+    origin = 0;
+    for (int i = 0; i < n; ++i)
+      if (!inside[i]) {
+        origin = i;
+        break;
+      }
+  }
   next_p.clear();
   next_p.reserve(n + 16);
-  std::vector<int> repl;
+  thread_local std::vector<int> repl;
   int i = 0;
   while (i < n) {
     const int idx = (origin + i) % n;
@@ -489,8 +584,9 @@ StretchResult stretchRing(const SurfaceMesh& m, const Sleeve& initial, double di
   int last_portal0 = -1;
   double last_t = -1;
   int stalls = 0;
+  std::vector<int> next_p;  // the next round's portals (buffers swapped with p)
+  cancelUturns(m, p);       // after that, each round's push step leaves none
   for (r.rounds = 0;; ++r.rounds) {
-    cancelUturns(m, p);
     if (p.size() < 3) {
       r.collapsed = true;
       r.collapse_reason = "collapsed into one face";
@@ -502,13 +598,15 @@ StretchResult stretchRing(const SurfaceMesh& m, const Sleeve& initial, double di
       r.collapse_reason = "shrank to a point around vertex " + std::to_string(around);
       break;
     }
-    Unfolding u = unfold(m, p);
+    thread_local Unfolding u;
+    unfold(m, p, u);
     bool at_end = false;
     thread_local Path path;
     double path_t = -1;
     double t = optimiseT(u, o.bisection_iterations, &at_end, p[0] == last_portal0 ? last_t : -1, 1e-15, path, path_t);
     if (path_t != t) funnel(u, t, path);
-    std::vector<double> s = crossings(u, path, t);
+    thread_local std::vector<double> s;
+    crossings(u, path, t, s);
     if (at_end) {
       // The ring passes through an endpoint of portal 0: start the strip at
       // a portal it crosses in the interior instead, so that vertex becomes
@@ -517,10 +615,10 @@ StretchResult stretchRing(const SurfaceMesh& m, const Sleeve& initial, double di
       for (int j = 1; j < nn; ++j) {
         if (s[j] > 1e-9 && s[j] < 1 - 1e-9) {
           std::rotate(p.begin(), p.begin() + j, p.end());
-          u = unfold(m, p);
+          unfold(m, p, u);
           t = optimiseT(u, o.bisection_iterations, &at_end, -1, 1e-15, path, path_t);
           if (path_t != t) funnel(u, t, path);
-          s = crossings(u, path, t);
+          crossings(u, path, t, s);
           break;
         }
       }
@@ -530,7 +628,8 @@ StretchResult stretchRing(const SurfaceMesh& m, const Sleeve& initial, double di
     const int n = static_cast<int>(p.size());
     // Ring points; runs of portals crossed at one vertex become one point.
     r.points.clear();
-    std::vector<Run> runs;
+    thread_local std::vector<Run> runs;
+    runs.clear();
     auto vertexAt = [&](int i) -> int {
       if (s[i] == 0.0) return m.tail(p[i]);
       if (s[i] == 1.0) return m.head(p[i]);
@@ -560,7 +659,6 @@ StretchResult stretchRing(const SurfaceMesh& m, const Sleeve& initial, double di
       }
     }
     r.length = closedLength(r.points);
-    r.sleeve.portals = p;
     if (r.length < collapse) {
       r.collapsed = true;
       r.collapse_reason = "shorter than the collapse length";
@@ -568,7 +666,8 @@ StretchResult stretchRing(const SurfaceMesh& m, const Sleeve& initial, double di
     }
     // Node operator: vertices whose outer angle is below π.
     const int np = static_cast<int>(r.points.size());
-    std::vector<Run> push;
+    thread_local std::vector<Run> push;
+    push.clear();
     for (Run& run : runs) {
       double ccw = 0, cw = 0;
       if (!vertexSideAngles(m, run.vertex, r.points[(run.point + np - 1) % np], r.points[(run.point + 1) % np], &ccw,
@@ -596,6 +695,7 @@ StretchResult stretchRing(const SurfaceMesh& m, const Sleeve& initial, double di
       r.converged = true;
       break;
     }
+    if (stop) r.sleeve.portals = p;  // what the callback sees
     if (stop && stop(r)) {
       r.stopped = true;
       break;
@@ -608,7 +708,11 @@ StretchResult stretchRing(const SurfaceMesh& m, const Sleeve& initial, double di
       best_length = r.length;
       stalls = 0;
     } else if (++stalls >= 3) {
-      r.converged = push.front().outer > M_PI - 1e-5;
+      // Converged only if every vertex left to push is within the residual
+      // a certified ring may have (1e-6 rad below π), the worst one included.
+      double worst = M_PI;
+      for (const Run& run : push) worst = std::min(worst, run.outer);
+      r.converged = worst >= M_PI - kStallResidual;
       break;
     }
     if (r.rounds >= o.max_rounds) break;
@@ -616,8 +720,10 @@ StretchResult stretchRing(const SurfaceMesh& m, const Sleeve& initial, double di
     std::sort(push.begin(), push.end(), [](const Run& a, const Run& b) { return a.outer < b.outer; });
     // Pushes in one round must not interact: their vertices are pairwise
     // non-adjacent (their outer fans share no face) and their runs are apart.
-    std::vector<char> taken(n, 0);
-    std::vector<Run> chosen;
+    thread_local std::vector<char> taken;
+    taken.assign(n, 0);
+    thread_local std::vector<Run> chosen;
+    chosen.clear();
     if (++block_token == 0) {
       std::fill(blocked.begin(), blocked.end(), 0);
       block_token = 1;
@@ -640,21 +746,24 @@ StretchResult stretchRing(const SurfaceMesh& m, const Sleeve& initial, double di
       } while (h != h0);
     }
     if (chosen.empty()) chosen.push_back(push.front());
-    std::vector<int> next_p;
+    std::pair<int, double> next_start{-1, -1.0};
     bool failed = false;
     // Several pushes at once can make the strip cross itself where one at a
     // time would not: then fall back to the worst vertex alone.
     for (int attempt = 0; attempt < 2; ++attempt) {
       if (attempt == 1) chosen.resize(1);
-      failed = !applyPushes(m, p, chosen, next_p);
+      failed = !applyPushes(m, p, chosen, s, next_p, next_start);
       if (!failed) cancelUturns(m, next_p);
       if (failed || chosen.size() == 1 || !crossesAFaceTwice(m, next_p) || crossesAFaceTwice(m, p)) break;
     }
     if (failed) break;
     r.pushes += static_cast<int>(chosen.size());
-    p.swap(next_p);
-    cancelUturns(m, p);
-    if (p.size() >= 3 && !isValidSleeve(m, Sleeve{p}))
+    p.swap(next_p);  // U-turns already cancelled
+    if (!p.empty() && p[0] == next_start.first) {  // the new portal 0 (unless cancelUturns removed it): its hint
+      last_portal0 = next_start.first;
+      last_t = next_start.second;
+    }
+    if (p.size() >= 3 && !isValidStrip(m, p))
       throw std::logic_error("stretchRing: push produced an invalid strip");
   }
   r.sleeve.portals = p;

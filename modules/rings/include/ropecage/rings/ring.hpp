@@ -35,6 +35,8 @@ struct Sleeve {
 /// Checks the sleeve invariant (twin(p_{i+1}) is an edge of face(p_i) other
 /// than p_i); returns false on the first violation.
 bool isValidSleeve(const core::SurfaceMesh& mesh, const Sleeve& sleeve);
+/// The same check on a bare portal sequence.
+bool isValidStrip(const core::SurfaceMesh& mesh, const std::vector<int>& portals);
 
 /// Length of a closed polyline.
 double closedLength(const std::vector<SurfacePoint>& points);
