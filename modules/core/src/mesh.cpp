@@ -84,13 +84,17 @@ SurfaceMesh::SurfaceMesh(std::vector<Vec3> positions, std::vector<Tri> faces)
                        " edges but one fan holds " + std::to_string(count) + ")");
   }
   corner_angle_.resize(nh);
+  apex_.resize(nh);
   angle_sum_.assign(nv, 0.0);
   for (int h = 0; h < nh; ++h) {
     const Vec3& o = position(tail(h));
     const Vec3 a = position(head(h)) - o;
     const Vec3 b = position(tail(prev(h))) - o;
-    corner_angle_[h] = std::atan2(a.cross(b).norm(), a.dot(b));
+    const double cross = a.cross(b).norm();
+    corner_angle_[h] = std::atan2(cross, a.dot(b));
     angle_sum_[tail(h)] += corner_angle_[h];
+    const double inv = 1.0 / a.squaredNorm();
+    apex_[h] = Eigen::Vector2d(a.dot(b) * inv, cross * inv);
   }
 }
 

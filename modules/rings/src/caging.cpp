@@ -105,6 +105,13 @@ struct CutScratch {
   }
 };
 
+/// This thread's scratch, behind a call the compiler cannot see through (a
+/// visible thread-local is looked up again in every helper specialised for it).
+__attribute__((noinline)) CutScratch& threadScratch() {
+  thread_local CutScratch scratch;
+  return scratch;
+}
+
 }  // namespace
 
 CagingAnalysis CagingAnalyzer::analyze(const Sleeve& sleeve, const std::vector<SurfacePoint>& ring) const {
@@ -112,7 +119,7 @@ CagingAnalysis CagingAnalyzer::analyze(const Sleeve& sleeve, const std::vector<S
   const auto& p = sleeve.portals;
   const int n = static_cast<int>(p.size());
   const int nf = mesh_.numFaces();
-  thread_local CutScratch S;
+  CutScratch& S = threadScratch();
   const unsigned token = S.next(nf, static_cast<size_t>(nf) + 2 * n);
   for (int i = 0; i < n; ++i) {
     const int f = SurfaceMesh::faceOf(p[i]);

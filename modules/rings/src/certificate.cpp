@@ -30,26 +30,32 @@ void facesOf(const SurfaceMesh& m, const SurfacePoint& p, std::vector<int>& out)
   out.push_back(SurfaceMesh::faceOf(m.twin(h)));
 }
 
-/// Angular coordinate of point p around v (0 at vertexHalfedge(v), CCW), or NaN.
-double angularCoordinate(const SurfaceMesh& m, int v, const SurfacePoint& p) {
+/// Angular coordinates of points p and q around v (0 at vertexHalfedge(v),
+/// CCW) in one walk round v; NaN for a point not in v's fan.
+void angularCoordinates(const SurfaceMesh& m, int v, const SurfacePoint& p, const SurfacePoint& q, double& phi_p,
+                        double& phi_q) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  phi_p = phi_q = nan;
   const int h0 = m.vertexHalfedge(v);
   int h = h0;
   double phi = 0;
   const Vec3& pv = m.position(v);
+  // Coordinate of point a if it lies on edge v–x or inside the angle (x, y).
+  auto at = [&](const SurfacePoint& a, int x, int y) {
+    if (a.onVertex()) return a.vertex == x ? phi : nan;
+    if ((a.a == v && a.b == x) || (a.b == v && a.a == x)) return phi;
+    if ((a.a == x && a.b == y) || (a.a == y && a.b == x)) return phi + angleBetween(m.position(x) - pv, a.position - pv);
+    return nan;
+  };
   do {
     const int x = m.head(h);
     const int y = m.tail(SurfaceMesh::prev(h));
-    if (p.onVertex()) {
-      if (p.vertex == x) return phi;
-    } else if ((p.a == v && p.b == x) || (p.b == v && p.a == x)) {
-      return phi;
-    } else if ((p.a == x && p.b == y) || (p.a == y && p.b == x)) {
-      return phi + angleBetween(m.position(x) - pv, p.position - pv);
-    }
+    if (std::isnan(phi_p)) phi_p = at(p, x, y);
+    if (std::isnan(phi_q)) phi_q = at(q, x, y);
+    if (!std::isnan(phi_p) && !std::isnan(phi_q)) return;
     phi += m.cornerAngle(h);
     h = m.rotateCCW(h);
   } while (h != h0);
-  return std::numeric_limits<double>::quiet_NaN();
 }
 
 }  // namespace
@@ -67,8 +73,8 @@ int commonFace(const SurfaceMesh& m, const SurfacePoint& p, const SurfacePoint& 
 
 bool vertexSideAngles(const SurfaceMesh& m, int v, const SurfacePoint& prev, const SurfacePoint& next, double* ccw,
                       double* cw) {
-  const double a = angularCoordinate(m, v, prev);
-  const double b = angularCoordinate(m, v, next);
+  double a, b;
+  angularCoordinates(m, v, prev, next, a, b);
   if (std::isnan(a) || std::isnan(b)) return false;
   const double total = m.angleSum(v);
   double d = std::fmod(b - a, total);

@@ -124,8 +124,8 @@ Sleeve pushedSleeve(const SurfaceMesh& m, std::vector<int> loop, bool left) {
     const int back = m.twin(hout[(i + n - 1) % n]);
     fan.clear();
     int w = hout[i];
-    const int cap = m.valence(loop[i]) + 1;
-    for (int k = 0; w != back && k < cap; ++k) {
+    for (int k = 0; w != back; ++k) {
+      if (k >= 32 && k >= m.valence(loop[i]) + 1) break;  // a full turn (counted only past ordinary fans)
       fan.push_back(w);
       w = m.rotateCCW(w);
     }

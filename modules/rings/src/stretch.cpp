@@ -39,15 +39,11 @@ void unfold(const SurfaceMesh& m, const std::vector<int>& p, Unfolding& u) {
   u.nodeR[0] = node++;
   for (int i = 0; i < n; ++i) {
     const int h = p[i];
-    const int a = m.tail(h);
-    const int c = m.head(SurfaceMesh::next(h));
-    // C in the frame of the portal's 2D edge e (its length is |ab|).
+    // The face's third vertex, from the portal's 2D edge e (its length is |h|).
     const Vec2 e = u.R[i] - u.L[i];
     const Vec2 perp(-e.y(), e.x());
-    const Vec3 ab = m.position(m.head(h)) - m.position(a);
-    const Vec3 ac = m.position(c) - m.position(a);
-    const double inv = 1.0 / ab.squaredNorm();
-    const Vec2 C = u.L[i] + (ac.dot(ab) * inv) * e + (ac.cross(ab).norm() * inv) * perp;
+    const Vec2& apex = m.apex(h);
+    const Vec2 C = u.L[i] + apex.x() * e + apex.y() * perp;
     const int exit = m.twin(p[(i + 1) % n]);
     if (exit == SurfaceMesh::next(h)) {  // leaves through b→c: next portal c→b
       u.L[i + 1] = C;
@@ -173,19 +169,20 @@ void measure(const Unfolding& u, double t, Path& path) {
 
 /// Crossing parameter s (0 = left endpoint, 1 = right) of the path on every
 /// portal 0..n−1. Exact 0 or 1 where the path passes through the vertex.
-void crossings(const Unfolding& u, const Path& path, double t, std::vector<double>& s) {
+/// A point of the path's polyline: P0 (portal 0), a corner, or Pn (portal n).
+struct PathPoint {
+  Vec2 p;
+  int portal;
+  int node;  // node id of the vertex the path touches there, -1 none
+  int side;  // 0 left, 1 right
+};
+
+/// `q` is scratch.
+void crossings(const Unfolding& u, const Path& path, double t, std::vector<double>& s, std::vector<PathPoint>& q) {
   const int n = static_cast<int>(u.L.size()) - 1;
   constexpr double kSnap = 1e-8;  // relative to the edge: far below any mesh feature
   s.assign(n, 0.0);
   s[0] = t;
-  // Polyline: P0 (portal 0), corners, Pn (portal n).
-  struct Q {
-    Vec2 p;
-    int portal;
-    int node;  // node id of the vertex the path touches there, -1 none
-    int side;  // 0 left, 1 right
-  };
-  thread_local std::vector<Q> q;
   q.clear();
   const int n0 = t == 0.0 ? u.nodeL[0] : (t == 1.0 ? u.nodeR[0] : -1);
   const int nn = t == 0.0 ? u.nodeL[n] : (t == 1.0 ? u.nodeR[n] : -1);
@@ -422,9 +419,9 @@ double optimiseT(const Unfolding& u, int iterations, bool* at_end, double hint, 
 /// π − this: the residual a certified ring may have (certificate.hpp).
 constexpr double kStallResidual = 1e-6;
 
-/// Removes U-turns (a portal followed by its own twin) until none is left.
-void cancelUturns(const SurfaceMesh& m, std::vector<int>& p) {
-  thread_local std::vector<int> st;
+/// Removes U-turns (a portal followed by its own twin) until none is left
+/// (`st` is scratch).
+void cancelUturns(const SurfaceMesh& m, std::vector<int>& p, std::vector<int>& st) {
   st.clear();
   for (int h : p) {
     if (!st.empty() && h == m.twin(st.back()))
@@ -472,13 +469,14 @@ bool otherSide(const SurfaceMesh& m, const std::vector<int>& p, int first, int l
   // the same face, so it simply cuts across that face.
   if (SurfaceMesh::faceOf(p[(first + n - 1) % n]) == end_face) return true;
   int q = left ? m.twin(SurfaceMesh::next(start)) : m.twin(SurfaceMesh::prev(start));
-  const int cap = m.valence(v) + 2;
-  for (int k = 0; k < cap; ++k) {
+  // A full turn round v without reaching the face: not a fan of v (the
+  // valence is counted only past ordinary fans).
+  for (int k = 0;; ++k) {
+    if (k >= 32 && k >= m.valence(v) + 2) return false;
     out.push_back(q);
     if (SurfaceMesh::faceOf(q) == end_face) return true;
     q = left ? m.twin(SurfaceMesh::next(q)) : m.twin(SurfaceMesh::prev(q));
   }
-  return false;
 }
 
 
@@ -489,12 +487,18 @@ bool otherSide(const SurfaceMesh& m, const std::vector<int>& p, int first, int l
 /// vertex) and this crossing is a good first guess for it. Returns that
 /// portal and its crossing through `start` (portal −1: none found, the
 /// start is arbitrary).
+struct PushScratch {
+  std::vector<int> run_at;  // the chosen run starting at portal i
+  std::vector<char> inside;  // portal i is in a chosen run
+  std::vector<int> repl;
+};
+
 bool applyPushes(const SurfaceMesh& m, const std::vector<int>& p, const std::vector<Run>& chosen,
-                 const std::vector<double>& s, std::vector<int>& next_p, std::pair<int, double>& start) {
+                 const std::vector<double>& s, std::vector<int>& next_p, std::pair<int, double>& start,
+                 PushScratch& scratch) {
   const int n = static_cast<int>(p.size());
-  // run_at[i]: the chosen run starting at portal i; inside[i]: i is in a run.
-  thread_local std::vector<int> run_at;
-  thread_local std::vector<char> inside;
+  std::vector<int>& run_at = scratch.run_at;
+  std::vector<char>& inside = scratch.inside;
   run_at.assign(n, -1);
   inside.assign(n, 0);
   for (size_t k = 0; k < chosen.size(); ++k) {
@@ -529,7 +533,7 @@ bool applyPushes(const SurfaceMesh& m, const std::vector<int>& p, const std::vec
   }
   next_p.clear();
   next_p.reserve(n + 16);
-  thread_local std::vector<int> repl;
+  std::vector<int>& repl = scratch.repl;
   int i = 0;
   while (i < n) {
     const int idx = (origin + i) % n;
@@ -546,9 +550,15 @@ bool applyPushes(const SurfaceMesh& m, const std::vector<int>& p, const std::vec
   return true;
 }
 
-bool crossesAFaceTwice(const SurfaceMesh& m, const std::vector<int>& p) {
-  thread_local std::vector<unsigned> stamp;
-  thread_local unsigned token = 0;
+/// Per-face marks cleared by a new token instead of refilled.
+struct FaceStamps {
+  std::vector<unsigned> stamp;
+  unsigned token = 0;
+};
+
+bool crossesAFaceTwice(const SurfaceMesh& m, const std::vector<int>& p, FaceStamps& marks) {
+  std::vector<unsigned>& stamp = marks.stamp;
+  unsigned& token = marks.token;
   if (stamp.size() < static_cast<size_t>(m.numFaces())) {
     stamp.assign(m.numFaces(), 0);
     token = 0;
@@ -565,6 +575,30 @@ bool crossesAFaceTwice(const SurfaceMesh& m, const std::vector<int>& p) {
   return false;
 }
 
+/// Everything a stretchRing call reuses from the last one on its thread
+/// (one thread-local lookup per call, not per round).
+struct Scratch {
+  Unfolding u;
+  Path path;
+  std::vector<double> s;
+  std::vector<PathPoint> polyline;
+  std::vector<int> uturns;
+  PushScratch pushes;
+  FaceStamps faces;
+  std::vector<unsigned> blocked;  // vertices a push of this round blocks, by round token
+  unsigned block_token = 0;
+  std::vector<Run> runs, push, chosen;
+  std::vector<char> taken;
+};
+
+/// This thread's scratch. Not inlined: a thread-local the compiler can see
+/// gets its address looked up again (__tls_get_addr) in every helper it
+/// specialises for it — 5 % of the planner's time.
+__attribute__((noinline)) Scratch& threadScratch() {
+  thread_local Scratch scratch;
+  return scratch;
+}
+
 }  // namespace
 
 StretchResult stretchRing(const SurfaceMesh& m, const Sleeve& initial, double diagonal, const StretchOptions& o,
@@ -573,9 +607,10 @@ StretchResult stretchRing(const SurfaceMesh& m, const Sleeve& initial, double di
   StretchResult r;
   std::vector<int> p = initial.portals;
   const double collapse = o.collapse_length * diagonal;
+  Scratch& S = threadScratch();
   // Vertices a push of this round blocks (itself and its neighbours), by round token.
-  thread_local std::vector<unsigned> blocked;
-  thread_local unsigned block_token = 0;
+  std::vector<unsigned>& blocked = S.blocked;
+  unsigned& block_token = S.block_token;
   if (blocked.size() < static_cast<size_t>(m.numVertices())) {
     blocked.assign(m.numVertices(), 0);
     block_token = 0;
@@ -584,8 +619,8 @@ StretchResult stretchRing(const SurfaceMesh& m, const Sleeve& initial, double di
   int last_portal0 = -1;
   double last_t = -1;
   int stalls = 0;
-  std::vector<int> next_p;  // the next round's portals (buffers swapped with p)
-  cancelUturns(m, p);       // after that, each round's push step leaves none
+  std::vector<int> next_p;        // the next round's portals (buffers swapped with p)
+  cancelUturns(m, p, S.uturns);  // after that, each round's push step leaves none
   for (r.rounds = 0;; ++r.rounds) {
     if (p.size() < 3) {
       r.collapsed = true;
@@ -598,15 +633,15 @@ StretchResult stretchRing(const SurfaceMesh& m, const Sleeve& initial, double di
       r.collapse_reason = "shrank to a point around vertex " + std::to_string(around);
       break;
     }
-    thread_local Unfolding u;
+    Unfolding& u = S.u;
     unfold(m, p, u);
     bool at_end = false;
-    thread_local Path path;
+    Path& path = S.path;
     double path_t = -1;
     double t = optimiseT(u, o.bisection_iterations, &at_end, p[0] == last_portal0 ? last_t : -1, 1e-15, path, path_t);
     if (path_t != t) funnel(u, t, path);
-    thread_local std::vector<double> s;
-    crossings(u, path, t, s);
+    std::vector<double>& s = S.s;
+    crossings(u, path, t, s, S.polyline);
     if (at_end) {
       // The ring passes through an endpoint of portal 0: start the strip at
       // a portal it crosses in the interior instead, so that vertex becomes
@@ -618,7 +653,7 @@ StretchResult stretchRing(const SurfaceMesh& m, const Sleeve& initial, double di
           unfold(m, p, u);
           t = optimiseT(u, o.bisection_iterations, &at_end, -1, 1e-15, path, path_t);
           if (path_t != t) funnel(u, t, path);
-          crossings(u, path, t, s);
+          crossings(u, path, t, s, S.polyline);
           break;
         }
       }
@@ -628,7 +663,7 @@ StretchResult stretchRing(const SurfaceMesh& m, const Sleeve& initial, double di
     const int n = static_cast<int>(p.size());
     // Ring points; runs of portals crossed at one vertex become one point.
     r.points.clear();
-    thread_local std::vector<Run> runs;
+    std::vector<Run>& runs = S.runs;
     runs.clear();
     auto vertexAt = [&](int i) -> int {
       if (s[i] == 0.0) return m.tail(p[i]);
@@ -666,7 +701,7 @@ StretchResult stretchRing(const SurfaceMesh& m, const Sleeve& initial, double di
     }
     // Node operator: vertices whose outer angle is below π.
     const int np = static_cast<int>(r.points.size());
-    thread_local std::vector<Run> push;
+    std::vector<Run>& push = S.push;
     push.clear();
     for (Run& run : runs) {
       double ccw = 0, cw = 0;
@@ -720,9 +755,9 @@ StretchResult stretchRing(const SurfaceMesh& m, const Sleeve& initial, double di
     std::sort(push.begin(), push.end(), [](const Run& a, const Run& b) { return a.outer < b.outer; });
     // Pushes in one round must not interact: their vertices are pairwise
     // non-adjacent (their outer fans share no face) and their runs are apart.
-    thread_local std::vector<char> taken;
+    std::vector<char>& taken = S.taken;
     taken.assign(n, 0);
-    thread_local std::vector<Run> chosen;
+    std::vector<Run>& chosen = S.chosen;
     chosen.clear();
     if (++block_token == 0) {
       std::fill(blocked.begin(), blocked.end(), 0);
@@ -752,9 +787,11 @@ StretchResult stretchRing(const SurfaceMesh& m, const Sleeve& initial, double di
     // time would not: then fall back to the worst vertex alone.
     for (int attempt = 0; attempt < 2; ++attempt) {
       if (attempt == 1) chosen.resize(1);
-      failed = !applyPushes(m, p, chosen, s, next_p, next_start);
-      if (!failed) cancelUturns(m, next_p);
-      if (failed || chosen.size() == 1 || !crossesAFaceTwice(m, next_p) || crossesAFaceTwice(m, p)) break;
+      failed = !applyPushes(m, p, chosen, s, next_p, next_start, S.pushes);
+      if (!failed) cancelUturns(m, next_p, S.uturns);
+      if (failed || chosen.size() == 1 || !crossesAFaceTwice(m, next_p, S.faces) ||
+          crossesAFaceTwice(m, p, S.faces))
+        break;
     }
     if (failed) break;
     r.pushes += static_cast<int>(chosen.size());

@@ -104,6 +104,10 @@ class SurfaceMesh {
   double cornerAngle(int h) const { return corner_angle_[h]; }
   /// Sum of corner angles at v (2π on a flat interior vertex); precomputed.
   double angleSum(int v) const { return angle_sum_[v]; }
+  /// The third vertex of face(h) in the frame of h laid flat: x along h, y
+  /// to its left, both in units of h's length (what unfolding a strip of
+  /// faces needs per face); precomputed.
+  const Eigen::Vector2d& apex(int h) const { return apex_[h]; }
   /// Area-weighted vertex normals (unit), one per vertex.
   std::vector<Vec3> vertexNormals() const;
   /// Signed enclosed volume: > 0 when faces are oriented outward.
@@ -119,6 +123,7 @@ class SurfaceMesh {
   std::vector<int> vertex_halfedge_;
   std::vector<double> corner_angle_;
   std::vector<double> angle_sum_;
+  std::vector<Eigen::Vector2d> apex_;
 };
 
 }  // namespace ropecage::core
