@@ -17,14 +17,30 @@ CagingAnalyzer::CagingAnalyzer(const SurfaceMesh& mesh, const std::vector<double
   for (int v = 0; v < mesh.numVertices(); ++v)
     if (field[v] == 0.0) ground_.push_back(v);
   // Isocurve segments per (face, level), joined into pieces across the
-  // edges they cross (union-find on the (edge, level) keys).
+  // edges they cross: union-find, with a slot per (edge, level crossing it)
+  // holding the first segment seen there.
   struct Segment {
     int level;
     float length;
     int above, below;
   };
   std::vector<Segment> segments;
-  std::vector<std::pair<long long, int>> keys;  // (edge · s + level, segment)
+  std::vector<int> parent;
+  auto find = [&](int x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  const int ne = mesh.numEdges();
+  std::vector<int> edge_j0(ne), edge_off(ne + 1, 0);
+  for (int e = 0; e < ne; ++e) {  // levels c with min ≤ c < max cross the edge
+    const int h = mesh.edgeHalfedge(e);
+    const double ga = field[mesh.tail(h)], gb = field[mesh.head(h)];
+    const auto j0 = std::lower_bound(levels_.begin(), levels_.end(), std::min(ga, gb));
+    const auto j1 = std::lower_bound(levels_.begin(), levels_.end(), std::max(ga, gb));
+    edge_j0[e] = static_cast<int>(j0 - levels_.begin());
+    edge_off[e + 1] = edge_off[e] + static_cast<int>(j1 - j0);
+  }
+  std::vector<int> first_at(edge_off[ne], -1);
   for (int f = 0; f < mesh.numFaces(); ++f) {
     const core::Tri& t = mesh.face(f);
     double lo = field[t[0]], hi = lo;
@@ -53,19 +69,16 @@ CagingAnalyzer::CagingAnalyzer(const SurfaceMesh& mesh, const std::vector<double
       Segment g{j, static_cast<float>((pts[1] - pts[0]).norm()), -1, -1};
       for (int k = 0; k < 3; ++k) (field[t[k]] > c ? g.above : g.below) = t[k];
       if (g.above < 0 || g.below < 0) continue;
-      for (int e : edges) keys.emplace_back(static_cast<long long>(e) * s + j, static_cast<int>(segments.size()));
+      const int id = static_cast<int>(segments.size());
       segments.push_back(g);
+      parent.push_back(id);
+      for (int e : edges) {
+        int& first = first_at[edge_off[e] + (j - edge_j0[e])];
+        if (first < 0) first = id;
+        else parent[find(id)] = find(first);
+      }
     }
   }
-  std::vector<int> parent(segments.size());
-  for (size_t i = 0; i < parent.size(); ++i) parent[i] = static_cast<int>(i);
-  auto find = [&](int x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  };
-  std::sort(keys.begin(), keys.end());
-  for (size_t i = 0; i + 1 < keys.size(); ++i)
-    if (keys[i].first == keys[i + 1].first) parent[find(keys[i].second)] = find(keys[i + 1].second);
   std::vector<int> piece_of(segments.size(), -1);
   for (size_t i = 0; i < segments.size(); ++i) {
     const int root = find(static_cast<int>(i));

@@ -98,14 +98,21 @@ IsoLoopSet extractIsoLoopSet(const SurfaceMesh& mesh, const std::vector<double>&
     }
   }
   std::vector<int> portal_loop(portals.size(), -1);
+  // Slot of each portal of level j in `portals`, in the array of j's parity
+  // (levels are visited in ascending order, two neighbouring ones at a
+  // time); an entry left from level j − 2 fails the range check.
+  std::vector<int> slot[2] = {std::vector<int>(nh, -1), std::vector<int>(nh, -1)};
+  auto fillSlots = [&](int j) {
+    for (int k = count[j]; k < count[j + 1]; ++k) slot[j % 2][portals[k]] = k;
+  };
   auto portalIndex = [&](int j, int h) {
-    const auto b = portals.begin() + count[j], e = portals.begin() + count[j + 1];
-    const auto it = std::lower_bound(b, e, h);
-    return it != e && *it == h ? static_cast<int>(it - portals.begin()) : -1;
+    const int k = slot[j % 2][h];
+    return k >= count[j] && k < count[j + 1] && portals[k] == h ? k : -1;
   };
   // Trace the loops level by level (same order and content as extractIsoLoops).
   std::vector<int> level_first(nl + 1, 0);
   for (int j = 0; j < nl; ++j) {
+    fillSlots(j);
     level_first[j] = static_cast<int>(out.loops.size());
     const double cj = c[j];
     auto above = [&](int v) { return g[v] > cj; };
@@ -149,6 +156,8 @@ IsoLoopSet extractIsoLoopSet(const SurfaceMesh& mesh, const std::vector<double>&
   std::vector<int> vstamp(nv, -1), lstamp(nloops, -1);
   std::vector<int> stack, lower_q, uppers;
   for (int j = 0; j + 1 < nl; ++j) {
+    if (j == 0) fillSlots(0);
+    fillSlots(j + 1);
     const double lo = c[j], hi = c[j + 1];
     for (int a0 = level_first[j]; a0 < level_first[j + 1]; ++a0) {
       if (lstamp[a0] == j) continue;

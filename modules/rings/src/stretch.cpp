@@ -452,6 +452,7 @@ int sharedVertexAll(const SurfaceMesh& m, const std::vector<int>& p) {
   for (int h : p) {
     allL = allL && m.tail(h) == a;
     allR = allR && m.head(h) == b;
+    if (!allL && !allR) return -1;
   }
   return allL ? a : (allR ? b : -1);
 }
