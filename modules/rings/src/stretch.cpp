@@ -590,6 +590,7 @@ struct Scratch {
   unsigned block_token = 0;
   std::vector<Run> runs, push, chosen;
   std::vector<char> taken;
+  std::vector<int> point_portal;  // per ring point, the portal it is at
 };
 
 /// This thread's scratch. Not inlined: a thread-local the compiler can see
@@ -621,6 +622,20 @@ StretchResult stretchRing(const SurfaceMesh& m, const Sleeve& initial, double di
   double last_t = -1;
   int stalls = 0;
   std::vector<int> next_p;        // the next round's portals (buffers swapped with p)
+  // This round's crossings `s` and points `at` describe p (false once p has been pushed).
+  bool current = false;
+  // The ring point at portal i: its vertex where crossed there, else the edge point.
+  auto pointAt = [&](int i) {
+    const std::vector<double>& s = S.s;
+    if (s[i] == 0.0) return vertexPoint(m, m.tail(p[i]));
+    if (s[i] == 1.0) return vertexPoint(m, m.head(p[i]));
+    return edgePoint(m, m.tail(p[i]), m.head(p[i]), s[i]);
+  };
+  auto materialize = [&] {
+    r.points.clear();
+    for (int i : S.point_portal) r.points.push_back(pointAt(i));
+    r.length = closedLength(r.points);
+  };
   cancelUturns(m, p, S.uturns);  // after that, each round's push step leaves none
   for (r.rounds = 0;; ++r.rounds) {
     if (p.size() < 3) {
@@ -662,8 +677,10 @@ StretchResult stretchRing(const SurfaceMesh& m, const Sleeve& initial, double di
     last_portal0 = p[0];
     last_t = t;
     const int n = static_cast<int>(p.size());
-    // Ring points; runs of portals crossed at one vertex become one point.
-    r.points.clear();
+    // Ring points (as the portal each one is at); runs of portals crossed at
+    // one vertex become one point. SurfacePoints are made only where needed.
+    std::vector<int>& at = S.point_portal;
+    at.clear();
     std::vector<Run>& runs = S.runs;
     runs.clear();
     auto vertexAt = [&](int i) -> int {
@@ -688,26 +705,25 @@ StretchResult stretchRing(const SurfaceMesh& m, const Sleeve& initial, double di
           runs.back().last = i;
           continue;
         }
-        runs.push_back({v, s[i] == 0.0, i, i, 0.0, static_cast<int>(r.points.size())});
-        r.points.push_back(vertexPoint(m, v));
-      } else {
-        r.points.push_back(edgePoint(m, m.tail(p[i]), m.head(p[i]), s[i]));
+        runs.push_back({v, s[i] == 0.0, i, i, 0.0, static_cast<int>(at.size())});
       }
+      at.push_back(i);
     }
-    r.length = closedLength(r.points);
+    current = true;
+    r.length = path.length;  // the 3D length of the points once they are made (to rounding)
     if (r.length < collapse) {
       r.collapsed = true;
       r.collapse_reason = "shorter than the collapse length";
       break;
     }
     // Node operator: vertices whose outer angle is below π.
-    const int np = static_cast<int>(r.points.size());
+    const int np = static_cast<int>(at.size());
     std::vector<Run>& push = S.push;
     push.clear();
     for (Run& run : runs) {
       double ccw = 0, cw = 0;
-      if (!vertexSideAngles(m, run.vertex, r.points[(run.point + np - 1) % np], r.points[(run.point + 1) % np], &ccw,
-                            &cw))
+      if (!vertexSideAngles(m, run.vertex, pointAt(at[(run.point + np - 1) % np]), pointAt(at[(run.point + 1) % np]),
+                            &ccw, &cw))
         continue;
       run.outer = std::min(ccw, cw);
       if (run.outer < M_PI - o.angle_tolerance) {
@@ -731,7 +747,10 @@ StretchResult stretchRing(const SurfaceMesh& m, const Sleeve& initial, double di
       r.converged = true;
       break;
     }
-    if (stop) r.sleeve.portals = p;  // what the callback sees
+    if (stop) {  // what the callback sees
+      materialize();
+      r.sleeve.portals = p;
+    }
     if (stop && stop(r)) {
       r.stopped = true;
       break;
@@ -797,13 +816,21 @@ StretchResult stretchRing(const SurfaceMesh& m, const Sleeve& initial, double di
     if (failed) break;
     r.pushes += static_cast<int>(chosen.size());
     p.swap(next_p);  // U-turns already cancelled
+    current = false;
     if (!p.empty() && p[0] == next_start.first) {  // the new portal 0 (unless cancelUturns removed it): its hint
       last_portal0 = next_start.first;
       last_t = next_start.second;
     }
+#ifndef NDEBUG  // every round in debug builds (the sanitizer runs); release builds check the result once
     if (p.size() >= 3 && !isValidStrip(m, p))
       throw std::logic_error("stretchRing: push produced an invalid strip");
+#endif
   }
+  if (p.size() >= 3 && !isValidStrip(m, p)) throw std::logic_error("stretchRing: push produced an invalid strip");
+  if (current)
+    materialize();
+  else
+    r.points.clear();  // collapsed before this strip was measured
   r.sleeve.portals = p;
   return r;
 }

@@ -412,6 +412,8 @@ std::vector<LinkedLoop> shortLinkedLoops(const SurfaceMesh& m, const HomologyBas
       for (int j = b.coef_begin[e]; j < b.coef_begin[e + 1]; ++j) out[b.coef[j].first] += s * b.coef[j].second;
     };
     std::vector<int> cls(ng);
+    std::vector<double> edge_length(ne);  // the trees' relaxations reuse them (8 trees: 8× the square roots)
+    for (int e = 0; e < ne; ++e) edge_length[e] = m.edgeLength(e);
     for (int root : o.roots) {
       if (root < 0 || root >= nv || covered[root]) continue;
       if (searched++ >= o.max_roots) break;
@@ -447,7 +449,7 @@ std::vector<LinkedLoop> shortLinkedLoops(const SurfaceMesh& m, const HomologyBas
         do {
           const int w = m.head(h);
           if (!heap.settled(w)) {
-            const double nd = d + (m.position(w) - m.position(u)).norm();
+            const double nd = d + edge_length[m.edge(h)];
             if (nd < dist[w]) {
               if (std::isinf(dist[w])) touched.push_back(w);
               dist[w] = nd;
@@ -493,7 +495,7 @@ std::vector<LinkedLoop> shortLinkedLoops(const SurfaceMesh& m, const HomologyBas
             for (int i = 0; i < ng; ++i) cls[i] = pu[i] - pw[i];
             addCoef(h, cls.data(), 1);
             if (linkedKey(b, cls, o.max_linking, key, flipped))
-              cands.push_back({dist[u] + dist[w] + (m.position(w) - m.position(u)).norm(), flipped ? m.twin(h) : h, key});
+              cands.push_back({dist[u] + dist[w] + edge_length[e], flipped ? m.twin(h) : h, key});
           }
           h = m.rotateCCW(h);
         } while (h != h0);
