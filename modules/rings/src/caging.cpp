@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <mutex>
 
 namespace ropecage::rings {
 
@@ -12,10 +13,22 @@ CagingAnalyzer::CagingAnalyzer(const SurfaceMesh& mesh, const std::vector<double
                                std::vector<int> landmarks)
     : mesh_(mesh), field_(field), landmarks_(std::move(landmarks)) {
   const int s = std::max(1, o.sweep_levels);
-  const double gmax = *std::max_element(field.begin(), field.end());
-  for (int j = 0; j < s; ++j) levels_.push_back((j + 0.5) / s * gmax);
+  gmax_ = *std::max_element(field.begin(), field.end());
+  for (int j = 0; j < s; ++j) levels_.push_back((j + 0.5) / s * gmax_);
   for (int v = 0; v < mesh.numVertices(); ++v)
     if (field[v] == 0.0) ground_.push_back(v);
+}
+
+const std::vector<CagingAnalyzer::Piece>& CagingAnalyzer::pieces() const {
+  std::call_once(pieces_once_, [this] { buildPieces(); });
+  return pieces_;
+}
+
+void CagingAnalyzer::buildPieces() const {
+  const SurfaceMesh& mesh = mesh_;
+  const std::vector<double>& field = field_;
+  const int s = static_cast<int>(levels_.size());
+  const double gmax = gmax_;
   // Isocurve segments per (face, level), joined into pieces across the
   // edges they cross: union-find, with a slot per (edge, level crossing it)
   // holding the first segment seen there.
@@ -32,14 +45,22 @@ CagingAnalyzer::CagingAnalyzer(const SurfaceMesh& mesh, const std::vector<double
   };
   const int ne = mesh.numEdges();
   std::vector<int> edge_j0(ne), edge_off(ne + 1, 0);
+  // First level ≥ x: the uniform spacing's guess, corrected by the exact comparison.
+  auto firstLevelAtLeast = [&](double x) {
+    int j = gmax > 0 ? static_cast<int>(std::clamp(std::ceil(x / gmax * s - 0.5), 0.0, double(s))) : 0;
+    while (j > 0 && levels_[j - 1] >= x) --j;
+    while (j < s && levels_[j] < x) ++j;
+    return j;
+  };
   for (int e = 0; e < ne; ++e) {  // levels c with min ≤ c < max cross the edge
     const int h = mesh.edgeHalfedge(e);
     const double ga = field[mesh.tail(h)], gb = field[mesh.head(h)];
-    const auto j0 = std::lower_bound(levels_.begin(), levels_.end(), std::min(ga, gb));
-    const auto j1 = std::lower_bound(levels_.begin(), levels_.end(), std::max(ga, gb));
-    edge_j0[e] = static_cast<int>(j0 - levels_.begin());
-    edge_off[e + 1] = edge_off[e] + static_cast<int>(j1 - j0);
+    const int j0 = firstLevelAtLeast(std::min(ga, gb));
+    edge_j0[e] = j0;
+    edge_off[e + 1] = edge_off[e] + (firstLevelAtLeast(std::max(ga, gb)) - j0);
   }
+  segments.reserve(edge_off[ne]);  // each segment crosses two edges, each (edge, level) has two segments
+  parent.reserve(edge_off[ne]);
   std::vector<int> first_at(edge_off[ne], -1);
   for (int f = 0; f < mesh.numFaces(); ++f) {
     const core::Tri& t = mesh.face(f);
@@ -240,7 +261,7 @@ CagingAnalysis CagingAnalyzer::analyze(const Sleeve& sleeve, const std::vector<S
   }
   const int s = static_cast<int>(levels_.size());
   std::vector<double> acc(2 * s, 0.0);
-  for (const Piece& piece : pieces_) {
+  for (const Piece& piece : pieces()) {
     const double c = levels_[piece.level];
     if (c >= rmin && c <= rmax) continue;
     acc[sideOf(c > rmax ? piece.above : piece.below) * s + piece.level] += piece.length;

@@ -20,6 +20,7 @@
 // up to the gap between the ring and the first level. margin = width − |ring|.
 #pragma once
 
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -74,10 +75,15 @@ class CagingAnalyzer {
     double length;
     int above, below;
   };
+  /// The sweep's pieces, built by the first separating ring that needs them.
+  const std::vector<Piece>& pieces() const;
+  void buildPieces() const;
   const core::SurfaceMesh& mesh_;
   const std::vector<double>& field_;
+  double gmax_ = 0;
   std::vector<double> levels_;
-  std::vector<Piece> pieces_;
+  mutable std::once_flag pieces_once_;
+  mutable std::vector<Piece> pieces_;
   std::vector<int> landmarks_;
   std::vector<int> ground_;  ///< vertices where the field is 0
 };
