@@ -481,6 +481,12 @@ bool otherSide(const SurfaceMesh& m, const std::vector<int>& p, int first, int l
 }
 
 
+struct PushScratch {
+  std::vector<int> run_at;   // the chosen run starting at portal i
+  std::vector<char> inside;  // portal i is in a chosen run
+  std::vector<int> repl;
+};
+
 /// The sleeve with every chosen run replaced by the other side of its vertex.
 /// `s` (the crossings of this round) picks where the new sleeve starts: at
 /// the portal crossed farthest inside, away from every push, so that the
@@ -488,11 +494,6 @@ bool otherSide(const SurfaceMesh& m, const std::vector<int>& p, int first, int l
 /// vertex) and this crossing is a good first guess for it. Returns that
 /// portal and its crossing through `start` (portal −1: none found, the
 /// start is arbitrary).
-struct PushScratch {
-  std::vector<int> run_at;  // the chosen run starting at portal i
-  std::vector<char> inside;  // portal i is in a chosen run
-  std::vector<int> repl;
-};
 
 bool applyPushes(const SurfaceMesh& m, const std::vector<int>& p, const std::vector<Run>& chosen,
                  const std::vector<double>& s, std::vector<int>& next_p, std::pair<int, double>& start,
@@ -621,7 +622,7 @@ StretchResult stretchRing(const SurfaceMesh& m, const Sleeve& initial, double di
   int last_portal0 = -1;
   double last_t = -1;
   int stalls = 0;
-  std::vector<int> next_p;        // the next round's portals (buffers swapped with p)
+  std::vector<int> next_p;  // the next round's portals (buffers swapped with p)
   // This round's crossings `s` and points `at` describe p (false once p has been pushed).
   bool current = false;
   // The ring point at portal i: its vertex where crossed there, else the edge point.

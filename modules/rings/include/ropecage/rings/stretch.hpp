@@ -43,7 +43,9 @@ struct StretchResult {
   std::string collapse_reason; ///< why, when collapsed
   bool converged = false;      ///< no vertex left to push across, within max_rounds
   Sleeve sleeve;               ///< final strip of faces
-  std::vector<SurfacePoint> points;  ///< the stretched ring (vertex points merge runs of crossings)
+  /// The stretched ring (vertex points merge runs of crossings); empty when
+  /// it collapsed before its last strip was measured.
+  std::vector<SurfacePoint> points;
   double length = 0;
   int rounds = 0;              ///< push rounds
   int pushes = 0;              ///< vertices pushed across, in all
