@@ -94,13 +94,21 @@ void funnel(const Unfolding& u, double t, Path& path) {
   Vec2 apex = p0, pl = p0, pr = p0;
   int apexNode = startNode, plNode = startNode, prNode = startNode;
   int li = 0, ri = 0;
+  // Consecutive portals share one endpoint. A shared endpoint the last step
+  // left outside the funnel (not its side point) stays outside: same apex,
+  // same side point, same coordinates. It is skipped unless the funnel has
+  // just restarted (`fresh`).
+  bool fresh = true;
   for (int i = 1; i <= n; ++i) {
     const Vec2 left = i < n ? u.L[i] : pn;
     const Vec2 right = i < n ? u.R[i] : pn;
     const int lnode = i < n ? u.nodeL[i] : endNode;
     const int rnode = i < n ? u.nodeR[i] : endNode;
+    const bool skip_right = !fresh && i < n && rnode == u.nodeR[i - 1] && rnode != prNode;
+    const bool skip_left = !fresh && i < n && lnode == u.nodeL[i - 1] && lnode != plNode;
+    fresh = false;
     // Right side.
-    if (cross2(pr - apex, right - apex) >= 0) {
+    if (!skip_right && cross2(pr - apex, right - apex) >= 0) {
       if (apexNode == prNode || pr == apex || cross2(pl - apex, right - apex) < 0) {
         pr = right;
         prNode = rnode;
@@ -113,11 +121,12 @@ void funnel(const Unfolding& u, double t, Path& path) {
         prNode = plNode = apexNode;
         ri = li;
         i = li;
+        fresh = true;
         continue;
       }
     }
     // Left side.
-    if (cross2(pl - apex, left - apex) <= 0) {
+    if (!skip_left && cross2(pl - apex, left - apex) <= 0) {
       if (apexNode == plNode || pl == apex || cross2(pr - apex, left - apex) > 0) {
         pl = left;
         plNode = lnode;
@@ -130,6 +139,7 @@ void funnel(const Unfolding& u, double t, Path& path) {
         prNode = plNode = apexNode;
         li = ri;
         i = ri;
+        fresh = true;
         continue;
       }
     }
@@ -666,9 +676,10 @@ StretchResult stretchRing(const SurfaceMesh& m, const Sleeve& initial, double di
       const int nn = static_cast<int>(p.size());
       for (int j = 1; j < nn; ++j) {
         if (s[j] > 1e-9 && s[j] < 1 - 1e-9) {
+          const double guess = s[j];  // the ring found crosses the new portal 0 there
           std::rotate(p.begin(), p.begin() + j, p.end());
           unfold(m, p, u);
-          t = optimiseT(u, o.bisection_iterations, &at_end, -1, 1e-15, path, path_t);
+          t = optimiseT(u, o.bisection_iterations, &at_end, guess, 1e-15, path, path_t);
           if (path_t != t) funnel(u, t, path);
           crossings(u, path, t, s, S.polyline);
           break;
