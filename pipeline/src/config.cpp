@@ -14,14 +14,7 @@ using core::InputError;
 namespace {
 
 PipelineConfig readPipelineConfig(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw InputError("pipeline config: cannot read '" + path + "'");
-  } catch (const YAML::Exception& e) {
-    throw InputError("pipeline config: '" + path + "' is not valid YAML: " + e.what());
-  }
+  const YAML::Node root = core::loadYamlFile(path, "pipeline config");
   if (root && !root.IsNull() && !root.IsMap())
     throw InputError("pipeline config: '" + path + "' must be a mapping (lcm_url, channels, stages)");
   for (const char* section : {"channels", "stages"})

@@ -194,14 +194,7 @@ GripperModel gripperFromYaml(const std::string& text, const std::string& source)
 }
 
 GripperModel loadGripper(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw InputError("gripper: cannot read '" + path + "'");
-  } catch (const YAML::Exception& e) {
-    throw InputError("gripper: '" + path + "' is not valid YAML: " + e.what());
-  }
+  const YAML::Node root = core::loadYamlFile(path, "gripper");
   return core::wrongKindIsInputError("gripper: '" + path + "'", [&] { return fromNode(root, path); });
 }
 

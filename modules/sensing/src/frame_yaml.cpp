@@ -193,14 +193,7 @@ std::map<std::string, FrameMeta> readViewSpecs(const YAML::Node& root, const std
 }  // namespace
 
 std::map<std::string, FrameMeta> loadViewSpecs(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw InputError("views: cannot read '" + path + "'");
-  } catch (const YAML::Exception& e) {
-    throw InputError("views: '" + path + "' is not valid YAML: " + e.what());
-  }
+  const YAML::Node root = core::loadYamlFile(path, "views");
   return core::wrongKindIsInputError("views '" + path + "'", [&] { return readViewSpecs(root, path); });
 }
 

@@ -13,15 +13,15 @@
 
 namespace ropecage::core {
 
-/// Loads a YAML file; InputError "config: cannot read 'path'" or
-/// "config: 'path' is not valid YAML: …".
-inline YAML::Node loadYamlFile(const std::string& path) {
+/// Loads a YAML file; InputError "<what>: cannot read 'path'" or
+/// "<what>: 'path' is not valid YAML: …".
+inline YAML::Node loadYamlFile(const std::string& path, const std::string& what = "config") {
   try {
     return YAML::LoadFile(path);
   } catch (const YAML::BadFile&) {
-    throw InputError("config: cannot read '" + path + "'");
+    throw InputError(what + ": cannot read '" + path + "'");
   } catch (const YAML::Exception& e) {
-    throw InputError("config: '" + path + "' is not valid YAML: " + e.what());
+    throw InputError(what + ": '" + path + "' is not valid YAML: " + e.what());
   }
 }
 
