@@ -456,6 +456,38 @@ struct Run {
   int point;        ///< index in the ring's point list
 };
 
+/// The angle at a run's vertex on the sleeve's side of the ring, measured in
+/// the unfolding: between the ring's points before and after the run, within
+/// the fan of sleeve faces at the vertex (faces first−1 .. last: the inner
+/// ones whole, the two end ones in part), which picks the turn when the fan
+/// is wider than π (or, at a saddle, than 2π). NaN when the neighbouring
+/// points are not in the same sheet of the unfolding (the seam lies between).
+double sleeveSideAngle(const SurfaceMesh& m, const Unfolding& u, const std::vector<int>& p, const std::vector<double>& s,
+                       const Run& run, int prev_portal, int next_portal) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (!(run.first >= 1 && run.first <= run.last && prev_portal < run.first && next_portal > run.last)) return nan;
+  // Neighbours at vertices (a ring along an edge) are left to the mesh walk.
+  if (!(s[prev_portal] > 0.0 && s[prev_portal] < 1.0 && s[next_portal] > 0.0 && s[next_portal] < 1.0)) return nan;
+  if (m.tail(SurfaceMesh::prev(p[run.first - 1])) != run.vertex) return nan;
+  if (run.last - run.first + 2 >= m.valence(run.vertex)) return nan;  // no face left outside: the sleeve may wrap round it
+  double whole = 0;
+  for (int i = run.first; i < run.last; ++i) whole += m.cornerAngle(run.left ? p[i] : SurfaceMesh::next(p[i]));
+  const double in_part = m.cornerAngle(SurfaceMesh::prev(p[run.first - 1]));
+  const double out_part = m.cornerAngle(run.left ? p[run.last] : SurfaceMesh::next(p[run.last]));
+  const Vec2& v = run.left ? u.L[run.first] : u.R[run.first];
+  const Vec2 a = onPortal(u, prev_portal, s[prev_portal]) - v;
+  const Vec2 b = onPortal(u, next_portal, s[next_portal]) - v;
+  // From a to b through the sleeve: counter-clockwise round a vertex on its
+  // left side, clockwise round one on its right.
+  double turn = std::atan2(cross2(a, b), a.dot(b));  // (−π, π], counter-clockwise from a to b
+  if (!run.left) turn = -turn;
+  if (turn < 0) turn += 2 * M_PI;
+  const double lo = whole - 1e-12, hi = whole + in_part + out_part + 1e-12;
+  while (turn < lo) turn += 2 * M_PI;
+  if (turn > hi) return nan;
+  return std::min(turn, m.angleSum(run.vertex));
+}
+
 int sharedVertexAll(const SurfaceMesh& m, const std::vector<int>& p) {
   bool allL = true, allR = true;
   const int a = m.tail(p[0]), b = m.head(p[0]);
@@ -733,11 +765,15 @@ StretchResult stretchRing(const SurfaceMesh& m, const Sleeve& initial, double di
     std::vector<Run>& push = S.push;
     push.clear();
     for (Run& run : runs) {
-      double ccw = 0, cw = 0;
-      if (!vertexSideAngles(m, run.vertex, pointAt(at[(run.point + np - 1) % np]), pointAt(at[(run.point + 1) % np]),
-                            &ccw, &cw))
-        continue;
-      run.outer = std::min(ccw, cw);
+      const int prev_portal = at[(run.point + np - 1) % np], next_portal = at[(run.point + 1) % np];
+      double strip = sleeveSideAngle(m, u, p, s, run, prev_portal, next_portal);
+      if (std::isnan(strip)) {  // the ring's seam (portal 0) lies next to it: measured on the mesh
+        double ccw = 0, cw = 0;
+        if (!vertexSideAngles(m, run.vertex, pointAt(prev_portal), pointAt(next_portal), &ccw, &cw)) continue;
+        run.outer = std::min(ccw, cw);
+      } else {
+        run.outer = std::min(strip, m.angleSum(run.vertex) - strip);
+      }
       if (run.outer < M_PI - o.angle_tolerance) {
         // The fan to replace is every consecutive portal with v on this side,
         // including those crossed elsewhere (a ring running along an edge
