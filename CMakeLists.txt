@@ -75,6 +75,7 @@ if(ROPECAGE_BUILD_TESTS)
 endif()
 if(ROPECAGE_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
+  find_package(GTest REQUIRED)  # ropecage::testing (simulated scenes) links it; bench_reconstruct uses those scenes
 endif()
 
 set(ROPECAGE_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/datasets")
@@ -101,8 +102,8 @@ if(ROPECAGE_BUILD_LCM)
   add_subdirectory(lcm_types)
 endif()
 add_subdirectory(modules/core)
-if(ROPECAGE_BUILD_TESTS)
-  add_subdirectory(tests/support)  # ropecage::testing, used by the module tests
+if(ROPECAGE_BUILD_TESTS OR ROPECAGE_BUILD_BENCHMARKS)
+  add_subdirectory(tests/support)  # ropecage::testing, used by the module tests and bench_reconstruct
 endif()
 add_subdirectory(modules/sensing)
 add_subdirectory(modules/reconstruct)
