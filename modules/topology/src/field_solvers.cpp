@@ -21,18 +21,22 @@ namespace {
 /// Dijkstra over vertices and m Steiner points per edge, with implicit
 /// neighbours. Node ids: vertex v -> v; Steiner point j (0..m-1) of edge e
 /// -> nV + e·m + j, at tail + (j+1)/(m+1)·(head − tail) of edgeHalfedge(e).
+/// M ≥ 0 fixes m at compile time (its divisions become shifts and
+/// multiplications: the field is on the planner's critical path); M < 0
+/// reads it at run time.
+template <int M>
 class SteinerGraph {
  public:
-  SteinerGraph(const SurfaceMesh& mesh, int m) : mesh_(mesh), m_(m), nv_(mesh.numVertices()) {}
+  SteinerGraph(const SurfaceMesh& mesh, int points) : mesh_(mesh), m_(M >= 0 ? M : points), nv_(mesh.numVertices()) {}
 
-  int numNodes() const { return nv_ + mesh_.numEdges() * m_; }
+  int numNodes() const { return nv_ + mesh_.numEdges() * m(); }
 
   Vec3 position(int node) const {
     if (node < nv_) return mesh_.position(node);
-    const int e = (node - nv_) / m_;
-    const int j = (node - nv_) % m_;
+    const int e = (node - nv_) / m();
+    const int j = (node - nv_) % m();
     const int h = mesh_.edgeHalfedge(e);
-    const double t = double(j + 1) / double(m_ + 1);
+    const double t = double(j + 1) / double(m() + 1);
     return (1 - t) * mesh_.position(mesh_.tail(h)) + t * mesh_.position(mesh_.head(h));
   }
 
@@ -40,7 +44,7 @@ class SteinerGraph {
   int steinerAlong(int h, int j) const {
     const int e = mesh_.edge(h);
     const bool forward = mesh_.edgeHalfedge(e) == h;
-    return nv_ + e * m_ + (forward ? j : m_ - 1 - j);
+    return nv_ + e * m() + (forward ? j : m() - 1 - j);
   }
 
   /// Calls visit(node) for every neighbour of `node`.
@@ -51,24 +55,24 @@ class SteinerGraph {
       int h = h0;
       do {
         // Along the edge: first Steiner point (or the other vertex).
-        visit(m_ > 0 ? steinerAlong(h, 0) : mesh_.head(h));
+        visit(m() > 0 ? steinerAlong(h, 0) : mesh_.head(h));
         // Across the face: Steiner points of the opposite edge.
         const int opp = SurfaceMesh::next(h);
-        for (int j = 0; j < m_; ++j) visit(steinerAlong(opp, j));
+        for (int j = 0; j < m(); ++j) visit(steinerAlong(opp, j));
         h = mesh_.rotateCCW(h);
       } while (h != h0);
       return;
     }
-    const int e = (node - nv_) / m_;
-    const int j = (node - nv_) % m_;
+    const int e = (node - nv_) / m();
+    const int j = (node - nv_) % m();
     const int he = mesh_.edgeHalfedge(e);
     visit(j == 0 ? mesh_.tail(he) : node - 1);
-    visit(j == m_ - 1 ? mesh_.head(he) : node + 1);
+    visit(j == m() - 1 ? mesh_.head(he) : node + 1);
     for (int h : {he, mesh_.twin(he)}) {
       const int a = SurfaceMesh::next(h);
       const int b = SurfaceMesh::prev(h);
       visit(mesh_.head(a));  // opposite vertex
-      for (int k = 0; k < m_; ++k) {
+      for (int k = 0; k < m(); ++k) {
         visit(steinerAlong(a, k));
         visit(steinerAlong(b, k));
       }
@@ -77,12 +81,14 @@ class SteinerGraph {
 
  private:
   const SurfaceMesh& mesh_;
+  int m() const { return M >= 0 ? M : m_; }
   int m_;
   int nv_;
 };
 
-std::vector<double> dijkstra(const SurfaceMesh& mesh, const std::vector<int>& sources, int m, int* graph_nodes) {
-  const SteinerGraph g(mesh, m);
+template <int M>
+std::vector<double> dijkstraOn(const SurfaceMesh& mesh, const std::vector<int>& sources, int m, int* graph_nodes) {
+  const SteinerGraph<M> g(mesh, m);
   const int n = g.numNodes();
   if (graph_nodes) *graph_nodes = n;
   std::vector<double> dist(n, std::numeric_limits<double>::infinity());
@@ -108,6 +114,15 @@ std::vector<double> dijkstra(const SurfaceMesh& mesh, const std::vector<int>& so
   }
   dist.resize(mesh.numVertices());
   return dist;
+}
+
+std::vector<double> dijkstra(const SurfaceMesh& mesh, const std::vector<int>& sources, int m, int* graph_nodes) {
+  switch (m) {
+    case 1: return dijkstraOn<1>(mesh, sources, m, graph_nodes);
+    case 2: return dijkstraOn<2>(mesh, sources, m, graph_nodes);
+    case 3: return dijkstraOn<3>(mesh, sources, m, graph_nodes);
+    default: return dijkstraOn<-1>(mesh, sources, m, graph_nodes);
+  }
 }
 
 /// Options: steiner_points (default 2, in [1, 64]: it multiplies the graph's size).
