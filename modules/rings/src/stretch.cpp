@@ -460,8 +460,10 @@ struct Run {
 /// the unfolding: between the ring's points before and after the run, within
 /// the fan of sleeve faces at the vertex (faces first−1 .. last: the inner
 /// ones whole, the two end ones in part), which picks the turn when the fan
-/// is wider than π (or, at a saddle, than 2π). NaN when the neighbouring
-/// points are not in the same sheet of the unfolding (the seam lies between).
+/// is wider than π (or, at a saddle, than 2π). NaN where the unfolding cannot
+/// tell: the seam (portal 0) lies between the neighbouring points, a
+/// neighbour is itself a vertex (the ring runs along an edge), or the sleeve
+/// leaves none of the vertex's faces outside (it may wrap round the vertex).
 double sleeveSideAngle(const SurfaceMesh& m, const Unfolding& u, const std::vector<int>& p, const std::vector<double>& s,
                        const Run& run, int prev_portal, int next_portal) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -766,8 +768,8 @@ StretchResult stretchRing(const SurfaceMesh& m, const Sleeve& initial, double di
     push.clear();
     for (Run& run : runs) {
       const int prev_portal = at[(run.point + np - 1) % np], next_portal = at[(run.point + 1) % np];
-      double strip = sleeveSideAngle(m, u, p, s, run, prev_portal, next_portal);
-      if (std::isnan(strip)) {  // the ring's seam (portal 0) lies next to it: measured on the mesh
+      const double strip = sleeveSideAngle(m, u, p, s, run, prev_portal, next_portal);
+      if (std::isnan(strip)) {  // the unfolding cannot tell (see sleeveSideAngle): measured on the mesh
         double ccw = 0, cw = 0;
         if (!vertexSideAngles(m, run.vertex, pointAt(prev_portal), pointAt(next_portal), &ccw, &cw)) continue;
         run.outer = std::min(ccw, cw);
