@@ -538,7 +538,6 @@ struct PushScratch {
 /// vertex) and this crossing is a good first guess for it. Returns that
 /// portal and its crossing through `start` (portal −1: none found, the
 /// start is arbitrary).
-
 bool applyPushes(const SurfaceMesh& m, const std::vector<int>& p, const std::vector<Run>& chosen,
                  const std::vector<double>& s, std::vector<int>& next_p, std::pair<int, double>& start,
                  PushScratch& scratch) {
@@ -669,12 +668,17 @@ StretchResult stretchRing(const SurfaceMesh& m, const Sleeve& initial, double di
   std::vector<int> next_p;  // the next round's portals (buffers swapped with p)
   // This round's crossings `s` and points `at` describe p (false once p has been pushed).
   bool current = false;
+  // The vertex the ring passes through at portal i (crossed at an endpoint), else −1.
+  auto vertexAt = [&](int i) -> int {
+    const std::vector<double>& s = S.s;
+    if (s[i] == 0.0) return m.tail(p[i]);
+    if (s[i] == 1.0) return m.head(p[i]);
+    return -1;
+  };
   // The ring point at portal i: its vertex where crossed there, else the edge point.
   auto pointAt = [&](int i) {
-    const std::vector<double>& s = S.s;
-    if (s[i] == 0.0) return vertexPoint(m, m.tail(p[i]));
-    if (s[i] == 1.0) return vertexPoint(m, m.head(p[i]));
-    return edgePoint(m, m.tail(p[i]), m.head(p[i]), s[i]);
+    const int v = vertexAt(i);
+    return v >= 0 ? vertexPoint(m, v) : edgePoint(m, m.tail(p[i]), m.head(p[i]), S.s[i]);
   };
   auto materialize = [&] {
     r.points.clear();
@@ -729,11 +733,6 @@ StretchResult stretchRing(const SurfaceMesh& m, const Sleeve& initial, double di
     at.clear();
     std::vector<Run>& runs = S.runs;
     runs.clear();
-    auto vertexAt = [&](int i) -> int {
-      if (s[i] == 0.0) return m.tail(p[i]);
-      if (s[i] == 1.0) return m.head(p[i]);
-      return -1;
-    };
     // Start at a portal that does not continue the previous one's vertex.
     int start = 0;
     for (int i = 0; i < n; ++i) {
@@ -797,13 +796,13 @@ StretchResult stretchRing(const SurfaceMesh& m, const Sleeve& initial, double di
       r.converged = true;
       break;
     }
-    if (stop) {  // what the callback sees
-      materialize();
+    if (stop) {
+      materialize();  // what the callback sees
       r.sleeve.portals = p;
-    }
-    if (stop && stop(r)) {
-      r.stopped = true;
-      break;
+      if (stop(r)) {
+        r.stopped = true;
+        break;
+      }
     }
     // Pushes that no longer shorten the ring beyond rounding (a vertex whose
     // angles are both within a hair of π), or that swap it between strips of
