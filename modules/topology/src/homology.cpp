@@ -412,14 +412,42 @@ std::vector<LinkedLoop> shortLinkedLoops(const SurfaceMesh& m, const HomologyBas
       for (int j = b.coef_begin[e]; j < b.coef_begin[e + 1]; ++j) out[b.coef[j].first] += s * b.coef[j].second;
     };
     std::vector<int> cls(ng);
-    std::vector<double> edge_length(ne);  // the trees' relaxations reuse them (8 trees: 8× the square roots)
-    for (int e = 0; e < ne; ++e) edge_length[e] = m.edgeLength(e);
+    // The one-rings as flat arrays in rotation order (from vertexHalfedge, as
+    // the mesh walks them), read by every tree: no halfedge arithmetic and
+    // no square roots in the relaxations and the loop scans.
+    struct Nbr {
+      int w;         // the neighbour (head of h)
+      int h;         // halfedge u → w
+      int twin;      // w → u
+      int e;         // its edge
+      double len;    // its length
+      bool bounded;  // no basis coefficient on the edge
+    };
+    std::vector<int> ring_begin(nv + 1, 0);
+    std::vector<Nbr> nbr;
+    nbr.reserve(2 * static_cast<size_t>(ne));
+    {
+      std::vector<double> edge_length(ne);
+      for (int e = 0; e < ne; ++e) edge_length[e] = m.edgeLength(e);
+      for (int u = 0; u < nv; ++u) {
+        const int h0 = m.vertexHalfedge(u);
+        int h = h0;
+        do {
+          const int e = m.edge(h);
+          nbr.push_back({m.head(h), h, m.twin(h), e, edge_length[e], b.coef_begin[e] == b.coef_begin[e + 1]});
+          h = m.rotateCCW(h);
+        } while (h != h0);
+        ring_begin[u + 1] = static_cast<int>(nbr.size());
+      }
+    }
+    std::vector<int> parent_vertex(nv, -1);
     for (int root : o.roots) {
       if (root < 0 || root >= nv || covered[root]) continue;
       if (searched++ >= o.max_roots) break;
       for (int v : touched) {
         dist[v] = std::numeric_limits<double>::infinity();
         parent[v] = -1;
+        parent_vertex[v] = -1;
         settled[v] = 0;
         std::fill(P.begin() + static_cast<size_t>(v) * ng, P.begin() + static_cast<size_t>(v + 1) * ng, 0);
       }
@@ -438,37 +466,34 @@ std::vector<LinkedLoop> shortLinkedLoops(const SurfaceMesh& m, const HomologyBas
         order.push_back(u);
         if (d < o.cover_radius) covered[u] = 1;  // roots this close add little
         if (parent[u] >= 0) {
-          const int p = m.tail(parent[u]);
+          const int p = parent_vertex[u];
           depth[u] = depth[p] + 1;
           std::copy(P.begin() + static_cast<size_t>(p) * ng, P.begin() + static_cast<size_t>(p + 1) * ng,
                     P.begin() + static_cast<size_t>(u) * ng);
           addCoef(parent[u], &P[static_cast<size_t>(u) * ng], 1);
         }
-        const int h0 = m.vertexHalfedge(u);
-        int h = h0;
-        do {
-          const int w = m.head(h);
-          if (!heap.settled(w)) {
-            const double nd = d + edge_length[m.edge(h)];
-            if (nd < dist[w]) {
-              if (std::isinf(dist[w])) touched.push_back(w);
-              dist[w] = nd;
-              parent[w] = h;
-              heap.push(w);
-            }
+        for (int k = ring_begin[u]; k < ring_begin[u + 1]; ++k) {
+          const Nbr& a = nbr[k];
+          if (heap.settled(a.w)) continue;
+          const double nd = d + a.len;
+          if (nd < dist[a.w]) {
+            if (std::isinf(dist[a.w])) touched.push_back(a.w);
+            dist[a.w] = nd;
+            parent[a.w] = a.h;
+            parent_vertex[a.w] = u;
+            heap.push(a.w);
           }
-          h = m.rotateCCW(h);
-        } while (h != h0);
+        }
       }
       // Loops of the local tree: every settled edge not in it.
       auto localLoop = [&](int h) {
         int a = m.tail(h), c = m.head(h);
         std::vector<int> la{a}, lc{c};
-        while (depth[a] > depth[c]) la.push_back(a = m.tail(parent[a]));
-        while (depth[c] > depth[a]) lc.push_back(c = m.tail(parent[c]));
+        while (depth[a] > depth[c]) la.push_back(a = parent_vertex[a]);
+        while (depth[c] > depth[a]) lc.push_back(c = parent_vertex[c]);
         while (a != c) {
-          la.push_back(a = m.tail(parent[a]));
-          lc.push_back(c = m.tail(parent[c]));
+          la.push_back(a = parent_vertex[a]);
+          lc.push_back(c = parent_vertex[c]);
         }
         VertexLoop l;
         l.vertices.assign(la.rbegin(), la.rend());
@@ -479,26 +504,19 @@ std::vector<LinkedLoop> shortLinkedLoops(const SurfaceMesh& m, const HomologyBas
       };
       std::vector<Cand> cands;
       for (int u : order) {
-        const int h0 = m.vertexHalfedge(u);
-        int h = h0;
-        do {
-          const int w = m.head(h);
-          if (u < w && settled[w] && parent[w] != h && parent[u] != m.twin(h)) {
-            const int* pu = &P[static_cast<size_t>(u) * ng];
-            const int* pw = &P[static_cast<size_t>(w) * ng];
-            const int e = m.edge(h);
-            // Most loops bound (same tree class on both ends, no coefficient on the edge).
-            if (b.coef_begin[e] == b.coef_begin[e + 1] && std::equal(pu, pu + ng, pw)) {
-              h = m.rotateCCW(h);
-              continue;
-            }
-            for (int i = 0; i < ng; ++i) cls[i] = pu[i] - pw[i];
-            addCoef(h, cls.data(), 1);
-            if (linkedKey(b, cls, o.max_linking, key, flipped))
-              cands.push_back({dist[u] + dist[w] + edge_length[e], flipped ? m.twin(h) : h, key});
-          }
-          h = m.rotateCCW(h);
-        } while (h != h0);
+        const int* pu = &P[static_cast<size_t>(u) * ng];
+        for (int k = ring_begin[u]; k < ring_begin[u + 1]; ++k) {
+          const Nbr& a = nbr[k];
+          const int w = a.w;
+          if (!(u < w && settled[w] && parent[w] != a.h && parent[u] != a.twin)) continue;
+          const int* pw = &P[static_cast<size_t>(w) * ng];
+          // Most loops bound (same tree class on both ends, no coefficient on the edge).
+          if (a.bounded && std::equal(pu, pu + ng, pw)) continue;
+          for (int i = 0; i < ng; ++i) cls[i] = pu[i] - pw[i];
+          addCoef(a.h, cls.data(), 1);
+          if (linkedKey(b, cls, o.max_linking, key, flipped))
+            cands.push_back({dist[u] + dist[w] + a.len, flipped ? a.twin : a.h, key});
+        }
       }
       buildBest(cands, localLoop);
     }
