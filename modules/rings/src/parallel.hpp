@@ -20,6 +20,8 @@
 #include <utility>
 #include <vector>
 
+#include "ropecage/topology/field.hpp"
+
 namespace ropecage::rings::detail {
 
 inline int resolveThreads(int requested) {
@@ -108,6 +110,40 @@ class Background {
   std::atomic<bool> done_{false};
   std::exception_ptr error_;
   std::thread thread_;
+};
+
+/// The vertices a field solver settles, handed from its thread (settled(),
+/// close()) to one other (get()): a fixed array of one slot per vertex and
+/// a published count, so the producer never waits.
+class SettledQueue final : public topology::VertexSink {
+ public:
+  explicit SettledQueue(int vertices) : items_(vertices) {}
+  void settled(int vertex, double distance) override {
+    const int i = count_.load(std::memory_order_relaxed);
+    if (i >= static_cast<int>(items_.size())) return;  // a solver's bug; the consumer sees too few or a repeat
+    items_[i] = {vertex, distance};
+    count_.store(i + 1, std::memory_order_release);
+  }
+  /// No more vertices (the solver returned or threw).
+  void close() { closed_.store(true, std::memory_order_release); }
+  /// Waits for the i-th vertex; false when the queue closed before it came.
+  bool get(int i, int* vertex, double* distance) const {
+    for (int spins = 0;; ++spins) {
+      const bool closed = closed_.load(std::memory_order_acquire);
+      if (count_.load(std::memory_order_acquire) > i) {
+        *vertex = items_[i].first;
+        *distance = items_[i].second;
+        return true;
+      }
+      if (closed) return false;
+      if (spins >= 64) std::this_thread::yield();
+    }
+  }
+
+ private:
+  std::vector<std::pair<int, double>> items_;
+  std::atomic<int> count_{0};
+  std::atomic<bool> closed_{false};
 };
 
 }  // namespace ropecage::rings::detail

@@ -426,28 +426,50 @@ PlanResult planRings(const SurfaceMesh& mesh, const Vec3& up, const PlannerOptio
     r.homology = homologyBasis(mesh, lowestVertex(mesh, up_unit), o);
     r.timings.add("homology", sw.elapsedMs());
   } else {
-    // The field and flooding (thread a) and the homology basis (thread b,
-    // a tree from the lowest vertex) do not depend on each other.
+    // The field (thread a) and the homology basis (thread b, a tree from the
+    // lowest vertex) do not depend on each other; b then floods the vertices
+    // as a's solver settles them (the flood's order is the solver's).
     step("field, flooding and homology basis");
     const int root = lowestVertex(mesh, up_unit);
-    double field_ms = 0, flood_ms = 0, basis_ms = 0;
+    double field_ms = 0, flood_end_ms = 0, basis_ms = 0;
+    detail::SettledQueue settled(mesh.numVertices());
+    bool flooded = false;
+    const core::Stopwatch phase;
     detail::concurrently(
         threads,
         [&] {
-          core::Stopwatch w;
-          r.field = topology::computeField(mesh, up, o.field);
-          field_ms = w.elapsedMs();
-          w.reset();
-          r.flood = topology::floodCriticalPoints(mesh, r.field.values, r.field.sources);
-          flood_ms = w.elapsedMs();
+          struct Close {
+            detail::SettledQueue& q;
+            ~Close() { q.close(); }
+          } close{settled};
+          r.field = topology::computeField(mesh, up, o.field, &settled);
+          field_ms = phase.elapsedMs();
         },
         [&] {
           core::Stopwatch w;
           r.homology = homologyBasis(mesh, root, o);
           basis_ms = w.elapsedMs();
+          topology::Flooder flooder(mesh, topology::groundVertices(mesh, up_unit, o.field.ground_tolerance));
+          std::vector<char> seen(mesh.numVertices(), 0);
+          int v = 0;
+          double value = 0;
+          for (int i = 0; i < mesh.numVertices() && settled.get(i, &v, &value); ++i) {
+            if (v < 0 || v >= mesh.numVertices() || seen[v]) break;  // not a solver's order: flooded below
+            seen[v] = 1;
+            flooder.add(v, value);
+          }
+          if (flooder.added() == mesh.numVertices() && flooder.ordered()) {
+            r.flood = flooder.finish();
+            flooded = true;
+          }
+          flood_end_ms = phase.elapsedMs();
         });
+    if (!flooded) {  // the solver does not tell its order, or ties came out of index order
+      r.flood = topology::floodCriticalPoints(mesh, r.field.values, r.field.sources);
+      flood_end_ms = phase.elapsedMs();
+    }
     r.timings.add("field", field_ms);
-    r.timings.add("flooding", flood_ms);
+    r.timings.add("flooding", std::max(0.0, flood_end_ms - field_ms));  // beyond the field, beside which it ran
     std::vector<double> crit;
     for (const auto& c : r.flood.points) crit.push_back(c.value);
     r.isovalues = ringIsovalues(o.isovalues, r.field.max_value, crit, o.missed_branches);

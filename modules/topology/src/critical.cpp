@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <array>
 #include <numeric>
+#include <stdexcept>
+#include <utility>
 
 namespace ropecage::topology {
 
@@ -182,80 +184,135 @@ class Flood {
 
 }  // namespace
 
+struct Flooder::Impl {
+  const SurfaceMesh& mesh;
+  Flood flood;
+  std::vector<int> rank;  // −1 until added
+  std::vector<int> incident;  // scratch: faces whose top vertex is the one added
+  FloodResult r;
+  int loops = 0;
+  int added = 0;
+  int last = -1;  // the vertex added last
+  double last_value = 0;
+  bool ordered = true;
+
+  Impl(const SurfaceMesh& m, const std::vector<int>& sources) : mesh(m), flood(m), rank(m.numVertices(), -1) {
+    const int nv = m.numVertices();
+    if (sources.empty()) throw InputError("flood: no ground vertices");
+    std::vector<char> is_source(nv, 0);
+    for (int s : sources) {
+      if (s < 0 || s >= nv) throw InputError("flood: source vertex out of range");
+      is_source[s] = 1;
+    }
+    r.mesh_euler = m.eulerCharacteristic();
+    // F₀: every face touching the ground, in index order (no field needed).
+    for (int f = 0; f < m.numFaces(); ++f) {
+      const core::Tri& t = m.face(f);
+      if (!(is_source[t[0]] || is_source[t[1]] || is_source[t[2]])) continue;
+      const auto d = flood.insert(f);
+      r.ground_euler += d.euler;
+      loops += d.loops;
+      ++r.ground_faces;
+    }
+    r.ground_loops = loops;
+  }
+
+  void add(int v, double value) {
+    if (last >= 0 && !(value > last_value || (value == last_value && v > last))) ordered = false;
+    last = v;
+    last_value = value;
+    rank[v] = added++;
+    // The faces whose largest vertex rank is v's, by their other two ranks
+    // descending-lexicographic: the global order of the face keys.
+    incident.clear();
+    const int h0 = mesh.vertexHalfedge(v);
+    int h = h0;
+    do {
+      const int f = SurfaceMesh::faceOf(h);
+      const int a = mesh.head(h), b = mesh.tail(SurfaceMesh::prev(h));
+      if (rank[a] >= 0 && rank[b] >= 0 && !flood.inF(f)) incident.push_back(f);
+      h = mesh.rotateCCW(h);
+    } while (h != h0);
+    auto key = [&](int f) {
+      const core::Tri& t = mesh.face(f);
+      int x = -1, y = -1;  // the two ranks other than v's: x the larger
+      for (int k = 0; k < 3; ++k) {
+        if (t[k] == v) continue;
+        const int q = rank[t[k]];
+        if (q > x) {
+          y = x;
+          x = q;
+        } else {
+          y = q;
+        }
+      }
+      return std::pair<int, int>{x, y};
+    };
+    std::sort(incident.begin(), incident.end(), [&](int f, int g) { return key(f) < key(g); });
+    for (int f : incident) {
+      const auto d = flood.insert(f);
+      loops += d.loops;
+      if (d.euler == 0 && d.loops == 0) continue;
+      // Fewest events that explain (Δχ, Δb): minima and tails raise χ by one,
+      // splits and merges lower it; minima and splits add a loop, tails and
+      // merges remove one.
+      const int a = (d.euler + d.loops) / 2;  // minima − merges
+      const int b = (d.euler - d.loops) / 2;  // tails − splits
+      auto put = [&](CriticalKind kind, int count) {
+        for (int i = 0; i < count; ++i) r.points.push_back({v, f, value, kind});
+      };
+      put(CriticalKind::Minimum, std::max(a, 0));
+      put(CriticalKind::Merge, std::max(-a, 0));
+      put(CriticalKind::Tail, std::max(b, 0));
+      put(CriticalKind::Split, std::max(-b, 0));
+      r.minima += std::max(a, 0);
+      r.merges += std::max(-a, 0);
+      r.tails += std::max(b, 0);
+      r.splits += std::max(-b, 0);
+    }
+  }
+};
+
+Flooder::Flooder(const SurfaceMesh& mesh, const std::vector<int>& sources)
+    : impl_(std::make_unique<Impl>(mesh, sources)) {}
+Flooder::~Flooder() = default;
+
+void Flooder::add(int vertex, double value) {
+  if (vertex < 0 || vertex >= impl_->mesh.numVertices() || impl_->rank[vertex] >= 0)
+    throw std::invalid_argument("Flooder::add: vertex " + std::to_string(vertex) + " out of range or added twice");
+  impl_->add(vertex, value);
+}
+
+int Flooder::added() const { return impl_->added; }
+
+bool Flooder::ordered() const { return impl_->ordered; }
+
+FloodResult Flooder::finish() {
+  Impl& s = *impl_;
+  if (s.added != s.mesh.numVertices())
+    throw std::logic_error("Flooder::finish: " + std::to_string(s.added) + " of " +
+                           std::to_string(s.mesh.numVertices()) + " vertices added");
+  FloodResult r = std::move(s.r);
+  r.flood_euler = r.ground_euler + r.minima - r.splits - r.merges + r.tails;
+  r.final_loops = s.loops;
+  return r;
+}
+
 FloodResult floodCriticalPoints(const SurfaceMesh& mesh, const std::vector<double>& field,
                                 const std::vector<int>& sources) {
   const int nv = mesh.numVertices();
-  const int nf = mesh.numFaces();
   if (static_cast<int>(field.size()) != nv)
     throw InputError("flood: field has " + std::to_string(field.size()) + " values for " + std::to_string(nv) +
                      " vertices");
-  if (sources.empty()) throw InputError("flood: no ground vertices");
+  Flooder flooder(mesh, sources);
   // Vertex rank: order by (value, index) — a symbolic perturbation that
   // makes every comparison strict.
   std::vector<int> order(nv);
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(),
             [&](int a, int b) { return field[a] < field[b] || (field[a] == field[b] && a < b); });
-  std::vector<int> rank(nv);
-  for (int i = 0; i < nv; ++i) rank[order[i]] = i;
-  std::vector<char> is_source(nv, 0);
-  for (int s : sources) {
-    if (s < 0 || s >= nv) throw InputError("flood: source vertex out of range");
-    is_source[s] = 1;
-  }
-  // Face key: its vertex ranks, descending; faces sorted lexicographically.
-  std::vector<std::array<int, 3>> key(nf);
-  for (int f = 0; f < nf; ++f) {
-    std::array<int, 3> r{rank[mesh.face(f)[0]], rank[mesh.face(f)[1]], rank[mesh.face(f)[2]]};
-    std::sort(r.begin(), r.end(), std::greater<int>());
-    key[f] = r;
-  }
-  std::vector<int> faces(nf);
-  std::iota(faces.begin(), faces.end(), 0);
-  std::sort(faces.begin(), faces.end(), [&](int a, int b) { return key[a] < key[b]; });
-
-  FloodResult r;
-  r.mesh_euler = mesh.eulerCharacteristic();
-  Flood flood(mesh);
-  int loops = 0;
-  for (int f = 0; f < nf; ++f) {
-    const core::Tri& t = mesh.face(f);
-    if (!(is_source[t[0]] || is_source[t[1]] || is_source[t[2]])) continue;
-    const auto d = flood.insert(f);
-    r.ground_euler += d.euler;
-    loops += d.loops;
-    ++r.ground_faces;
-  }
-  r.ground_loops = loops;
-
-  for (int f : faces) {
-    if (flood.inF(f)) continue;
-    const auto d = flood.insert(f);
-
-    loops += d.loops;
-    if (d.euler == 0 && d.loops == 0) continue;
-    // Fewest events that explain (Δχ, Δb): minima and tails raise χ by one,
-    // splits and merges lower it; minima and splits add a loop, tails and
-    // merges remove one.
-    const int a = (d.euler + d.loops) / 2;  // minima − merges
-    const int b = (d.euler - d.loops) / 2;  // tails − splits
-    const int top = order[key[f][0]];
-    auto add = [&](CriticalKind kind, int count) {
-      for (int i = 0; i < count; ++i) r.points.push_back({top, f, field[top], kind});
-    };
-    add(CriticalKind::Minimum, std::max(a, 0));
-    add(CriticalKind::Merge, std::max(-a, 0));
-    add(CriticalKind::Tail, std::max(b, 0));
-    add(CriticalKind::Split, std::max(-b, 0));
-    r.minima += std::max(a, 0);
-    r.merges += std::max(-a, 0);
-    r.tails += std::max(b, 0);
-    r.splits += std::max(-b, 0);
-  }
-  r.flood_euler = r.ground_euler + r.minima - r.splits - r.merges + r.tails;
-  r.final_loops = loops;
-
-  return r;
+  for (int v : order) flooder.add(v, field[v]);
+  return flooder.finish();
 }
 
 }  // namespace ropecage::topology

@@ -60,7 +60,7 @@ std::vector<int> groundVertices(const SurfaceMesh& mesh, const Vec3& up, double 
   return s;
 }
 
-FieldResult computeField(const SurfaceMesh& mesh, const Vec3& up_in, const FieldOptions& options) {
+FieldResult computeField(const SurfaceMesh& mesh, const Vec3& up_in, const FieldOptions& options, VertexSink* sink) {
   if (!(up_in.norm() > 0) || !up_in.allFinite()) throw InputError("up direction must be a finite non-zero vector");
   if (!(options.ground_tolerance >= 0) || !std::isfinite(options.ground_tolerance))
     throw InputError("field.ground_tolerance must be >= 0");
@@ -69,7 +69,8 @@ FieldResult computeField(const SurfaceMesh& mesh, const Vec3& up_in, const Field
   FieldResult r;
   r.method = options.method;
   r.sources = groundVertices(mesh, up, options.ground_tolerance, &r.ground_height);
-  r.values = solver->distances(mesh, r.sources, &r.graph_nodes);
+  r.values = sink ? solver->distancesInOrder(mesh, r.sources, &r.graph_nodes, *sink)
+                  : solver->distances(mesh, r.sources, &r.graph_nodes);
   for (double v : r.values) {
     if (!std::isfinite(v)) throw InputError("field: a vertex is unreachable from the ground (disconnected mesh)");
     r.max_value = std::max(r.max_value, v);

@@ -87,9 +87,11 @@ class SteinerGraph {
 };
 
 template <int M>
-std::vector<double> dijkstraOn(const SurfaceMesh& mesh, const std::vector<int>& sources, int m, int* graph_nodes) {
+std::vector<double> dijkstraOn(const SurfaceMesh& mesh, const std::vector<int>& sources, int m, int* graph_nodes,
+                               VertexSink* sink) {
   const SteinerGraph<M> g(mesh, m);
   const int n = g.numNodes();
+  const int nv = mesh.numVertices();
   if (graph_nodes) *graph_nodes = n;
   std::vector<double> dist(n, std::numeric_limits<double>::infinity());
   std::vector<Vec3> pos(n);
@@ -102,6 +104,7 @@ std::vector<double> dijkstraOn(const SurfaceMesh& mesh, const std::vector<int>& 
   while (!heap.empty()) {
     const int u = heap.pop();
     const double d = dist[u];
+    if (sink && u < nv) sink->settled(u, d);  // the vertices are nodes 0 .. nv − 1
     const Vec3& pu = pos[u];
     g.forNeighbours(u, [&](int w) {
       if (heap.settled(w)) return;
@@ -116,12 +119,13 @@ std::vector<double> dijkstraOn(const SurfaceMesh& mesh, const std::vector<int>& 
   return dist;
 }
 
-std::vector<double> dijkstra(const SurfaceMesh& mesh, const std::vector<int>& sources, int m, int* graph_nodes) {
+std::vector<double> dijkstra(const SurfaceMesh& mesh, const std::vector<int>& sources, int m, int* graph_nodes,
+                             VertexSink* sink) {
   switch (m) {
-    case 1: return dijkstraOn<1>(mesh, sources, m, graph_nodes);
-    case 2: return dijkstraOn<2>(mesh, sources, m, graph_nodes);
-    case 3: return dijkstraOn<3>(mesh, sources, m, graph_nodes);
-    default: return dijkstraOn<-1>(mesh, sources, m, graph_nodes);
+    case 1: return dijkstraOn<1>(mesh, sources, m, graph_nodes, sink);
+    case 2: return dijkstraOn<2>(mesh, sources, m, graph_nodes, sink);
+    case 3: return dijkstraOn<3>(mesh, sources, m, graph_nodes, sink);
+    default: return dijkstraOn<-1>(mesh, sources, m, graph_nodes, sink);
   }
 }
 
@@ -136,7 +140,11 @@ class SteinerSolver final : public FieldSolver {
   }
   std::vector<double> distances(const SurfaceMesh& mesh, const std::vector<int>& sources,
                                 int* graph_nodes) const override {
-    return dijkstra(mesh, sources, points_, graph_nodes);
+    return dijkstra(mesh, sources, points_, graph_nodes, nullptr);
+  }
+  std::vector<double> distancesInOrder(const SurfaceMesh& mesh, const std::vector<int>& sources, int* graph_nodes,
+                                       VertexSink& sink) const override {
+    return dijkstra(mesh, sources, points_, graph_nodes, &sink);
   }
   YAML::Node options() const override {
     YAML::Node n(YAML::NodeType::Map);
@@ -154,7 +162,11 @@ class EdgeGraphSolver final : public FieldSolver {
   explicit EdgeGraphSolver(const YAML::Node& options) { core::OptionReader(options).finish(); }
   std::vector<double> distances(const SurfaceMesh& mesh, const std::vector<int>& sources,
                                 int* graph_nodes) const override {
-    return dijkstra(mesh, sources, 0, graph_nodes);
+    return dijkstra(mesh, sources, 0, graph_nodes, nullptr);
+  }
+  std::vector<double> distancesInOrder(const SurfaceMesh& mesh, const std::vector<int>& sources, int* graph_nodes,
+                                       VertexSink& sink) const override {
+    return dijkstra(mesh, sources, 0, graph_nodes, &sink);
   }
 };
 

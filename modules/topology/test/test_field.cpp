@@ -127,3 +127,34 @@ TEST(Field, RejectsBadOptions) {
   o.solver_options = YAML::Node();
   EXPECT_THROW(topology::computeField(m, Vec3::Zero(), o), core::InputError);
 }
+
+namespace {
+/// Records what a solver tells its sink.
+struct Recorder final : topology::VertexSink {
+  std::vector<std::pair<int, double>> seen;
+  void settled(int v, double d) override { seen.emplace_back(v, d); }
+};
+}  // namespace
+
+TEST(Field, BothSolversTellEveryVertexOnceInAscendingOrderWithItsValue) {
+  auto soup = core::shapes::genus2(16);
+  const core::SurfaceMesh m(soup.points, soup.triangles);
+  for (const char* method : {"steiner", "edge_graph"}) {
+    topology::FieldOptions o;
+    o.method = method;
+    Recorder rec;
+    const auto f = topology::computeField(m, Vec3(0.3, 1, 0.2), o, &rec);
+    EXPECT_EQ(f.values, topology::computeField(m, Vec3(0.3, 1, 0.2), o).values) << method;
+    ASSERT_EQ(rec.seen.size(), static_cast<size_t>(m.numVertices())) << method;
+    std::vector<char> once(m.numVertices(), 0);
+    for (size_t i = 0; i < rec.seen.size(); ++i) {
+      const auto [v, d] = rec.seen[i];
+      ASSERT_GE(v, 0);
+      ASSERT_LT(v, m.numVertices());
+      EXPECT_FALSE(once[v]) << method << ": vertex " << v << " told twice";
+      once[v] = 1;
+      EXPECT_EQ(d, f.values[v]) << method << ": vertex " << v;
+      if (i > 0) EXPECT_LE(rec.seen[i - 1].second, d) << method << ": position " << i;
+    }
+  }
+}

@@ -16,6 +16,7 @@
 // costs O(1) and a split or merge O(length of the smaller loop).
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -55,5 +56,33 @@ struct FloodResult {
 /// mismatch or an empty source set.
 FloodResult floodCriticalPoints(const core::SurfaceMesh& mesh, const std::vector<double>& field,
                                 const std::vector<int>& sources);
+
+/// The same flood fed one vertex at a time, in ascending field order, as a
+/// Dijkstra solver settles them — so that it can run beside the field on
+/// another thread (topology::VertexSink). Adding every vertex in (value,
+/// index) order and calling finish() gives floodCriticalPoints' result
+/// exactly (it is built on this class). The faces whose largest vertex is
+/// the one added are inserted at once; the ground faces in the constructor.
+class Flooder {
+ public:
+  /// Throws InputError for an empty or out-of-range source set.
+  Flooder(const core::SurfaceMesh& mesh, const std::vector<int>& sources);
+  ~Flooder();
+  Flooder(const Flooder&) = delete;
+  Flooder& operator=(const Flooder&) = delete;
+  /// Vertex `vertex` has field value `value`. Throws std::invalid_argument
+  /// for a vertex out of range or added before.
+  void add(int vertex, double value);
+  int added() const;
+  /// False once a vertex came out of (value, index) order: the result is
+  /// then not floodCriticalPoints' (recompute it from the whole field).
+  bool ordered() const;
+  /// The result, once every vertex is added (std::logic_error otherwise).
+  FloodResult finish();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace ropecage::topology

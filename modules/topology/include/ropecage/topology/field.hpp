@@ -52,6 +52,15 @@ struct FieldResult {
   std::string method;          ///< back-end that produced it
 };
 
+/// Told each mesh vertex as a solver settles it (its distance final), in
+/// ascending distance, on the solver's thread: lets a consumer such as
+/// topology::Flooder run beside the field.
+class VertexSink {
+ public:
+  virtual ~VertexSink() = default;
+  virtual void settled(int vertex, double distance) = 0;
+};
+
 /// A field back-end: geodesic-like distances from `sources` to every vertex.
 /// Made by its factory from its own options; must be safe to call from
 /// several threads.
@@ -61,6 +70,14 @@ class FieldSolver {
   /// Returns one distance per vertex; `graph_nodes` receives the node count.
   virtual std::vector<double> distances(const core::SurfaceMesh& mesh, const std::vector<int>& sources,
                                         int* graph_nodes) const = 0;
+  /// distances(), also telling `sink` every vertex as its distance becomes
+  /// final, in ascending order (a Dijkstra's settling order). The default
+  /// tells it nothing, so a consumer must check that every vertex came.
+  virtual std::vector<double> distancesInOrder(const core::SurfaceMesh& mesh, const std::vector<int>& sources,
+                                               int* graph_nodes, VertexSink& sink) const {
+    (void)sink;
+    return distances(mesh, sources, graph_nodes);
+  }
   /// The options it runs with, defaults filled in (for result files).
   virtual YAML::Node options() const { return YAML::Node(YAML::NodeType::Map); }
 };
@@ -84,6 +101,9 @@ std::vector<int> groundVertices(const core::SurfaceMesh& mesh, const core::Vec3&
 
 /// One-shot: sources from `up`, then the chosen back-end. Throws InputError on
 /// bad options (unknown method, bad solver options, up of zero length).
-FieldResult computeField(const core::SurfaceMesh& mesh, const core::Vec3& up, const FieldOptions& options = {});
+/// `sink`, when given, is told the vertices as the solver settles them
+/// (FieldSolver::distancesInOrder).
+FieldResult computeField(const core::SurfaceMesh& mesh, const core::Vec3& up, const FieldOptions& options = {},
+                         VertexSink* sink = nullptr);
 
 }  // namespace ropecage::topology
