@@ -65,7 +65,8 @@ SurfaceMesh::SurfaceMesh(std::vector<Vec3> positions, std::vector<Tri> faces)
     edge_halfedge_.push_back(h0);
   }
   vertex_halfedge_.assign(nv, -1);
-  std::vector<int> out_degree(nv, 0);
+  std::vector<int>& out_degree = valence_;  // kept: the valence once every fan is checked
+  out_degree.assign(nv, 0);
   for (int h = 0; h < nh; ++h) {
     vertex_halfedge_[tail(h)] = h;
     ++out_degree[tail(h)];
@@ -96,17 +97,6 @@ SurfaceMesh::SurfaceMesh(std::vector<Vec3> positions, std::vector<Tri> faces)
     const double inv = 1.0 / a.squaredNorm();
     apex_[h] = Eigen::Vector2d(a.dot(b) * inv, cross * inv);
   }
-}
-
-int SurfaceMesh::valence(int v) const {
-  int count = 0;
-  const int h0 = vertex_halfedge_[v];
-  int h = h0;
-  do {
-    ++count;
-    h = rotateCCW(h);
-  } while (h != h0);
-  return count;
 }
 
 int SurfaceMesh::countComponents() const {

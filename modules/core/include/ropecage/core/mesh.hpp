@@ -87,8 +87,8 @@ class SurfaceMesh {
     } while (h != h0);
     return -1;
   }
-  /// Vertex-valence (number of edges at v).
-  int valence(int v) const;
+  /// Vertex-valence (number of edges at v); precomputed.
+  int valence(int v) const { return valence_[v]; }
 
   int eulerCharacteristic() const { return numVertices() - numEdges() + numFaces(); }
   /// Genus of the closed surface, assuming one connected component.
@@ -121,6 +121,7 @@ class SurfaceMesh {
   std::vector<int> edge_of_;
   std::vector<int> edge_halfedge_;
   std::vector<int> vertex_halfedge_;
+  std::vector<int> valence_;
   std::vector<double> corner_angle_;
   std::vector<double> angle_sum_;
   std::vector<Eigen::Vector2d> apex_;
