@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <memory>
 #include <numeric>
 #include <queue>
@@ -173,6 +174,9 @@ struct Stage {
   const std::vector<double>& field;
   const std::vector<int>& critical;  ///< split and merge critical vertices of `mesh`
   int root;                          ///< homology root vertex of `mesh`
+  /// More work for the homology loops' thread once they are found (the
+  /// stretching then often leaves a core idle); may be empty.
+  std::function<void()> after_loops = {};
 };
 
 std::vector<detail::Candidate> initialAndStretched(const Stage& in, const PlannerOptions& o,
@@ -201,6 +205,7 @@ std::vector<detail::Candidate> initialAndStretched(const Stage& in, const Planne
       linked = topology::shortLinkedLoops(in.mesh, basis, lo);
     }
     homology_ms = sw.elapsedMs();
+    if (in.after_loops) in.after_loops();
   };
   detail::Background b(threads > 1 ? std::function<void()>(loops) : std::function<void()>());
 
@@ -350,6 +355,7 @@ PlanResult planRings(const SurfaceMesh& mesh, const Vec3& up, const PlannerOptio
                       o.coarse.faces < mesh.numFaces();
   detail::StepStats st;
   std::vector<detail::Candidate> rings;
+  std::unique_ptr<CagingAnalyzer> analyzer;
   core::Stopwatch sw;
   if (coarse) {
     // Steps 1–6 on a simplification (its vertices are fine vertices; the
@@ -475,7 +481,9 @@ PlanResult planRings(const SurfaceMesh& mesh, const Vec3& up, const PlannerOptio
     r.isovalues = ringIsovalues(o.isovalues, r.field.max_value, crit, o.missed_branches);
     step("isocurves, homology and stretching");
     core::Timings inner;
-    rings = initialAndStretched({mesh, r.field.values, splitsAndMerges(r.flood), root}, o,
+    // The caging analyzer's sweep needs only the field: built beside the stretching.
+    analyzer = std::make_unique<CagingAnalyzer>(mesh, r.field.values, o.caging, landmarks(r.field, r.flood));
+    rings = initialAndStretched({mesh, r.field.values, splitsAndMerges(r.flood), root, [&] { analyzer->prepare(); }}, o,
                                 r.isovalues, r.field.max_value, threads, r.homology, &r.initial_rings,
                                 &r.homology_rings, st, inner, progress.get());
     for (const auto& [name, ms] : inner.steps) r.timings.add(name, name == "homology" ? ms + basis_ms : ms);
@@ -497,8 +505,8 @@ PlanResult planRings(const SurfaceMesh& mesh, const Vec3& up, const PlannerOptio
 
   sw.reset();
   step("caging");
-  const CagingAnalyzer analyzer(mesh, r.field.values, o.caging, landmarks(r.field, r.flood));
-  r.rings = detail::buildCages({mesh, r.homology, analyzer, o, threads}, std::move(rings), descents, stable, r);
+  if (!analyzer) analyzer = std::make_unique<CagingAnalyzer>(mesh, r.field.values, o.caging, landmarks(r.field, r.flood));
+  r.rings = detail::buildCages({mesh, r.homology, *analyzer, o, threads}, std::move(rings), descents, stable, r);
   r.timings.add("caging", sw.elapsedMs());
   if (progress) progress->finish();
   r.wall_ms = wall.elapsedMs();

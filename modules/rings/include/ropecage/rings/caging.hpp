@@ -64,6 +64,10 @@ class CagingAnalyzer {
   CagingAnalyzer(const core::SurfaceMesh& mesh, const std::vector<double>& field, const CagingOptions& options = {},
                  std::vector<int> landmarks = {});
   CagingAnalysis analyze(const Sleeve& sleeve, const std::vector<SurfacePoint>& ring) const;
+  /// Builds now what analyze() needs from the field alone (the sweep's
+  /// isocurve pieces), e.g. on a thread that would otherwise wait; the
+  /// first analyze() of a separating ring does it otherwise. Thread-safe.
+  void prepare() const { pieces(); }
 
  private:
   /// One connected piece of a sweep level's isocurve: a ring outside the
