@@ -44,7 +44,7 @@ void unfold(const SurfaceMesh& m, const std::vector<int>& p, Unfolding& u) {
     const Vec2 perp(-e.y(), e.x());
     const Vec2& apex = m.apex(h);
     const Vec2 C = u.L[i] + apex.x() * e + apex.y() * perp;
-    const int exit = m.twin(p[(i + 1) % n]);
+    const int exit = m.twin(p[i + 1 < n ? i + 1 : 0]);
     if (exit == SurfaceMesh::next(h)) {  // leaves through b→c: next portal c→b
       u.L[i + 1] = C;
       u.nodeL[i + 1] = node++;
@@ -550,7 +550,7 @@ bool applyPushes(const SurfaceMesh& m, const std::vector<int>& p, const std::vec
     const Run& run = chosen[k];
     run_at[run.first] = static_cast<int>(k);
     const int len = (run.last - run.first + n) % n + 1;
-    for (int j = 0; j < len; ++j) inside[(run.first + j) % n] = 1;
+    for (int j = 0, i = run.first; j < len; ++j, i = i + 1 < n ? i + 1 : 0) inside[i] = 1;
   }
   // Start at a portal outside every chosen run and not next to one, crossed
   // nearest to its middle; failing that, the first portal outside every run.
@@ -558,7 +558,7 @@ bool applyPushes(const SurfaceMesh& m, const std::vector<int>& p, const std::vec
   start = {-1, -1.0};
   double best = 0.5 - 1e-6;  // |s − ½| below this: crossed at least 1e-6 of the edge inside
   for (int i = 0; i < n; ++i) {
-    if (inside[i] || inside[(i + 1) % n] || inside[(i + n - 1) % n]) continue;
+    if (inside[i] || inside[i + 1 < n ? i + 1 : 0] || inside[i > 0 ? i - 1 : n - 1]) continue;
     const double d = std::abs(s[i] - 0.5);
     if (d < best) {
       best = d;
@@ -581,7 +581,7 @@ bool applyPushes(const SurfaceMesh& m, const std::vector<int>& p, const std::vec
   std::vector<int>& repl = scratch.repl;
   int i = 0;
   while (i < n) {
-    const int idx = (origin + i) % n;
+    const int idx = origin + i < n ? origin + i : origin + i - n;
     const Run* run = run_at[idx] >= 0 ? &chosen[run_at[idx]] : nullptr;
     if (!run) {
       next_p.push_back(p[idx]);
@@ -736,17 +736,16 @@ StretchResult stretchRing(const SurfaceMesh& m, const Sleeve& initial, double di
     // Start at a portal that does not continue the previous one's vertex.
     int start = 0;
     for (int i = 0; i < n; ++i) {
-      const int v = vertexAt(i), w = vertexAt((i + n - 1) % n);
+      const int v = vertexAt(i), w = vertexAt(i > 0 ? i - 1 : n - 1);
       if (v < 0 || v != w) {
         start = i;
         break;
       }
     }
-    for (int j = 0; j < n; ++j) {
-      const int i = (start + j) % n;
+    for (int j = 0, i = start; j < n; ++j, i = i + 1 < n ? i + 1 : 0) {
       const int v = vertexAt(i);
       if (v >= 0) {
-        if (!runs.empty() && runs.back().vertex == v && runs.back().last == (i + n - 1) % n) {
+        if (!runs.empty() && runs.back().vertex == v && runs.back().last == (i > 0 ? i - 1 : n - 1)) {
           runs.back().last = i;
           continue;
         }
@@ -837,9 +836,10 @@ StretchResult stretchRing(const SurfaceMesh& m, const Sleeve& initial, double di
       if (len + 2 > n) continue;
       if (blocked[run.vertex] == block_token) continue;
       bool free = true;
-      for (int k = -1; k <= len && free; ++k) free = !taken[(run.first + k + n) % n];
+      const int from = run.first > 0 ? run.first - 1 : n - 1;  // the run and a portal either side
+      for (int k = 0, i = from; k < len + 2 && free; ++k, i = i + 1 < n ? i + 1 : 0) free = !taken[i];
       if (!free) continue;
-      for (int k = -1; k <= len; ++k) taken[(run.first + k + n) % n] = 1;
+      for (int k = 0, i = from; k < len + 2; ++k, i = i + 1 < n ? i + 1 : 0) taken[i] = 1;
       chosen.push_back(run);
       blocked[run.vertex] = block_token;
       const int h0 = m.vertexHalfedge(run.vertex);
