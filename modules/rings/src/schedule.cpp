@@ -32,11 +32,20 @@ double pointSegment(const Vec3& p, const Vec3& a, const Vec3& b) {
 double directedHausdorff(const std::vector<SurfacePoint>& A, const std::vector<SurfacePoint>& B, double limit,
                          size_t stride = 1) {
   double worst = 0;
+  const size_t nb = B.size();
+  size_t near = 0;  // B's segment nearest the last point: where the next point's search starts
   for (size_t i = 0; i < A.size(); i += stride) {
     const SurfacePoint& p = A[i];
     double best = std::numeric_limits<double>::infinity();
-    for (size_t j = 0; j < B.size() && best > worst; ++j)
-      best = std::min(best, pointSegment(p.position, B[j].position, B[(j + 1) % B.size()].position));
+    // Every segment until one is within `worst` (then p cannot raise it), so
+    // the order only changes how soon that happens, not the result.
+    for (size_t k = 0, j = near; k < nb && best > worst; ++k, j = j + 1 < nb ? j + 1 : 0) {
+      const double d = pointSegment(p.position, B[j].position, B[j + 1 < nb ? j + 1 : 0].position);
+      if (d < best) {
+        best = d;
+        near = j;
+      }
+    }
     worst = std::max(worst, best);
     if (worst > limit) return worst;
   }
