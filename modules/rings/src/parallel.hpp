@@ -126,6 +126,10 @@ class SettledQueue final : public topology::VertexSink {
   }
   /// No more vertices (the solver returned or threw).
   void close() { closed_.store(true, std::memory_order_release); }
+  /// The i-th vertex has come (get() would not wait).
+  bool ready(int i) const { return count_.load(std::memory_order_acquire) > i; }
+  /// How many vertices have come.
+  int available() const { return count_.load(std::memory_order_acquire); }
   /// Waits for the i-th vertex; false when the queue closed before it came.
   bool get(int i, int* vertex, double* distance) const {
     for (int spins = 0;; ++spins) {

@@ -88,6 +88,19 @@ topology::HomologyBasis homologyBasis(const SurfaceMesh& m, int root, const Plan
   return topology::computeHomology(m, root, ho);
 }
 
+/// The linked-loop search's options for `m` (its roots are handed one by one).
+topology::LoopSearchOptions loopOptions(const SurfaceMesh& m, const topology::HomologyBasis& basis,
+                                        const PlannerOptions& o) {
+  topology::LoopSearchOptions lo;
+  lo.max_classes = o.homology.classes_per_genus * basis.genus;
+  lo.per_class = o.homology.loops_per_class;
+  lo.max_linking = o.homology.max_linking;
+  lo.cover_radius = o.homology.root_spacing * m.bbox().diagonal();
+  lo.max_roots = std::min(o.homology.roots,
+                          std::max(2, static_cast<int>(o.homology.root_budget / std::max(1, m.numVertices()))));
+  return lo;
+}
+
 /// Initial rings from the isocurves: every loop kept, shortest first.
 std::vector<detail::InitialRing> isocurveRings(const IsoLoopSet& iso, const std::vector<char>& keep) {
   std::vector<detail::InitialRing> out;
@@ -177,6 +190,10 @@ struct Stage {
   /// More work for the homology loops' thread once they are found (the
   /// stretching then often leaves a core idle); may be empty.
   std::function<void()> after_loops = {};
+  /// A linked-loop search already given critical[0 .. roots_done) (during
+  /// the flood); null: one is made here.
+  topology::LinkedLoopSearch* search = nullptr;
+  size_t roots_done = 0;
 };
 
 std::vector<detail::Candidate> initialAndStretched(const Stage& in, const PlannerOptions& o,
@@ -194,15 +211,16 @@ std::vector<detail::Candidate> initialAndStretched(const Stage& in, const Planne
   auto loops = [&] {
     core::Stopwatch sw;
     if (o.homology.enabled) {
-      topology::LoopSearchOptions lo;
-      lo.max_classes = o.homology.classes_per_genus * basis.genus;
-      lo.per_class = o.homology.loops_per_class;
-      lo.max_linking = o.homology.max_linking;
-      lo.cover_radius = o.homology.root_spacing * diag;
-      lo.max_roots = std::min(o.homology.roots, std::max(2, static_cast<int>(o.homology.root_budget /
-                                                                             std::max(1, in.mesh.numVertices()))));
-      lo.roots = in.critical;
-      linked = topology::shortLinkedLoops(in.mesh, basis, lo);
+      std::unique_ptr<topology::LinkedLoopSearch> own;
+      topology::LinkedLoopSearch* search = in.search;
+      size_t k = in.roots_done;
+      if (!search) {
+        own = std::make_unique<topology::LinkedLoopSearch>(in.mesh, basis, loopOptions(in.mesh, basis, o));
+        search = own.get();
+        k = 0;
+      }
+      for (; k < in.critical.size() && !search->done(); ++k) search->addRoot(in.critical[k]);
+      linked = search->result();
     }
     homology_ms = sw.elapsedMs();
     if (in.after_loops) in.after_loops();
@@ -437,7 +455,9 @@ PlanResult planRings(const SurfaceMesh& mesh, const Vec3& up, const PlannerOptio
     // as a's solver settles them (the flood's order is the solver's).
     step("field, flooding and homology basis");
     const int root = lowestVertex(mesh, up_unit);
-    double field_ms = 0, flood_end_ms = 0, basis_ms = 0;
+    double field_ms = 0, flood_end_ms = 0, basis_ms = 0, search_ms = 0;
+    std::unique_ptr<topology::LinkedLoopSearch> search;
+    size_t search_roots = 0;  // splits and merges handed to `search` during the flood
     detail::SettledQueue settled(mesh.numVertices());
     bool flooded = false;
     const core::Stopwatch phase;
@@ -454,17 +474,40 @@ PlanResult planRings(const SurfaceMesh& mesh, const Vec3& up, const PlannerOptio
         [&] {
           core::Stopwatch w;
           r.homology = homologyBasis(mesh, root, o);
+          if (o.homology.enabled)
+            search = std::make_unique<topology::LinkedLoopSearch>(mesh, r.homology, loopOptions(mesh, r.homology, o));
           basis_ms = w.elapsedMs();
+          const int nv = mesh.numVertices();
           topology::Flooder flooder(mesh, topology::groundVertices(mesh, up_unit, o.field.ground_tolerance));
-          std::vector<char> seen(mesh.numVertices(), 0);
+          std::vector<char> seen(nv, 0);
+          size_t examined = 0;  // flood points looked at for roots
+          // While the solver is well short of the end, a wait for its next
+          // vertex is spent on the tree of the next split or merge instead.
+          auto treeWhileWaiting = [&] {
+            if (!search || search->done() || settled.available() >= nv - nv / 8) return false;
+            const auto& pts = flooder.points();
+            while (examined < pts.size()) {
+              const auto& c = pts[examined++];
+              if (c.kind != topology::CriticalKind::Split && c.kind != topology::CriticalKind::Merge) continue;
+              ++search_roots;
+              core::Stopwatch tw;
+              const bool grown = search->addRoot(c.vertex);
+              search_ms += tw.elapsedMs();
+              if (grown) return true;
+            }
+            return false;
+          };
           int v = 0;
           double value = 0;
-          for (int i = 0; i < mesh.numVertices() && settled.get(i, &v, &value); ++i) {
-            if (v < 0 || v >= mesh.numVertices() || seen[v]) break;  // not a solver's order: flooded below
+          for (int i = 0; i < nv; ++i) {
+            while (!settled.ready(i) && treeWhileWaiting()) {
+            }
+            if (!settled.get(i, &v, &value)) break;
+            if (v < 0 || v >= nv || seen[v]) break;  // not a solver's order: flooded below
             seen[v] = 1;
             flooder.add(v, value);
           }
-          if (flooder.added() == mesh.numVertices() && flooder.ordered()) {
+          if (flooder.added() == nv && flooder.ordered()) {
             r.flood = flooder.finish();
             flooded = true;
           }
@@ -473,6 +516,9 @@ PlanResult planRings(const SurfaceMesh& mesh, const Vec3& up, const PlannerOptio
     if (!flooded) {  // the solver does not tell its order, or ties came out of index order
       r.flood = topology::floodCriticalPoints(mesh, r.field.values, r.field.sources);
       flood_end_ms = phase.elapsedMs();
+      search.reset();  // its roots came from the partial flood: the loop search starts again
+      search_roots = 0;
+      search_ms = 0;
     }
     r.timings.add("field", field_ms);
     r.timings.add("flooding", std::max(0.0, flood_end_ms - field_ms));  // beyond the field, beside which it ran
@@ -483,10 +529,11 @@ PlanResult planRings(const SurfaceMesh& mesh, const Vec3& up, const PlannerOptio
     core::Timings inner;
     // The caging analyzer's sweep needs only the field: built beside the stretching.
     analyzer = std::make_unique<CagingAnalyzer>(mesh, r.field.values, o.caging, landmarks(r.field, r.flood));
-    rings = initialAndStretched({mesh, r.field.values, splitsAndMerges(r.flood), root, [&] { analyzer->prepare(); }}, o,
+    rings = initialAndStretched({mesh, r.field.values, splitsAndMerges(r.flood), root, [&] { analyzer->prepare(); },
+                                 search.get(), search_roots}, o,
                                 r.isovalues, r.field.max_value, threads, r.homology, &r.initial_rings,
                                 &r.homology_rings, st, inner, progress.get());
-    for (const auto& [name, ms] : inner.steps) r.timings.add(name, name == "homology" ? ms + basis_ms : ms);
+    for (const auto& [name, ms] : inner.steps) r.timings.add(name, name == "homology" ? ms + basis_ms + search_ms : ms);
   }
 
   sw.reset();

@@ -285,6 +285,8 @@ void Flooder::add(int vertex, double value) {
 
 int Flooder::added() const { return impl_->added; }
 
+const std::vector<CriticalPoint>& Flooder::points() const { return impl_->r.points; }
+
 bool Flooder::ordered() const { return impl_->ordered; }
 
 FloodResult Flooder::finish() {

@@ -361,34 +361,93 @@ bool linkedKey(const HomologyBasis& b, const std::vector<int>& cls, int max_link
 
 }  // namespace
 
-std::vector<LinkedLoop> shortLinkedLoops(const SurfaceMesh& m, const HomologyBasis& b, const LoopSearchOptions& o) {
-  if (b.genus == 0 || o.max_classes <= 0 || o.per_class <= 0) return {};
-  LoopStore store(m, o.per_class);
-  const int ne = m.numEdges(), nv = m.numVertices(), ng = 2 * b.genus;
+/// Candidate edges of one tree, by loop length through the root.
+struct LoopCand {
+  double sigma;
+  int halfedge;
   std::vector<int> key;
-  bool flipped = false;
-  // Candidate edges of one tree, by loop length through the root; at most
-  // 4·per_class loops built per class and tree.
-  struct Cand {
-    double sigma;
-    int halfedge;
-    std::vector<int> key;
+};
+
+struct LinkedLoopSearch::Impl {
+  const SurfaceMesh& m;
+  const HomologyBasis& b;
+  LoopSearchOptions o;
+  LoopStore store;
+  int nv, ng;
+  bool active;   // something to search (genus > 0, classes and loops asked for)
+  bool local;    // trees from roots at all
+  int searched = 0;
+  bool stopped = false;  // max_roots reached: every later root is ignored
+  std::vector<int> key;
+  std::vector<double> dist;
+  std::vector<int> parent, parent_vertex, depth, P, touched, cls;
+  std::vector<char> settled, covered;
+  // The one-rings as flat arrays in rotation order (from vertexHalfedge, as
+  // the mesh walks them), read by every tree: no halfedge arithmetic and
+  // no square roots in the relaxations and the loop scans.
+  struct Nbr {
+    int w;         // the neighbour (head of h)
+    int h;         // halfedge u → w
+    int twin;      // w → u
+    int e;         // its edge
+    double len;    // its length
+    bool bounded;  // no basis coefficient on the edge
   };
-  auto buildBest = [&](std::vector<Cand>& cands, auto&& loopOf) {
-    std::stable_sort(cands.begin(), cands.end(), [](const Cand& x, const Cand& y) { return x.sigma < y.sigma; });
+  std::vector<int> ring_begin;
+  std::vector<Nbr> nbr;
+
+  Impl(const SurfaceMesh& mesh, const HomologyBasis& basis, const LoopSearchOptions& options)
+      : m(mesh), b(basis), o(options), store(mesh, options.per_class), nv(mesh.numVertices()), ng(2 * basis.genus) {
+    active = b.genus > 0 && o.max_classes > 0 && o.per_class > 0;
+    local = active && o.radius > 0 && static_cast<double>(nv) * ng <= 4e7;
+    if (!active) return;
+    basisTree();
+    if (!local) return;
+    dist.assign(nv, std::numeric_limits<double>::infinity());
+    parent.assign(nv, -1);
+    parent_vertex.assign(nv, -1);
+    depth.assign(nv, 0);
+    P.assign(static_cast<size_t>(nv) * ng, 0);
+    settled.assign(nv, 0);
+    covered.assign(nv, 0);
+    cls.assign(ng, 0);
+    const int ne = m.numEdges();
+    ring_begin.assign(nv + 1, 0);
+    nbr.reserve(2 * static_cast<size_t>(ne));
+    std::vector<double> edge_length(ne);
+    for (int e = 0; e < ne; ++e) edge_length[e] = m.edgeLength(e);
+    for (int u = 0; u < nv; ++u) {
+      const int h0 = m.vertexHalfedge(u);
+      int h = h0;
+      do {
+        const int e = m.edge(h);
+        nbr.push_back({m.head(h), h, m.twin(h), e, edge_length[e], b.coef_begin[e] == b.coef_begin[e + 1]});
+        h = m.rotateCCW(h);
+      } while (h != h0);
+      ring_begin[u + 1] = static_cast<int>(nbr.size());
+    }
+  }
+
+  // At most 4·per_class loops built per class and tree.
+  template <class LoopOf>
+  void buildBest(std::vector<LoopCand>& cands, LoopOf&& loopOf) {
+    std::stable_sort(cands.begin(), cands.end(),
+                     [](const LoopCand& x, const LoopCand& y) { return x.sigma < y.sigma; });
     std::map<std::vector<int>, int> built;
-    for (const Cand& c : cands) {
+    for (const LoopCand& c : cands) {
       int& n = built[c.key];
       if (n >= 4 * o.per_class) continue;
       ++n;
       VertexLoop l = loopOf(c.halfedge);
       if (store.wants(c.key, l.length)) store.add(c.key, std::move(l));
     }
-  };
+  }
+
   // The basis' own tree: the class of an edge's loop is its coefficient vector.
-  {
-    std::vector<Cand> cands;
-    for (int e = 0; e < ne; ++e) {
+  void basisTree() {
+    bool flipped = false;
+    std::vector<LoopCand> cands;
+    for (int e = 0; e < m.numEdges(); ++e) {
       if (b.coef_begin[e] == b.coef_begin[e + 1]) continue;
       const int h = m.edgeHalfedge(e);
       if (b.inTree(m, h)) continue;
@@ -398,130 +457,125 @@ std::vector<LinkedLoop> shortLinkedLoops(const SurfaceMesh& m, const HomologyBas
     }
     buildBest(cands, [&](int h) { return b.treeLoop(m, h); });
   }
-  // Local trees from the roots, up to `radius`.
-  if (o.radius > 0 && !o.roots.empty() && static_cast<double>(nv) * ng <= 4e7) {
-    int searched = 0;
-    std::vector<double> dist(nv, std::numeric_limits<double>::infinity());
-    std::vector<int> parent(nv, -1), depth(nv, 0);
-    std::vector<int> P(static_cast<size_t>(nv) * ng, 0);
-    std::vector<char> settled(nv, 0), covered(nv, 0);
-    std::vector<int> touched;
-    auto addCoef = [&](int h, int* out, int sign) {  // out += sign · δ(h)
-      const int e = m.edge(h);
-      const int s = (m.edgeHalfedge(e) == h ? 1 : -1) * sign;
-      for (int j = b.coef_begin[e]; j < b.coef_begin[e + 1]; ++j) out[b.coef[j].first] += s * b.coef[j].second;
-    };
-    std::vector<int> cls(ng);
-    // The one-rings as flat arrays in rotation order (from vertexHalfedge, as
-    // the mesh walks them), read by every tree: no halfedge arithmetic and
-    // no square roots in the relaxations and the loop scans.
-    struct Nbr {
-      int w;         // the neighbour (head of h)
-      int h;         // halfedge u → w
-      int twin;      // w → u
-      int e;         // its edge
-      double len;    // its length
-      bool bounded;  // no basis coefficient on the edge
-    };
-    std::vector<int> ring_begin(nv + 1, 0);
-    std::vector<Nbr> nbr;
-    nbr.reserve(2 * static_cast<size_t>(ne));
-    {
-      std::vector<double> edge_length(ne);
-      for (int e = 0; e < ne; ++e) edge_length[e] = m.edgeLength(e);
-      for (int u = 0; u < nv; ++u) {
-        const int h0 = m.vertexHalfedge(u);
-        int h = h0;
-        do {
-          const int e = m.edge(h);
-          nbr.push_back({m.head(h), h, m.twin(h), e, edge_length[e], b.coef_begin[e] == b.coef_begin[e + 1]});
-          h = m.rotateCCW(h);
-        } while (h != h0);
-        ring_begin[u + 1] = static_cast<int>(nbr.size());
-      }
-    }
-    std::vector<int> parent_vertex(nv, -1);
-    for (int root : o.roots) {
-      if (root < 0 || root >= nv || covered[root]) continue;
-      if (searched++ >= o.max_roots) break;
-      for (int v : touched) {
-        dist[v] = std::numeric_limits<double>::infinity();
-        parent[v] = -1;
-        parent_vertex[v] = -1;
-        settled[v] = 0;
-        std::fill(P.begin() + static_cast<size_t>(v) * ng, P.begin() + static_cast<size_t>(v + 1) * ng, 0);
-      }
-      touched.clear();
-      IndexedHeap heap(nv, dist);
-      dist[root] = 0;
-      depth[root] = 0;
-      touched.push_back(root);
-      heap.push(root);
-      std::vector<int> order;
-      while (!heap.empty()) {
-        const int u = heap.pop();
-        const double d = dist[u];
-        if (d > o.radius) break;
-        settled[u] = 1;
-        order.push_back(u);
-        if (d < o.cover_radius) covered[u] = 1;  // roots this close add little
-        if (parent[u] >= 0) {
-          const int p = parent_vertex[u];
-          depth[u] = depth[p] + 1;
-          std::copy(P.begin() + static_cast<size_t>(p) * ng, P.begin() + static_cast<size_t>(p + 1) * ng,
-                    P.begin() + static_cast<size_t>(u) * ng);
-          addCoef(parent[u], &P[static_cast<size_t>(u) * ng], 1);
-        }
-        for (int k = ring_begin[u]; k < ring_begin[u + 1]; ++k) {
-          const Nbr& a = nbr[k];
-          if (heap.settled(a.w)) continue;
-          const double nd = d + a.len;
-          if (nd < dist[a.w]) {
-            if (std::isinf(dist[a.w])) touched.push_back(a.w);
-            dist[a.w] = nd;
-            parent[a.w] = a.h;
-            parent_vertex[a.w] = u;
-            heap.push(a.w);
-          }
-        }
-      }
-      // Loops of the local tree: every settled edge not in it.
-      auto localLoop = [&](int h) {
-        int a = m.tail(h), c = m.head(h);
-        std::vector<int> la{a}, lc{c};
-        while (depth[a] > depth[c]) la.push_back(a = parent_vertex[a]);
-        while (depth[c] > depth[a]) lc.push_back(c = parent_vertex[c]);
-        while (a != c) {
-          la.push_back(a = parent_vertex[a]);
-          lc.push_back(c = parent_vertex[c]);
-        }
-        VertexLoop l;
-        l.vertices.assign(la.rbegin(), la.rend());
-        l.vertices.insert(l.vertices.end(), lc.begin(), lc.end() - 1);
-        l.length = dist[m.tail(h)] + dist[m.head(h)] + (m.position(m.head(h)) - m.position(m.tail(h))).norm() -
-                   2 * dist[a];
-        return l;
-      };
-      std::vector<Cand> cands;
-      for (int u : order) {
-        const int* pu = &P[static_cast<size_t>(u) * ng];
-        for (int k = ring_begin[u]; k < ring_begin[u + 1]; ++k) {
-          const Nbr& a = nbr[k];
-          const int w = a.w;
-          if (!(u < w && settled[w] && parent[w] != a.h && parent[u] != a.twin)) continue;
-          const int* pw = &P[static_cast<size_t>(w) * ng];
-          // Most loops bound (same tree class on both ends, no coefficient on the edge).
-          if (a.bounded && std::equal(pu, pu + ng, pw)) continue;
-          for (int i = 0; i < ng; ++i) cls[i] = pu[i] - pw[i];
-          addCoef(a.h, cls.data(), 1);
-          if (linkedKey(b, cls, o.max_linking, key, flipped))
-            cands.push_back({dist[u] + dist[w] + a.len, flipped ? a.twin : a.h, key});
-        }
-      }
-      buildBest(cands, localLoop);
-    }
+
+  void addCoef(int h, int* out, int sign) const {  // out += sign · δ(h)
+    const int e = m.edge(h);
+    const int s = (m.edgeHalfedge(e) == h ? 1 : -1) * sign;
+    for (int j = b.coef_begin[e]; j < b.coef_begin[e + 1]; ++j) out[b.coef[j].first] += s * b.coef[j].second;
   }
-  return store.result(o.max_classes);
+
+  // A local tree from `root`, up to `radius`, and its loops.
+  void tree(int root) {
+    for (int v : touched) {
+      dist[v] = std::numeric_limits<double>::infinity();
+      parent[v] = -1;
+      parent_vertex[v] = -1;
+      settled[v] = 0;
+      std::fill(P.begin() + static_cast<size_t>(v) * ng, P.begin() + static_cast<size_t>(v + 1) * ng, 0);
+    }
+    touched.clear();
+    IndexedHeap heap(nv, dist);
+    dist[root] = 0;
+    depth[root] = 0;
+    touched.push_back(root);
+    heap.push(root);
+    std::vector<int> order;
+    while (!heap.empty()) {
+      const int u = heap.pop();
+      const double d = dist[u];
+      if (d > o.radius) break;
+      settled[u] = 1;
+      order.push_back(u);
+      if (d < o.cover_radius) covered[u] = 1;  // roots this close add little
+      if (parent[u] >= 0) {
+        const int p = parent_vertex[u];
+        depth[u] = depth[p] + 1;
+        std::copy(P.begin() + static_cast<size_t>(p) * ng, P.begin() + static_cast<size_t>(p + 1) * ng,
+                  P.begin() + static_cast<size_t>(u) * ng);
+        addCoef(parent[u], &P[static_cast<size_t>(u) * ng], 1);
+      }
+      for (int k = ring_begin[u]; k < ring_begin[u + 1]; ++k) {
+        const Nbr& a = nbr[k];
+        if (heap.settled(a.w)) continue;
+        const double nd = d + a.len;
+        if (nd < dist[a.w]) {
+          if (std::isinf(dist[a.w])) touched.push_back(a.w);
+          dist[a.w] = nd;
+          parent[a.w] = a.h;
+          parent_vertex[a.w] = u;
+          heap.push(a.w);
+        }
+      }
+    }
+    // Loops of the local tree: every settled edge not in it.
+    auto localLoop = [&](int h) {
+      int a = m.tail(h), c = m.head(h);
+      std::vector<int> la{a}, lc{c};
+      while (depth[a] > depth[c]) la.push_back(a = parent_vertex[a]);
+      while (depth[c] > depth[a]) lc.push_back(c = parent_vertex[c]);
+      while (a != c) {
+        la.push_back(a = parent_vertex[a]);
+        lc.push_back(c = parent_vertex[c]);
+      }
+      VertexLoop l;
+      l.vertices.assign(la.rbegin(), la.rend());
+      l.vertices.insert(l.vertices.end(), lc.begin(), lc.end() - 1);
+      l.length = dist[m.tail(h)] + dist[m.head(h)] + (m.position(m.head(h)) - m.position(m.tail(h))).norm() -
+                 2 * dist[a];
+      return l;
+    };
+    bool flipped = false;
+    std::vector<LoopCand> cands;
+    for (int u : order) {
+      const int* pu = &P[static_cast<size_t>(u) * ng];
+      for (int k = ring_begin[u]; k < ring_begin[u + 1]; ++k) {
+        const Nbr& a = nbr[k];
+        const int w = a.w;
+        if (!(u < w && settled[w] && parent[w] != a.h && parent[u] != a.twin)) continue;
+        const int* pw = &P[static_cast<size_t>(w) * ng];
+        // Most loops bound (same tree class on both ends, no coefficient on the edge).
+        if (a.bounded && std::equal(pu, pu + ng, pw)) continue;
+        for (int i = 0; i < ng; ++i) cls[i] = pu[i] - pw[i];
+        addCoef(a.h, cls.data(), 1);
+        if (linkedKey(b, cls, o.max_linking, key, flipped))
+          cands.push_back({dist[u] + dist[w] + a.len, flipped ? a.twin : a.h, key});
+      }
+    }
+    buildBest(cands, localLoop);
+  }
+};
+
+LinkedLoopSearch::LinkedLoopSearch(const SurfaceMesh& mesh, const HomologyBasis& basis,
+                                   const LoopSearchOptions& options)
+    : impl_(std::make_unique<Impl>(mesh, basis, options)) {}
+LinkedLoopSearch::~LinkedLoopSearch() = default;
+
+bool LinkedLoopSearch::addRoot(int root) {
+  Impl& s = *impl_;
+  if (!s.local || s.stopped || root < 0 || root >= s.nv || s.covered[root]) return false;
+  if (s.searched >= s.o.max_roots) {
+    s.stopped = true;
+    return false;
+  }
+  ++s.searched;
+  s.tree(root);
+  return true;
+}
+
+bool LinkedLoopSearch::done() const { return !impl_->local || impl_->stopped; }
+
+std::vector<LinkedLoop> LinkedLoopSearch::result() const {
+  if (!impl_->active) return {};
+  return impl_->store.result(impl_->o.max_classes);
+}
+
+std::vector<LinkedLoop> shortLinkedLoops(const SurfaceMesh& m, const HomologyBasis& b, const LoopSearchOptions& o) {
+  LinkedLoopSearch search(m, b, o);
+  for (int root : o.roots) {
+    if (search.done()) break;
+    search.addRoot(root);
+  }
+  return search.result();
 }
 
 // ------------------------------------------------------------- linking ----

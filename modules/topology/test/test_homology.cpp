@@ -158,3 +158,47 @@ TEST(Homology, RejectsABadRoot) {
     EXPECT_STREQ(e.what(), "homology: root vertex 1000 out of range");
   }
 }
+
+TEST(Homology, ALoopSearchFedRootByRootSkipsCoveredRootsAndStopsAtItsBudget) {
+  const auto m = build(core::shapes::genus2(36));
+  const auto b = topology::computeHomology(m, lowestVertex(m));
+  topology::LoopSearchOptions o;
+  o.max_classes = 6;
+  o.per_class = 2;
+  o.max_roots = 2;
+  o.cover_radius = 0.05 * m.bbox().diagonal();
+  // Two vertices far apart (the lowest and the highest in x), and the first's neighbour.
+  int lo = 0, hi = 0;
+  for (int v = 0; v < m.numVertices(); ++v) {
+    if (m.position(v).x() < m.position(lo).x()) lo = v;
+    if (m.position(v).x() > m.position(hi).x()) hi = v;
+  }
+  const int near = m.head(m.vertexHalfedge(lo));
+  ASSERT_LT((m.position(near) - m.position(lo)).norm(), o.cover_radius);
+  topology::LinkedLoopSearch search(m, b, o);
+  EXPECT_FALSE(search.addRoot(-1));
+  EXPECT_FALSE(search.addRoot(m.numVertices()));
+  EXPECT_TRUE(search.addRoot(lo));
+  EXPECT_FALSE(search.addRoot(near)) << "within cover_radius of the first root";
+  EXPECT_FALSE(search.done());
+  EXPECT_TRUE(search.addRoot(hi));
+  const int third = m.numVertices() / 2;
+  EXPECT_FALSE(search.addRoot(third)) << "past max_roots";
+  EXPECT_TRUE(search.done());
+  // The same roots through shortLinkedLoops give the same loops.
+  o.roots = {-1, lo, near, hi, third};
+  const auto whole = topology::shortLinkedLoops(m, b, o);
+  const auto fed = search.result();
+  ASSERT_EQ(fed.size(), whole.size());
+  for (size_t i = 0; i < fed.size(); ++i) {
+    EXPECT_EQ(fed[i].loop.vertices, whole[i].loop.vertices);
+    EXPECT_EQ(fed[i].linking, whole[i].linking);
+  }
+  // Roots add loops the basis' own tree does not give (or shorter ones).
+  o.roots.clear();
+  const auto basis_only = topology::shortLinkedLoops(m, b, o);
+  double shortest_fed = 1e300, shortest_basis = 1e300;
+  for (const auto& l : fed) shortest_fed = std::min(shortest_fed, l.loop.length);
+  for (const auto& l : basis_only) shortest_basis = std::min(shortest_basis, l.loop.length);
+  EXPECT_LE(shortest_fed, shortest_basis);
+}

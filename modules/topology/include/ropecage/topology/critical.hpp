@@ -74,6 +74,9 @@ class Flooder {
   /// for a vertex out of range or added before.
   void add(int vertex, double value);
   int added() const;
+  /// The critical points found so far, in flooding order (a prefix of
+  /// finish()'s when the order holds).
+  const std::vector<CriticalPoint>& points() const;
   /// False once a vertex came out of (value, index) order: the result is
   /// then not floodCriticalPoints' (recompute it from the whole field).
   bool ordered() const;

@@ -36,6 +36,7 @@
 #pragma once
 
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -129,6 +130,30 @@ struct LinkedLoop {
 };
 std::vector<LinkedLoop> shortLinkedLoops(const core::SurfaceMesh& mesh, const HomologyBasis& basis,
                                          const LoopSearchOptions& options);
+
+/// shortLinkedLoops one root at a time, for roots that become known while
+/// other work runs (the planner's flood): constructing it searches the
+/// basis' own tree (`options.roots` is not read); addRoot() then the roots in
+/// order; result() the loops. Given the same roots in the same order it
+/// returns what shortLinkedLoops returns (which is built on it).
+class LinkedLoopSearch {
+ public:
+  LinkedLoopSearch(const core::SurfaceMesh& mesh, const HomologyBasis& basis, const LoopSearchOptions& options);
+  ~LinkedLoopSearch();
+  LinkedLoopSearch(const LinkedLoopSearch&) = delete;
+  LinkedLoopSearch& operator=(const LinkedLoopSearch&) = delete;
+  /// Grows the tree from `root` and collects its loops; false, doing
+  /// nothing, for a root out of range, within cover_radius of an earlier
+  /// one, or past max_roots.
+  bool addRoot(int root);
+  /// No root will be searched any more (max_roots reached, or no local trees).
+  bool done() const;
+  std::vector<LinkedLoop> result() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 /// Linking number of two disjoint closed polylines by the signed crossings
 /// of a projection (exact integer; projections where a crossing is within
