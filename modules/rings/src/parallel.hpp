@@ -119,13 +119,17 @@ class SettledQueue final : public topology::VertexSink {
  public:
   explicit SettledQueue(int vertices) : items_(vertices) {}
   void settled(int vertex, double distance) override {
-    const int i = count_.load(std::memory_order_relaxed);
-    if (i >= static_cast<int>(items_.size())) return;  // a solver's bug; the consumer sees too few or a repeat
-    items_[i] = {vertex, distance};
-    count_.store(i + 1, std::memory_order_release);
+    if (written_ >= static_cast<int>(items_.size())) return;  // a solver's bug; the consumer sees too few or a repeat
+    items_[written_++] = {vertex, distance};
+    // Published in batches: the count's cache line then moves between the
+    // cores once per batch, not once per vertex.
+    if (written_ % kBatch == 0) count_.store(written_, std::memory_order_release);
   }
   /// No more vertices (the solver returned or threw).
-  void close() { closed_.store(true, std::memory_order_release); }
+  void close() {
+    count_.store(written_, std::memory_order_release);
+    closed_.store(true, std::memory_order_release);
+  }
   /// The i-th vertex has come (get() would not wait).
   bool ready(int i) const { return count_.load(std::memory_order_acquire) > i; }
   /// How many vertices have come.
@@ -145,8 +149,10 @@ class SettledQueue final : public topology::VertexSink {
   }
 
  private:
+  static constexpr int kBatch = 32;
   std::vector<std::pair<int, double>> items_;
-  std::atomic<int> count_{0};
+  int written_ = 0;  // the producer's own count
+  alignas(64) std::atomic<int> count_{0};
   std::atomic<bool> closed_{false};
 };
 

@@ -376,6 +376,10 @@ double optimiseT(const Unfolding& u, int iterations, bool* at_end, double hint, 
       *at_end = false;
       return tc;
     }
+    // The corners' fixed point clamped to an end of the portal: the length
+    // being convex in t, the warm bracket around the hint cannot hold the
+    // minimum, so go straight to the ends' test below (two funnels fewer).
+    if (tc == 0.0 || tc == 1.0) hint = -1;
   }
   double a = 0, fa = 0, b = 1, fb = 0;
   bool bracketed = false;
