@@ -464,16 +464,16 @@ struct Run {
 /// the unfolding: between the ring's points before and after the run, within
 /// the fan of sleeve faces at the vertex (faces first−1 .. last: the inner
 /// ones whole, the two end ones in part), which picks the turn when the fan
-/// is wider than π (or, at a saddle, than 2π). NaN where the unfolding cannot
-/// tell: the seam (portal 0) lies between the neighbouring points, a
-/// neighbour is itself a vertex (the ring runs along an edge), or the sleeve
-/// leaves none of the vertex's faces outside (it may wrap round the vertex).
+/// is wider than π (or, at a saddle, than 2π). A neighbouring point may be a
+/// vertex itself (the ring runs along an edge): it is a portal's endpoint in
+/// the unfolding. NaN where the unfolding cannot tell: the seam (portal 0)
+/// lies between the neighbouring points, the sleeve leaves none of the
+/// vertex's faces outside (it may wrap round the vertex), or the turn falls
+/// outside the fan.
 double sleeveSideAngle(const SurfaceMesh& m, const Unfolding& u, const std::vector<int>& p, const std::vector<double>& s,
                        const Run& run, int prev_portal, int next_portal) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   if (!(run.first >= 1 && run.first <= run.last && prev_portal < run.first && next_portal > run.last)) return nan;
-  // Neighbours at vertices (a ring along an edge) are left to the mesh walk.
-  if (!(s[prev_portal] > 0.0 && s[prev_portal] < 1.0 && s[next_portal] > 0.0 && s[next_portal] < 1.0)) return nan;
   if (m.tail(SurfaceMesh::prev(p[run.first - 1])) != run.vertex) return nan;
   if (run.last - run.first + 2 >= m.valence(run.vertex)) return nan;  // no face left outside: the sleeve may wrap round it
   double whole = 0;
