@@ -194,6 +194,9 @@ struct Stage {
   /// the flood); null: one is made here.
   topology::LinkedLoopSearch* search = nullptr;
   size_t roots_done = 0;
+  /// Tests the rings as they are kept, on the homology loops' thread once it
+  /// has nothing else to do (only with threads > 1); may be null.
+  detail::EarlySettler* settler = nullptr;
 };
 
 std::vector<detail::Candidate> initialAndStretched(const Stage& in, const PlannerOptions& o,
@@ -205,7 +208,9 @@ std::vector<detail::Candidate> initialAndStretched(const Stage& in, const Planne
   // The homology loops (thread b) and the isocurves and their rings' stretching
   // (thread a) are independent: the homology rings are stretched after every
   // isocurve ring (they see them all, as a later wave would). Thread a runs
-  // its waves on one core until b is done, then on all of them.
+  // its waves on one core while b works, then on all of them; with an early
+  // settler, b then tests the rings a keeps (each as it is kept or replaced)
+  // and a's waves take the second core only while b waits for one.
   std::vector<topology::LinkedLoop> linked;
   double homology_ms = 0;
   auto loops = [&] {
@@ -224,8 +229,15 @@ std::vector<detail::Candidate> initialAndStretched(const Stage& in, const Planne
     }
     homology_ms = sw.elapsedMs();
     if (in.after_loops) in.after_loops();
+    if (in.settler && threads > 1) in.settler->work();  // on b, until the isocurve rings are stretched
   };
   detail::Background b(threads > 1 ? std::function<void()>(loops) : std::function<void()>());
+  struct StopSettler {  // before b joins, whatever happens here
+    detail::EarlySettler* s;
+    ~StopSettler() {
+      if (s) s->stop();
+    }
+  } stop_settler{threads > 1 ? in.settler : nullptr};
 
   core::Stopwatch sw;
   const IsoLoopSet iso = extractIsoLoopSet(in.mesh, in.field, isovalues);
@@ -242,8 +254,13 @@ std::vector<detail::Candidate> initialAndStretched(const Stage& in, const Planne
   }
   const double merge_before = st.merge_ms;
   detail::Stretcher stretcher(in.mesh, o, diag, threads, st, &basis);
-  stretcher.run(iso_initial, threads, stretch_progress.get(), [&] { return b.done(); });
+  if (in.settler && threads > 1)
+    stretcher.onKept([&](int k, const detail::Candidate& c) { in.settler->offer(k, c.ring); });
+  // One core while b searches the loops or tests the rings kept so far.
+  stretcher.run(iso_initial, threads, stretch_progress.get(),
+                [&] { return b.done() || (in.settler && in.settler->idle()); });
   double stretch_ms = sw.elapsedMs();
+  if (in.settler && threads > 1) in.settler->stop();
 
   if (threads > 1)
     b.join();  // rethrows b's error
@@ -374,6 +391,7 @@ PlanResult planRings(const SurfaceMesh& mesh, const Vec3& up, const PlannerOptio
   detail::StepStats st;
   std::vector<detail::Candidate> rings;
   std::unique_ptr<CagingAnalyzer> analyzer;
+  std::unique_ptr<detail::EarlySettler> settler;
   core::Stopwatch sw;
   if (coarse) {
     // Steps 1–6 on a simplification (its vertices are fine vertices; the
@@ -529,8 +547,9 @@ PlanResult planRings(const SurfaceMesh& mesh, const Vec3& up, const PlannerOptio
     core::Timings inner;
     // The caging analyzer's sweep needs only the field: built beside the stretching.
     analyzer = std::make_unique<CagingAnalyzer>(mesh, r.field.values, o.caging, landmarks(r.field, r.flood));
+    if (threads > 1) settler = std::make_unique<detail::EarlySettler>(mesh, o, diag);
     rings = initialAndStretched({mesh, r.field.values, splitsAndMerges(r.flood), root, [&] { analyzer->prepare(); },
-                                 search.get(), search_roots}, o,
+                                 search.get(), search_roots, settler.get()}, o,
                                 r.isovalues, r.field.max_value, threads, r.homology, &r.initial_rings,
                                 &r.homology_rings, st, inner, progress.get());
     for (const auto& [name, ms] : inner.steps) r.timings.add(name, name == "homology" ? ms + basis_ms + search_ms : ms);
@@ -541,7 +560,9 @@ PlanResult planRings(const SurfaceMesh& mesh, const Vec3& up, const PlannerOptio
   std::vector<int> descents;
   std::vector<char> stable;
   const double merge_before = st.merge_ms;
-  rings = detail::settleAll(mesh, std::move(rings), o, diag, threads, st, &descents, &stable);
+  std::vector<std::optional<StabilityResult>> early;
+  if (settler) early = settler->results(rings.size());
+  rings = detail::settleAll(mesh, std::move(rings), o, diag, threads, st, &descents, &stable, settler ? &early : nullptr);
   r.timings.add("stability", sw.elapsedMs() - (st.merge_ms - merge_before));
   r.timings.add("merging", st.merge_ms);
   r.collapsed = st.collapsed;

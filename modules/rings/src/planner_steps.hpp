@@ -3,9 +3,11 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "ropecage/rings/planner.hpp"
+#include "ropecage/rings/stability.hpp"
 
 namespace ropecage::rings::detail {
 
@@ -65,6 +67,36 @@ class Stretcher {
            const std::function<bool()>& go_parallel = {});
   /// The distinct converged rings, in order of first convergence.
   std::vector<Candidate> take();
+  /// Called (on the committing thread) whenever ring `index` of take()'s
+  /// list is added or replaced by a shorter one.
+  void onKept(std::function<void(int index, const Candidate&)> observer);
+
+ private:
+  struct State;
+  std::unique_ptr<State> s_;
+};
+
+/// Stability tests (settleRing) of the stretching's rings on a thread that
+/// would otherwise wait: offer() each ring as the stretching keeps or
+/// replaces it (Stretcher::onKept); work() runs the tests in that order
+/// until stop(); results() gives per ring the test of its latest offer if
+/// one finished. A ring replaced after its test is tested again by
+/// settleAll, so what settleAll returns does not depend on how far this got.
+class EarlySettler {
+ public:
+  EarlySettler(const core::SurfaceMesh& mesh, const PlannerOptions& options, double diagonal);
+  ~EarlySettler();
+  /// Ring `index` is now `ring` (any thread).
+  void offer(int index, const StretchResult& ring);
+  /// Runs the offered tests until stop() (on the waiting thread).
+  void work();
+  /// Ends work(): the test under way stops after its current stretch.
+  void stop();
+  /// Per ring index below n, the finished test of its latest offer (once work() returned).
+  std::vector<std::optional<StabilityResult>> results(size_t n) const;
+  int tested() const;  ///< tests finished, stale ones included
+  /// No test queued or under way: the thread running work() is waiting.
+  bool idle() const;
 
  private:
   struct State;
@@ -72,10 +104,11 @@ class Stretcher {
 };
 
 /// Step 6 and 7: stability test of every ring, then merging of rings that
-/// became the same.
+/// became the same. `early` (may be null): tests already done, per ring.
 std::vector<Candidate> settleAll(const core::SurfaceMesh& mesh, std::vector<Candidate> rings,
                                  const PlannerOptions& options, double diagonal, int threads, StepStats& stats,
-                                 std::vector<int>* descents, std::vector<char>* stable);
+                                 std::vector<int>* descents, std::vector<char>* stable,
+                                 std::vector<std::optional<StabilityResult>>* early = nullptr);
 
 /// Steps 8 and 9: classification, cages, alternates, ranks.
 struct CageInput {

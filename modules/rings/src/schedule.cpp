@@ -1,9 +1,13 @@
 // Step 5 of planRings: stretching every initial ring, with early stops.
 #include <algorithm>
 #include <array>
+#include <cmath>
+#include <condition_variable>
+#include <deque>
 #include <functional>
 #include <memory>
-#include <cmath>
+#include <mutex>
+#include <optional>
 
 #include <spdlog/spdlog.h>
 #include <limits>
@@ -126,6 +130,7 @@ struct Stretcher::State {
   std::unordered_map<int, std::vector<Mark>> overflow;
   std::vector<std::vector<int>> stamps;  // per worker: face -> last ring that swept it
   int rings_seen = 0;                    // over every batch: the rings' ids, for the stamps
+  std::function<void(int, const Candidate&)> on_kept;
 };
 
 Stretcher::Stretcher(const SurfaceMesh& mesh, const PlannerOptions& o, double diag, int max_threads, StepStats& st,
@@ -135,6 +140,10 @@ Stretcher::Stretcher(const SurfaceMesh& mesh, const PlannerOptions& o, double di
 Stretcher::~Stretcher() = default;
 
 std::vector<Candidate> Stretcher::take() { return std::move(s_->kept); }
+
+void Stretcher::onKept(std::function<void(int index, const Candidate&)> observer) {
+  s_->on_kept = std::move(observer);
+}
 
 void Stretcher::run(const std::vector<InitialRing>& initial, int threads, core::Progress* progress,
                     const std::function<bool()>& go_parallel) {
@@ -312,6 +321,7 @@ void Stretcher::run(const std::vector<InitialRing>& initial, int threads, core::
             c.isovalue = ir.isovalue;
             c.homology = ir.homology;
             c.box = RingMatcher::boxOf(c.ring.points);
+            if (S.on_kept) S.on_kept(k, c);
           }
           result = kept_result[k];
         } else {
@@ -327,6 +337,7 @@ void Stretcher::run(const std::vector<InitialRing>& initial, int threads, core::
           result_class.push_back(classOf(c.ring.sleeve));
           kept_result.push_back(result);
           kept.push_back(std::move(c));
+          if (S.on_kept) S.on_kept(static_cast<int>(kept.size()) - 1, kept.back());
         }
       }
       markFaces(wr.swept, ir.arc, result);
@@ -336,19 +347,112 @@ void Stretcher::run(const std::vector<InitialRing>& initial, int threads, core::
   }
 }
 
+struct EarlySettler::State {
+  State(const SurfaceMesh& m, const PlannerOptions& opts, double d) : mesh(m), o(opts), diag(d) {}
+  struct Job {
+    int index, version;
+    StretchResult ring;
+  };
+  const SurfaceMesh& mesh;
+  const PlannerOptions& o;
+  double diag;
+  mutable std::mutex mutex;
+  std::condition_variable wake;
+  std::deque<Job> jobs;
+  std::vector<int> version;  // per ring: its latest offer
+  std::vector<std::pair<int, StabilityResult>> done;  // per ring: (version tested, test); version −1 none
+  std::atomic<bool> cancel{false};
+  std::atomic<bool> busy{true};  // a test is queued or running, or work() has not started
+  bool stopped = false;
+  int tested = 0;
+};
+
+EarlySettler::EarlySettler(const SurfaceMesh& mesh, const PlannerOptions& o, double diagonal)
+    : s_(std::make_unique<State>(mesh, o, diagonal)) {}
+EarlySettler::~EarlySettler() = default;
+
+void EarlySettler::offer(int index, const StretchResult& ring) {
+  State& S = *s_;
+  std::lock_guard<std::mutex> lock(S.mutex);
+  if (static_cast<int>(S.version.size()) <= index) {
+    S.version.resize(index + 1, 0);
+    S.done.resize(index + 1, {-1, StabilityResult{}});
+  }
+  const int v = ++S.version[index];
+  if (!ring.converged || S.stopped) return;  // an unconverged ring is not tested (settleAll)
+  S.jobs.push_back({index, v, ring});
+  S.busy.store(true);
+  S.wake.notify_one();
+}
+
+bool EarlySettler::idle() const { return !s_->busy.load(); }
+
+void EarlySettler::work() {
+  State& S = *s_;
+  for (;;) {
+    State::Job job;
+    {
+      std::unique_lock<std::mutex> lock(S.mutex);
+      if (S.jobs.empty()) S.busy.store(false);
+      S.wake.wait(lock, [&] { return S.stopped || !S.jobs.empty(); });
+      if (S.stopped) return;
+      job = std::move(S.jobs.front());
+      S.jobs.pop_front();
+      if (job.version != S.version[job.index]) continue;  // replaced since
+    }
+    StabilityResult r;
+    try {
+      r = settleRing(S.mesh, job.ring, S.diag, S.o.stretch, S.o.stability, &S.cancel);
+    } catch (...) {
+      continue;  // settleAll tests it again and reports what it throws
+    }
+    if (r.cancelled) return;
+    std::lock_guard<std::mutex> lock(S.mutex);
+    S.done[job.index] = {job.version, std::move(r)};
+    ++S.tested;
+  }
+}
+
+void EarlySettler::stop() {
+  State& S = *s_;
+  S.cancel.store(true);
+  std::lock_guard<std::mutex> lock(S.mutex);
+  S.stopped = true;
+  S.wake.notify_all();
+}
+
+std::vector<std::optional<StabilityResult>> EarlySettler::results(size_t n) const {
+  const State& S = *s_;
+  std::lock_guard<std::mutex> lock(S.mutex);
+  std::vector<std::optional<StabilityResult>> out(n);
+  for (size_t i = 0; i < n && i < S.version.size(); ++i)
+    if (S.done[i].first == S.version[i]) out[i] = S.done[i].second;
+  return out;
+}
+
+int EarlySettler::tested() const {
+  std::lock_guard<std::mutex> lock(s_->mutex);
+  return s_->tested;
+}
+
 std::vector<Candidate> settleAll(const SurfaceMesh& mesh, std::vector<Candidate> rings, const PlannerOptions& o,
                                  double diag, int threads, StepStats& st, std::vector<int>* descents,
-                                 std::vector<char>* stable) {
+                                 std::vector<char>* stable, std::vector<std::optional<StabilityResult>>* early) {
   const int n = static_cast<int>(rings.size());
   std::vector<StabilityResult> res(n);
   // Longest rings first (their tests cost the most: the longest-processing-
   // time rule), so that no thread is left with one long test at the end.
-  std::vector<int> order(n);
-  std::iota(order.begin(), order.end(), 0);
+  std::vector<int> order;
+  for (int i = 0; i < n; ++i) {
+    if (early && i < static_cast<int>(early->size()) && (*early)[i] && rings[i].ring.converged)
+      res[i] = std::move(*(*early)[i]);  // tested while the stretching ran (the same ring)
+    else
+      order.push_back(i);
+  }
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
     return rings[a].ring.sleeve.portals.size() > rings[b].ring.sleeve.portals.size();
   });
-  parallelFor(n, threads, [&](int k, int) {
+  parallelFor(static_cast<int>(order.size()), threads, [&](int k, int) {
     const int i = order[k];
     if (rings[i].ring.converged)
       res[i] = settleRing(mesh, rings[i].ring, diag, o.stretch, o.stability);

@@ -6,7 +6,7 @@
 namespace ropecage::rings {
 
 StabilityResult settleRing(const core::SurfaceMesh& mesh, const StretchResult& ring, double diagonal,
-                           const StretchOptions& stretch, const StabilityOptions& o) {
+                           const StretchOptions& stretch, const StabilityOptions& o, const std::atomic<bool>* cancel) {
   StabilityResult r;
   r.ring = ring;
   if (!o.enabled) {
@@ -28,6 +28,10 @@ StabilityResult settleRing(const core::SurfaceMesh& mesh, const StretchResult& r
       const std::vector<int> chain = side == 0 ? leftChain(mesh, r.ring.sleeve) : rightChain(mesh, r.ring.sleeve);
       const Sleeve displaced = pushedSleeve(mesh, chain, side == 0);
       if (displaced.portals.size() < 3) continue;
+      if (cancel && cancel->load(std::memory_order_relaxed)) {
+        r.cancelled = true;
+        return r;
+      }
       StretchResult s = stretchRing(mesh, displaced, diagonal, stretch);
       if (s.collapsed) {
         r.collapsed = true;

@@ -2,11 +2,15 @@
 // once, whatever the number of threads, callers or nesting; errors come back.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <numeric>
 #include <stdexcept>
 #include <thread>
 
 #include "../src/parallel.hpp"
+#include "../src/planner_steps.hpp"
+#include "ropecage/core/shapes.hpp"
+#include "ropecage/rings/isocurve.hpp"
 
 using ropecage::rings::detail::concurrently;
 using ropecage::rings::detail::parallelFor;
@@ -74,4 +78,43 @@ TEST(Parallel, TheFirstErrorComesBackAndTheOtherTaskStillRuns) {
   } catch (const std::runtime_error& e) {
     EXPECT_STREQ(e.what(), "b");
   }
+}
+
+// The planner's early stability tests (src/planner_steps.hpp): a ring's
+// result is the test of its latest offer, the same as settleRing's.
+TEST(EarlySettler, GivesTheTestOfEachRingsLatestOfferOnly) {
+  using namespace ropecage;
+  const auto soup = core::shapes::spool(1.0, 0.4, 2.0, 48, 64);
+  const core::SurfaceMesh m(soup.points, soup.triangles);
+  std::vector<double> z(m.numVertices());
+  for (int v = 0; v < m.numVertices(); ++v) z[v] = m.position(v).z();
+  const double diag = m.bbox().diagonal();
+  const rings::PlannerOptions o;
+  std::vector<rings::StretchResult> ring;
+  for (double c : {0.8, 1.0, 1.3}) ring.push_back(rings::stretchRing(m, rings::extractIsoLoops(m, z, c)[0].sleeve, diag));
+  for (const auto& r : ring) ASSERT_TRUE(r.converged);
+  rings::detail::EarlySettler settler(m, o, diag);
+  EXPECT_FALSE(settler.idle()) << "not idle before work() runs";
+  settler.offer(0, ring[0]);
+  settler.offer(1, ring[1]);
+  std::thread worker([&] { settler.work(); });
+  settler.offer(1, ring[2]);  // ring 1 replaced: only this offer's test counts
+  settler.offer(3, ring[0]);  // index 2 is never offered
+  for (int k = 0; k < 2000 && !settler.idle(); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  EXPECT_TRUE(settler.idle());
+  settler.stop();
+  worker.join();
+  settler.offer(0, ring[1]);  // after stop(): ring 0's earlier test no longer counts, and none is run
+  const auto res = settler.results(5);
+  ASSERT_EQ(res.size(), 5u);
+  EXPECT_FALSE(res[0].has_value());
+  ASSERT_TRUE(res[1].has_value());
+  EXPECT_FALSE(res[2].has_value());
+  ASSERT_TRUE(res[3].has_value());
+  EXPECT_FALSE(res[4].has_value());
+  const auto direct = rings::settleRing(m, ring[2], diag, o.stretch, o.stability);
+  EXPECT_EQ(res[1]->ring.length, direct.ring.length);
+  EXPECT_EQ(res[1]->descents, direct.descents);
+  EXPECT_EQ(res[1]->stable, direct.stable);
+  EXPECT_EQ(res[3]->ring.length, rings::settleRing(m, ring[0], diag, o.stretch, o.stability).ring.length);
 }

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 
 #include "ropecage/core/io.hpp"
@@ -99,4 +100,18 @@ TEST(Stability, DisabledKeepsTheRing) {
   const auto r = rings::settleRing(m, s, m.bbox().diagonal(), {}, o);
   EXPECT_TRUE(r.stable);
   EXPECT_EQ(r.ring.length, s.length);
+}
+
+TEST(Stability, ACancelledTestSaysSoAndDecidesNothing) {
+  const auto m = build(core::shapes::spool(1.0, 0.4, 2.0, 48, 64));
+  const auto s = rings::stretchRing(m, rings::extractIsoLoops(m, heights(m), 0.8)[0].sleeve, m.bbox().diagonal());
+  std::atomic<bool> cancel{true};
+  const auto r = rings::settleRing(m, s, m.bbox().diagonal(), {}, {}, &cancel);
+  EXPECT_TRUE(r.cancelled);
+  EXPECT_FALSE(r.stable);
+  EXPECT_FALSE(r.collapsed);
+  cancel = false;
+  const auto done = rings::settleRing(m, s, m.bbox().diagonal(), {}, {}, &cancel);
+  EXPECT_FALSE(done.cancelled);
+  EXPECT_TRUE(done.stable);
 }

@@ -21,6 +21,8 @@
 // the length is what a rope feels.
 #pragma once
 
+#include <atomic>
+
 #include "ropecage/rings/stretch.hpp"
 
 namespace ropecage::rings {
@@ -39,10 +41,14 @@ struct StabilityResult {
   /// Lengths the two displaced copies came back to in the last test (NaN
   /// when a side could not be built, e.g. a strip with no vertex on that side).
   double displaced_length[2] = {0, 0};
+  bool cancelled = false;  ///< stopped by the caller's flag before it was decided
 };
 
 /// Tests `ring` (a converged stretchRing result). `diagonal` as for stretchRing.
+/// `cancel`, when given and set, ends the test between two displaced
+/// stretches with `cancelled` set (the result is then not a test).
 StabilityResult settleRing(const core::SurfaceMesh& mesh, const StretchResult& ring, double diagonal,
-                           const StretchOptions& stretch, const StabilityOptions& options = {});
+                           const StretchOptions& stretch, const StabilityOptions& options = {},
+                           const std::atomic<bool>* cancel = nullptr);
 
 }  // namespace ropecage::rings
