@@ -86,6 +86,28 @@ std::vector<int> independentColumns(const std::vector<std::vector<int>>& M, int 
   return chosen;
 }
 
+/// The loop "tree path + edge h + tree path" of a shortest-path tree given by
+/// its depths, distances and parent vertices, from the two paths' meeting
+/// vertex round through h and back: its vertices and its length.
+template <class ParentOf>
+VertexLoop loopThroughEdge(const SurfaceMesh& m, int h, const std::vector<int>& depth,
+                           const std::vector<double>& dist, ParentOf&& parent) {
+  int a = m.tail(h), b = m.head(h);
+  std::vector<int> la{a}, lb{b};
+  while (depth[a] > depth[b]) la.push_back(a = parent(a));
+  while (depth[b] > depth[a]) lb.push_back(b = parent(b));
+  while (a != b) {
+    la.push_back(a = parent(a));
+    lb.push_back(b = parent(b));
+  }
+  VertexLoop loop;
+  loop.vertices.assign(la.rbegin(), la.rend());
+  loop.vertices.insert(loop.vertices.end(), lb.begin(), lb.end() - 1);
+  loop.length = dist[m.tail(h)] + dist[m.head(h)] + (m.position(m.head(h)) - m.position(m.tail(h))).norm() -
+                2 * dist[a];
+  return loop;
+}
+
 }  // namespace
 
 bool HomologyBasis::inTree(const SurfaceMesh& m, int h) const {
@@ -93,20 +115,7 @@ bool HomologyBasis::inTree(const SurfaceMesh& m, int h) const {
 }
 
 VertexLoop HomologyBasis::treeLoop(const SurfaceMesh& m, int h) const {
-  int a = m.tail(h), b = m.head(h);
-  std::vector<int> la{a}, lb{b};
-  while (depth[a] > depth[b]) la.push_back(a = m.tail(parent_halfedge[a]));
-  while (depth[b] > depth[a]) lb.push_back(b = m.tail(parent_halfedge[b]));
-  while (a != b) {
-    la.push_back(a = m.tail(parent_halfedge[a]));
-    lb.push_back(b = m.tail(parent_halfedge[b]));
-  }
-  VertexLoop loop;
-  loop.vertices.assign(la.rbegin(), la.rend());
-  loop.vertices.insert(loop.vertices.end(), lb.begin(), lb.end() - 1);
-  loop.length = distance[m.tail(h)] + distance[m.head(h)] + (m.position(m.head(h)) - m.position(m.tail(h))).norm() -
-                2 * distance[a];
-  return loop;
+  return loopThroughEdge(m, h, depth, distance, [&](int v) { return m.tail(parent_halfedge[v]); });
 }
 
 std::vector<int> HomologyBasis::classOfWalk(const SurfaceMesh& m, const std::vector<int>& walk) const {
@@ -508,22 +517,7 @@ struct LinkedLoopSearch::Impl {
       }
     }
     // Loops of the local tree: every settled edge not in it.
-    auto localLoop = [&](int h) {
-      int a = m.tail(h), c = m.head(h);
-      std::vector<int> la{a}, lc{c};
-      while (depth[a] > depth[c]) la.push_back(a = parent_vertex[a]);
-      while (depth[c] > depth[a]) lc.push_back(c = parent_vertex[c]);
-      while (a != c) {
-        la.push_back(a = parent_vertex[a]);
-        lc.push_back(c = parent_vertex[c]);
-      }
-      VertexLoop l;
-      l.vertices.assign(la.rbegin(), la.rend());
-      l.vertices.insert(l.vertices.end(), lc.begin(), lc.end() - 1);
-      l.length = dist[m.tail(h)] + dist[m.head(h)] + (m.position(m.head(h)) - m.position(m.tail(h))).norm() -
-                 2 * dist[a];
-      return l;
-    };
+    auto localLoop = [&](int h) { return loopThroughEdge(m, h, depth, dist, [&](int v) { return parent_vertex[v]; }); };
     bool flipped = false;
     std::vector<LoopCand> cands;
     for (int u : order) {

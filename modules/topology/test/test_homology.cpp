@@ -126,12 +126,20 @@ TEST(Homology, LinkingMatrixMatchesTheGaussIntegral) {
           << i << ", " << k;
 }
 
-TEST(Homology, LinkedLoopsOfAGenus2SurfaceSpanTwoClasses) {
-  const auto m = build(core::shapes::genus2(36));
-  const auto b = topology::computeHomology(m, lowestVertex(m));
+namespace {
+/// Six classes, two loops each: what the loop-search tests ask for.
+topology::LoopSearchOptions sixClassesTwoLoops() {
   topology::LoopSearchOptions o;
   o.max_classes = 6;
   o.per_class = 2;
+  return o;
+}
+}  // namespace
+
+TEST(Homology, LinkedLoopsOfAGenus2SurfaceSpanTwoClasses) {
+  const auto m = build(core::shapes::genus2(36));
+  const auto b = topology::computeHomology(m, lowestVertex(m));
+  const topology::LoopSearchOptions o = sixClassesTwoLoops();
   const auto loops = topology::shortLinkedLoops(m, b, o);
   ASSERT_GE(loops.size(), 2u);
   // The first loops of the two smallest classes are independent linking vectors.
@@ -162,9 +170,7 @@ TEST(Homology, RejectsABadRoot) {
 TEST(Homology, ALoopSearchFedRootByRootSkipsCoveredRootsAndStopsAtItsBudget) {
   const auto m = build(core::shapes::genus2(36));
   const auto b = topology::computeHomology(m, lowestVertex(m));
-  topology::LoopSearchOptions o;
-  o.max_classes = 6;
-  o.per_class = 2;
+  topology::LoopSearchOptions o = sixClassesTwoLoops();
   o.max_roots = 2;
   o.cover_radius = 0.05 * m.bbox().diagonal();
   // Two vertices far apart (the lowest and the highest in x), and the first's neighbour.
