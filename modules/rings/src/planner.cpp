@@ -371,6 +371,62 @@ std::vector<double> liftField(const SurfaceMesh& fine, const SimplifiedMesh& s, 
 
 }  // namespace
 
+/// What thread b does beside the field (planRings without simplification).
+struct BesideTheField {
+  std::unique_ptr<topology::LinkedLoopSearch> search;  ///< on the basis given; null when homology is disabled
+  size_t roots = 0;                                    ///< splits and merges handed to `search`
+  double basis_ms = 0, search_ms = 0;
+  topology::FloodResult flood;
+  bool flooded = false;  ///< false: the stream was not a solver's order, flood the whole field again
+};
+
+/// The homology basis (a tree from the lowest vertex) into `basis`, which the
+/// loop search keeps referring to, then the flood of the
+/// vertices as the field's solver settles them (`settled`). While the solver
+/// is well short of the end, a wait for its next vertex is spent on the loop
+/// search's tree of the next split or merge instead: the same roots in the
+/// same order as afterwards, so the loops do not depend on the timing.
+void floodBesideTheField(const SurfaceMesh& mesh, const Vec3& up_unit, int root, const PlannerOptions& o,
+                         const detail::SettledQueue& settled, topology::HomologyBasis& basis, BesideTheField& out) {
+  core::Stopwatch w;
+  basis = homologyBasis(mesh, root, o);
+  if (o.homology.enabled)
+    out.search = std::make_unique<topology::LinkedLoopSearch>(mesh, basis, loopOptions(mesh, basis, o));
+  out.basis_ms = w.elapsedMs();
+  const int nv = mesh.numVertices();
+  topology::Flooder flooder(mesh, topology::groundVertices(mesh, up_unit, o.field.ground_tolerance));
+  std::vector<char> seen(nv, 0);
+  size_t examined = 0;  // flood points looked at for roots
+  auto treeWhileWaiting = [&] {
+    if (!out.search || out.search->done() || settled.available() >= nv - nv / 8) return false;
+    const auto& pts = flooder.points();
+    while (examined < pts.size()) {
+      const auto& c = pts[examined++];
+      if (c.kind != topology::CriticalKind::Split && c.kind != topology::CriticalKind::Merge) continue;
+      ++out.roots;
+      core::Stopwatch tw;
+      const bool grown = out.search->addRoot(c.vertex);
+      out.search_ms += tw.elapsedMs();
+      if (grown) return true;
+    }
+    return false;
+  };
+  int v = 0;
+  double value = 0;
+  for (int i = 0; i < nv; ++i) {
+    while (!settled.ready(i) && treeWhileWaiting()) {
+    }
+    if (!settled.get(i, &v, &value)) break;
+    if (v < 0 || v >= nv || seen[v]) break;  // not a solver's order
+    seen[v] = 1;
+    flooder.add(v, value);
+  }
+  if (flooder.added() == nv && flooder.ordered()) {
+    out.flood = flooder.finish();
+    out.flooded = true;
+  }
+}
+
 PlanResult planRings(const SurfaceMesh& mesh, const Vec3& up, const PlannerOptions& o) {
   validateOptions(o);
   const core::Stopwatch wall;
@@ -473,11 +529,9 @@ PlanResult planRings(const SurfaceMesh& mesh, const Vec3& up, const PlannerOptio
     // as a's solver settles them (the flood's order is the solver's).
     step("field, flooding and homology basis");
     const int root = lowestVertex(mesh, up_unit);
-    double field_ms = 0, flood_end_ms = 0, basis_ms = 0, search_ms = 0;
-    std::unique_ptr<topology::LinkedLoopSearch> search;
-    size_t search_roots = 0;  // splits and merges handed to `search` during the flood
+    double field_ms = 0, flood_end_ms = 0;
     detail::SettledQueue settled(mesh.numVertices());
-    bool flooded = false;
+    BesideTheField beside;
     const core::Stopwatch phase;
     detail::concurrently(
         threads,
@@ -490,53 +544,17 @@ PlanResult planRings(const SurfaceMesh& mesh, const Vec3& up, const PlannerOptio
           field_ms = phase.elapsedMs();
         },
         [&] {
-          core::Stopwatch w;
-          r.homology = homologyBasis(mesh, root, o);
-          if (o.homology.enabled)
-            search = std::make_unique<topology::LinkedLoopSearch>(mesh, r.homology, loopOptions(mesh, r.homology, o));
-          basis_ms = w.elapsedMs();
-          const int nv = mesh.numVertices();
-          topology::Flooder flooder(mesh, topology::groundVertices(mesh, up_unit, o.field.ground_tolerance));
-          std::vector<char> seen(nv, 0);
-          size_t examined = 0;  // flood points looked at for roots
-          // While the solver is well short of the end, a wait for its next
-          // vertex is spent on the tree of the next split or merge instead.
-          auto treeWhileWaiting = [&] {
-            if (!search || search->done() || settled.available() >= nv - nv / 8) return false;
-            const auto& pts = flooder.points();
-            while (examined < pts.size()) {
-              const auto& c = pts[examined++];
-              if (c.kind != topology::CriticalKind::Split && c.kind != topology::CriticalKind::Merge) continue;
-              ++search_roots;
-              core::Stopwatch tw;
-              const bool grown = search->addRoot(c.vertex);
-              search_ms += tw.elapsedMs();
-              if (grown) return true;
-            }
-            return false;
-          };
-          int v = 0;
-          double value = 0;
-          for (int i = 0; i < nv; ++i) {
-            while (!settled.ready(i) && treeWhileWaiting()) {
-            }
-            if (!settled.get(i, &v, &value)) break;
-            if (v < 0 || v >= nv || seen[v]) break;  // not a solver's order: flooded below
-            seen[v] = 1;
-            flooder.add(v, value);
-          }
-          if (flooder.added() == nv && flooder.ordered()) {
-            r.flood = flooder.finish();
-            flooded = true;
-          }
+          floodBesideTheField(mesh, up_unit, root, o, settled, r.homology, beside);
           flood_end_ms = phase.elapsedMs();
         });
-    if (!flooded) {  // the solver does not tell its order, or ties came out of index order
+    if (beside.flooded) {
+      r.flood = std::move(beside.flood);
+    } else {  // the solver does not tell its order, or ties came out of index order
       r.flood = topology::floodCriticalPoints(mesh, r.field.values, r.field.sources);
       flood_end_ms = phase.elapsedMs();
-      search.reset();  // its roots came from the partial flood: the loop search starts again
-      search_roots = 0;
-      search_ms = 0;
+      beside.search.reset();  // its roots came from the partial flood: the loop search starts again
+      beside.roots = 0;
+      beside.search_ms = 0;
     }
     r.timings.add("field", field_ms);
     r.timings.add("flooding", std::max(0.0, flood_end_ms - field_ms));  // beyond the field, beside which it ran
@@ -549,10 +567,11 @@ PlanResult planRings(const SurfaceMesh& mesh, const Vec3& up, const PlannerOptio
     analyzer = std::make_unique<CagingAnalyzer>(mesh, r.field.values, o.caging, landmarks(r.field, r.flood));
     if (threads > 1) settler = std::make_unique<detail::EarlySettler>(mesh, o, diag);
     rings = initialAndStretched({mesh, r.field.values, splitsAndMerges(r.flood), root, [&] { analyzer->prepare(); },
-                                 search.get(), search_roots, settler.get()}, o,
+                                 beside.search.get(), beside.roots, settler.get()}, o,
                                 r.isovalues, r.field.max_value, threads, r.homology, &r.initial_rings,
                                 &r.homology_rings, st, inner, progress.get());
-    for (const auto& [name, ms] : inner.steps) r.timings.add(name, name == "homology" ? ms + basis_ms + search_ms : ms);
+    for (const auto& [name, ms] : inner.steps)
+      r.timings.add(name, name == "homology" ? ms + beside.basis_ms + beside.search_ms : ms);
   }
 
   sw.reset();
