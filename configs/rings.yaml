@@ -27,7 +27,7 @@ rings:                       # initial rings = isocurves of the field (paper §I
   merge_tolerance: 0.01      # merge rings closer than this fraction of the bbox diagonal (Hausdorff distance and length difference); >= 0
   early_merge: true          # stop stretching a ring as soon as it is within merge_tolerance of an already converged ring (it would merge anyway)
   early_sweep: true          # stop stretching a ring once half its strip lies in faces an earlier ring of its branch swept (it ends the same way)
-  threads: 0                 # threads for stretching, stability and caging (with 2+, the field runs beside the homology basis, the isocurve rings beside the homology loops); 0 = all hardware threads; 0..256; the result does not depend on it
+  threads: 0                 # threads for stretching, stability and caging (with 2+, the homology basis and the flood run beside the field, the isocurve rings beside the homology loops and early stability tests); 0 = all hardware threads; 0..256; the result does not depend on it
   progress_faces: 100000     # log progress (step, %, elapsed, ETA) at info level for meshes with at least this many faces; 0 = never; >= 0
   coarse_above_faces: 150000 # meshes with at least this many faces are planned on a topology-preserving simplification first, rings finished on the full mesh; 0 = never; >= 0
   coarse_faces: 40000        # faces of that simplification; 1000..100000000

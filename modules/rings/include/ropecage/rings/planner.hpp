@@ -108,10 +108,12 @@ struct PlannerOptions {
   StabilityOptions stability;
   CoarseOptions coarse;
   CagingOptions caging;
-  /// Threads for stretching, stability and caging (with two or more, the field
-  /// and flooding also run beside the homology basis, and the isocurve rings
-  /// beside the search for homology loops): 0 = std::thread::hardware_concurrency().
-  /// The result is the same for every value.
+  /// Threads for stretching, stability and caging (with two or more, the
+  /// homology basis, the flood and some of the homology loops' trees run
+  /// beside the field, the isocurve rings beside the rest of the loop search
+  /// and then beside early stability tests of the rings already kept):
+  /// 0 = std::thread::hardware_concurrency(). The result is the same for
+  /// every value.
   int threads = 0;
   /// Log progress (step, fraction, elapsed, ETA) at info level for meshes
   /// with at least this many faces; 0 = never.
@@ -201,9 +203,11 @@ struct PlanResult {
   int coarse_faces = 0;
   /// field, flooding, [simplify], isocurves, homology, stretching, [refine,
   /// homology of the full mesh], stability, merging, caging (ms). With more
-  /// than one thread the field and flooding run beside the homology basis,
-  /// and the isocurves beside the homology loops: the steps can add up to
-  /// more than wall_ms.
+  /// than one thread the homology basis and the flood run beside the field
+  /// (`flooding` is then the flood's time after the field's), the isocurves
+  /// and stretching beside the homology loops and early stability tests
+  /// (`stability` counts only the tests left after the stretching): the
+  /// steps can add up to more than wall_ms.
   core::Timings timings;
   double wall_ms = 0;  ///< planRings' wall-clock time (ms)
 };
