@@ -63,6 +63,7 @@ FloodResult floodCriticalPoints(const core::SurfaceMesh& mesh, const std::vector
 /// index) order and calling finish() gives floodCriticalPoints' result
 /// exactly (it is built on this class). The faces whose largest vertex is
 /// the one added are inserted at once; the ground faces in the constructor.
+/// It keeps a reference to `mesh`, which must outlive it.
 class Flooder {
  public:
   /// Throws InputError for an empty or out-of-range source set.

@@ -135,7 +135,8 @@ std::vector<LinkedLoop> shortLinkedLoops(const core::SurfaceMesh& mesh, const Ho
 /// other work runs (the planner's flood): constructing it searches the
 /// basis' own tree (`options.roots` is not read); addRoot() then the roots in
 /// order; result() the loops. Given the same roots in the same order it
-/// returns what shortLinkedLoops returns (which is built on it).
+/// returns what shortLinkedLoops returns (which is built on it). It keeps
+/// references to `mesh` and `basis`: they must outlive it.
 class LinkedLoopSearch {
  public:
   LinkedLoopSearch(const core::SurfaceMesh& mesh, const HomologyBasis& basis, const LoopSearchOptions& options);
