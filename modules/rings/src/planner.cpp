@@ -211,6 +211,7 @@ std::vector<detail::Candidate> initialAndStretched(const Stage& in, const Planne
   // its waves on one core while b works, then on all of them; with an early
   // settler, b then tests the rings a keeps (each as it is kept or replaced)
   // and a's waves take the second core only while b waits for one.
+  detail::EarlySettler* const settler = threads > 1 ? in.settler : nullptr;  // it runs on b
   std::vector<topology::LinkedLoop> linked;
   double homology_ms = 0;
   auto loops = [&] {
@@ -229,7 +230,7 @@ std::vector<detail::Candidate> initialAndStretched(const Stage& in, const Planne
     }
     homology_ms = sw.elapsedMs();
     if (in.after_loops) in.after_loops();
-    if (in.settler && threads > 1) in.settler->work();  // on b, until the isocurve rings are stretched
+    if (settler) settler->work();  // until the isocurve rings are stretched
   };
   detail::Background b(threads > 1 ? std::function<void()>(loops) : std::function<void()>());
   struct StopSettler {  // before b joins, whatever happens here
@@ -237,7 +238,7 @@ std::vector<detail::Candidate> initialAndStretched(const Stage& in, const Planne
     ~StopSettler() {
       if (s) s->stop();
     }
-  } stop_settler{threads > 1 ? in.settler : nullptr};
+  } stop_settler{settler};
 
   core::Stopwatch sw;
   const IsoLoopSet iso = extractIsoLoopSet(in.mesh, in.field, isovalues);
@@ -254,13 +255,12 @@ std::vector<detail::Candidate> initialAndStretched(const Stage& in, const Planne
   }
   const double merge_before = st.merge_ms;
   detail::Stretcher stretcher(in.mesh, o, diag, threads, st, &basis);
-  if (in.settler && threads > 1)
-    stretcher.onKept([&](int k, const detail::Candidate& c) { in.settler->offer(k, c.ring); });
+  if (settler) stretcher.onKept([&](int k, const detail::Candidate& c) { settler->offer(k, c.ring); });
   // One core while b searches the loops or tests the rings kept so far.
   stretcher.run(iso_initial, threads, stretch_progress.get(),
-                [&] { return b.done() || (in.settler && in.settler->idle()); });
+                [&] { return b.done() || (settler && settler->idle()); });
   double stretch_ms = sw.elapsedMs();
-  if (in.settler && threads > 1) in.settler->stop();
+  if (settler) settler->stop();  // before b joins
 
   if (threads > 1)
     b.join();  // rethrows b's error
@@ -395,7 +395,6 @@ void floodBesideTheField(const SurfaceMesh& mesh, const Vec3& up_unit, int root,
   out.basis_ms = w.elapsedMs();
   const int nv = mesh.numVertices();
   topology::Flooder flooder(mesh, topology::groundVertices(mesh, up_unit, o.field.ground_tolerance));
-  std::vector<char> seen(nv, 0);
   size_t examined = 0;  // flood points looked at for roots
   auto treeWhileWaiting = [&] {
     if (!out.search || out.search->done() || settled.available() >= nv - nv / 8) return false;
@@ -417,8 +416,7 @@ void floodBesideTheField(const SurfaceMesh& mesh, const Vec3& up_unit, int root,
     while (!settled.ready(i) && treeWhileWaiting()) {
     }
     if (!settled.get(i, &v, &value)) break;
-    if (v < 0 || v >= nv || seen[v]) break;  // not a solver's order
-    seen[v] = 1;
+    if (!flooder.accepts(v)) break;  // out of range or a repeat: not a solver's order
     flooder.add(v, value);
   }
   if (flooder.added() == nv && flooder.ordered()) {

@@ -94,7 +94,6 @@ class EarlySettler {
   void stop();
   /// Per ring index below n, the finished test of its latest offer (once work() returned).
   std::vector<std::optional<StabilityResult>> results(size_t n) const;
-  int tested() const;  ///< tests finished, stale ones included
   /// No test queued or under way: the thread running work() is waiting.
   bool idle() const;
 

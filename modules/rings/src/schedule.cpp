@@ -364,7 +364,6 @@ struct EarlySettler::State {
   std::atomic<bool> cancel{false};
   std::atomic<bool> busy{true};  // a test is queued or running, or work() has not started
   bool stopped = false;
-  int tested = 0;
 };
 
 EarlySettler::EarlySettler(const SurfaceMesh& mesh, const PlannerOptions& o, double diagonal)
@@ -409,7 +408,6 @@ void EarlySettler::work() {
     if (r.cancelled) return;
     std::lock_guard<std::mutex> lock(S.mutex);
     S.done[job.index] = {job.version, std::move(r)};
-    ++S.tested;
   }
 }
 
@@ -428,11 +426,6 @@ std::vector<std::optional<StabilityResult>> EarlySettler::results(size_t n) cons
   for (size_t i = 0; i < n && i < S.version.size(); ++i)
     if (S.done[i].first == S.version[i]) out[i] = S.done[i].second;
   return out;
-}
-
-int EarlySettler::tested() const {
-  std::lock_guard<std::mutex> lock(s_->mutex);
-  return s_->tested;
 }
 
 std::vector<Candidate> settleAll(const SurfaceMesh& mesh, std::vector<Candidate> rings, const PlannerOptions& o,

@@ -277,8 +277,12 @@ Flooder::Flooder(const SurfaceMesh& mesh, const std::vector<int>& sources)
     : impl_(std::make_unique<Impl>(mesh, sources)) {}
 Flooder::~Flooder() = default;
 
+bool Flooder::accepts(int vertex) const {
+  return vertex >= 0 && vertex < impl_->mesh.numVertices() && impl_->rank[vertex] < 0;
+}
+
 void Flooder::add(int vertex, double value) {
-  if (vertex < 0 || vertex >= impl_->mesh.numVertices() || impl_->rank[vertex] >= 0)
+  if (!accepts(vertex))
     throw std::invalid_argument("Flooder::add: vertex " + std::to_string(vertex) + " out of range or added twice");
   impl_->add(vertex, value);
 }

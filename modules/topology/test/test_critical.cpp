@@ -130,7 +130,12 @@ TEST(Flood, AFlooderRejectsMisuse) {
   EXPECT_THROW(topology::Flooder(m, {}), core::InputError);
   EXPECT_THROW(topology::Flooder(m, {m.numVertices()}), core::InputError);
   topology::Flooder flooder(m, {0});
+  EXPECT_TRUE(flooder.accepts(0));
   flooder.add(0, 0.0);
+  EXPECT_FALSE(flooder.accepts(0)) << "added already";
+  EXPECT_FALSE(flooder.accepts(-1));
+  EXPECT_FALSE(flooder.accepts(m.numVertices()));
+  EXPECT_TRUE(flooder.accepts(1));
   EXPECT_THROW(flooder.add(0, 0.0), std::invalid_argument);
   EXPECT_THROW(flooder.add(-1, 0.0), std::invalid_argument);
   EXPECT_THROW(flooder.finish(), std::logic_error);

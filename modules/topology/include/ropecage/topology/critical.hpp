@@ -74,6 +74,8 @@ class Flooder {
   /// Vertex `vertex` has field value `value`. Throws std::invalid_argument
   /// for a vertex out of range or added before.
   void add(int vertex, double value);
+  /// add() would take `vertex`: it is in range and not added yet.
+  bool accepts(int vertex) const;
   int added() const;
   /// The critical points found so far, in flooding order (a prefix of
   /// finish()'s when the order holds).
