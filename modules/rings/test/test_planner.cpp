@@ -7,6 +7,7 @@
 #include "ropecage/core/shapes.hpp"
 #include "ropecage/rings/linking.hpp"
 #include "ropecage/rings/planner.hpp"
+#include "ropecage/topology/field.hpp"
 
 using namespace ropecage;
 using core::Vec3;
@@ -422,4 +423,55 @@ TEST(Planner, RejectsBadOptions) {
   o = {};
   o.stability.length_tolerance = 2;
   expectError(o, "stability.length_tolerance must be in [0, 1)");
+}
+
+namespace {
+/// A field back-end that computes the Steiner field but streams its vertices
+/// wrongly (or not at all): the planner must notice and flood the whole field.
+class BadStream final : public topology::FieldSolver {
+ public:
+  explicit BadStream(int mode) : mode_(mode), steiner_(topology::makeFieldSolver(topology::FieldOptions{})) {}
+  std::vector<double> distances(const core::SurfaceMesh& m, const std::vector<int>& s, int* nodes) const override {
+    return steiner_->distances(m, s, nodes);
+  }
+  std::vector<double> distancesInOrder(const core::SurfaceMesh& m, const std::vector<int>& s, int* nodes,
+                                       topology::VertexSink& sink) const override {
+    const auto d = steiner_->distances(m, s, nodes);
+    if (mode_ == 1)  // every vertex, but in index order, not by distance
+      for (int v = 0; v < m.numVertices(); ++v) sink.settled(v, d[v]);
+    if (mode_ == 2)  // the first vertex twice
+      for (int v : {0, 0}) sink.settled(v, d[v]);
+    return d;  // mode 0: tells nothing
+  }
+
+ private:
+  int mode_;
+  std::unique_ptr<topology::FieldSolver> steiner_;
+};
+}  // namespace
+
+TEST(Planner, ASolverThatStreamsWronglyOrNotAtAllGivesTheSameRings) {
+  const char* names[] = {"test_streams_nothing", "test_streams_unordered", "test_streams_a_repeat"};
+  for (int mode = 0; mode < 3; ++mode)
+    topology::fieldSolvers().add(names[mode], [mode](const YAML::Node&) { return std::make_unique<BadStream>(mode); });
+  const auto m = dataset("knot1");
+  rings::PlannerOptions base;
+  base.threads = 2;
+  const auto a = rings::planRings(m, Vec3::UnitZ(), base);
+  for (const char* name : names) {
+    rings::PlannerOptions o = base;
+    o.field.method = name;
+    const auto b = rings::planRings(m, Vec3::UnitZ(), o);
+    ASSERT_EQ(a.flood.points.size(), b.flood.points.size()) << name;
+    for (size_t i = 0; i < a.flood.points.size(); ++i) {
+      EXPECT_EQ(a.flood.points[i].vertex, b.flood.points[i].vertex) << name;
+      EXPECT_EQ(a.flood.points[i].face, b.flood.points[i].face) << name;
+    }
+    const auto ra = allRings(a), rb = allRings(b);
+    ASSERT_EQ(ra.size(), rb.size()) << name;
+    for (size_t i = 0; i < ra.size(); ++i) {
+      EXPECT_EQ(ra[i]->length, rb[i]->length) << name;
+      EXPECT_EQ(ra[i]->linking, rb[i]->linking) << name;
+    }
+  }
 }
