@@ -21,3 +21,8 @@ target_link_libraries(bench_reconstruct PRIVATE ropecage::reconstruct ropecage::
 # Result page and PNG (issue 14): rc-plan --html / --png on a planned mesh, page and browser timed apart.
 add_executable(rc-bench-report rc_bench_report.cpp)
 target_link_libraries(rc-bench-report PRIVATE ropecage::plan ropecage::report CLI11::CLI11 spdlog::spdlog)
+
+# Issue 12's "shortest of its class to 0.1 %": the planner's linked rings
+# against an independent reference (loops from many shortest-path trees).
+add_executable(rc-bench-classes rc_bench_classes.cpp)
+target_link_libraries(rc-bench-classes PRIVATE ropecage::rings ropecage::topology ropecage::core CLI11::CLI11)

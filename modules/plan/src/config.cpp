@@ -58,6 +58,7 @@ PlanConfig readPlanConfig(const std::string& path) {
   homology.get("roots", p.homology.roots);
   homology.get("root_budget", p.homology.root_budget);
   homology.get("root_spacing", p.homology.root_spacing);
+  homology.get("explore_rows", p.homology.explore_rows);
   homology.get("push_fraction", p.homology.push_fraction);
   homology.finish();
   Section stability(root, "stability");

@@ -241,6 +241,7 @@ json resultJson(const PlanReport& r, const PlanConfig& config) {
                                 {"roots", p.homology.roots},
                                 {"root_budget", p.homology.root_budget},
                                 {"root_spacing", p.homology.root_spacing},
+                                {"explore_rows", p.homology.explore_rows},
                                 {"push_fraction", p.homology.push_fraction}}},
                   {"stability", {{"enabled", p.stability.enabled},
                                  {"length_tolerance", p.stability.length_tolerance},
@@ -300,6 +301,7 @@ json resultJson(const PlanReport& r, const PlanConfig& config) {
                     {"stopped_early", pl.stopped_early},
                     {"unstable", pl.unstable},
                     {"descended", pl.descended},
+                    {"explored", pl.explored},
                     {"low_margin", pl.low_margin},
                     {"alternates", pl.alternates},
                     {"unconverged", pl.unconverged}};

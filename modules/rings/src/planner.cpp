@@ -57,6 +57,7 @@ void validateOptions(const PlannerOptions& o) {
   if (h.roots < 0 || h.roots > 10000) throw InputError("homology.roots must be between 0 and 10000");
   if (!(h.root_budget >= 0 && h.root_budget <= 1e10)) throw InputError("homology.root_budget must be in [0, 1e10]");
   if (!(h.root_spacing >= 0 && h.root_spacing <= 10)) throw InputError("homology.root_spacing must be in [0, 10]");
+  if (h.explore_rows < 0 || h.explore_rows > 10000) throw InputError("homology.explore_rows must be between 0 and 10000");
   if (o.coarse.above_faces < 0) throw InputError("coarse.above_faces must be >= 0");
   if (o.coarse.faces < 1000 || o.coarse.faces > 100000000)
     throw InputError("coarse.faces must be between 1000 and 100000000 (got " + std::to_string(o.coarse.faces) + ")");
@@ -582,6 +583,10 @@ PlanResult planRings(const SurfaceMesh& mesh, const Vec3& up, const PlannerOptio
   rings = detail::settleAll(mesh, std::move(rings), o, diag, threads, st, &descents, &stable, settler ? &early : nullptr);
   r.timings.add("stability", sw.elapsedMs() - (st.merge_ms - merge_before));
   r.timings.add("merging", st.merge_ms);
+  sw.reset();
+  detail::exploreLinkedClasses(mesh, r.homology, rings, descents, stable, o, diag, threads, st);
+  r.timings.add("exploring", sw.elapsedMs());
+  r.explored = st.explored;
   r.collapsed = st.collapsed;
   r.merged = st.merged;
   r.stopped_early = st.stopped_early;

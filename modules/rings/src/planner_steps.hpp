@@ -32,7 +32,7 @@ struct Candidate {
 
 /// Counts and timings the steps add to.
 struct StepStats {
-  int collapsed = 0, merged = 0, stopped_early = 0, unstable = 0, descended = 0, unconverged = 0;
+  int collapsed = 0, merged = 0, stopped_early = 0, unstable = 0, descended = 0, unconverged = 0, explored = 0;
   double merge_ms = 0;
 };
 
@@ -108,6 +108,17 @@ std::vector<Candidate> settleAll(const core::SurfaceMesh& mesh, std::vector<Cand
                                  const PlannerOptions& options, double diagonal, int threads, StepStats& stats,
                                  std::vector<int>* descents, std::vector<char>* stable,
                                  std::vector<std::optional<StabilityResult>>* early = nullptr);
+
+/// Step 7b: the shortest stable ring of every linked class displaced by
+/// 2, 4, 8, … rows of vertices to each side (homology.explore_rows) and
+/// stretched again; the shortest stable ring that comes back shorter is
+/// added (and displaced in turn, at most four times), so the class's old
+/// ring becomes its alternate. Classes are searched independently (on up
+/// to `threads` threads) and added in the order of their rings: the result
+/// does not depend on the thread count.
+void exploreLinkedClasses(const core::SurfaceMesh& mesh, const topology::HomologyBasis& homology,
+                          std::vector<Candidate>& rings, std::vector<int>& descents, std::vector<char>& stable,
+                          const PlannerOptions& options, double diagonal, int threads, StepStats& stats);
 
 /// Steps 8 and 9: classification, cages, alternates, ranks.
 struct CageInput {

@@ -423,6 +423,9 @@ TEST(Planner, RejectsBadOptions) {
   o = {};
   o.stability.length_tolerance = 2;
   expectError(o, "stability.length_tolerance must be in [0, 1)");
+  o = {};
+  o.homology.explore_rows = -1;
+  expectError(o, "homology.explore_rows must be between 0 and 10000");
 }
 
 namespace {

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -101,10 +102,11 @@ TEST(Planner, TheCoarsePathFindsTheSameCages) {
   EXPECT_GT(b.coarse_faces, 0);
   EXPECT_LE(b.coarse_faces, 12000);
   // The linked cages of a greedy basis (shortest first, each independent of
-  // the shorter ones): the same classes on both paths, each within 0.5 % of
+  // the shorter ones): the same classes on both paths, each within 0.1 % of
   // the direct path's length; every ring certified on the fine mesh. (The
-  // coarse path can end a class on a neighbouring local minimum: measured
-  // 0 %, 0.17 % or 0.19 % longer with 10k–20k coarse faces, 2.4 % with 8k.)
+  // coarse path can end a class on a neighbouring local minimum, measured
+  // 0.17 % longer here without the displacement search of
+  // homology.explore_rows: checked below.)
   auto linked = [](const rings::PlanResult& r) {
     std::map<std::vector<int>, double> v;
     for (const auto& ring : r.rings) {
@@ -121,8 +123,17 @@ TEST(Planner, TheCoarsePathFindsTheSameCages) {
   for (size_t i = 0; i < 3; ++i) {  // genus 3: the three shortest are independent here
     const auto& k = order[i].second;
     ASSERT_TRUE(lb.count(k));
-    EXPECT_LE(lb.at(k), order[i].first * (1 + 5e-3));
+    EXPECT_LE(lb.at(k), order[i].first * (1 + 1e-3));
   }
+  EXPECT_GE(b.explored, 1);
+  // Without the search, that class's ring is the neighbouring local minimum.
+  coarse.homology.explore_rows = 0;
+  const auto c = rings::planRings(m, Vec3::UnitZ(), coarse);
+  EXPECT_EQ(c.explored, 0);
+  const auto lc = linked(c);
+  double worst = 0;
+  for (size_t i = 0; i < 3; ++i) worst = std::max(worst, lc.at(order[i].second) / order[i].first - 1);
+  EXPECT_GT(worst, 1e-3);
   int wa = 0, wb = 0;
   for (const auto& ring : a.rings) wa += ring.cage == rings::CageKind::Waist;
   for (const auto& ring : b.rings) wb += ring.cage == rings::CageKind::Waist;

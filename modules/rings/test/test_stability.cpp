@@ -8,7 +8,10 @@
 #include "ropecage/rings/certificate.hpp"
 #include "ropecage/topology/field.hpp"
 #include "ropecage/rings/isocurve.hpp"
+#include "ropecage/rings/linking.hpp"
 #include "ropecage/rings/stability.hpp"
+#include "ropecage/topology/homology.hpp"
+#include "../src/planner_steps.hpp"
 
 using namespace ropecage;
 using core::Vec3;
@@ -114,4 +117,77 @@ TEST(Stability, ACancelledTestSaysSoAndDecidesNothing) {
   const auto done = rings::settleRing(m, s, m.bbox().diagonal(), {}, {}, &cancel);
   EXPECT_FALSE(done.cancelled);
   EXPECT_TRUE(done.stable);
+}
+
+namespace {
+/// A torus (axis z, R = 1) whose tube narrows at twelve necks φ = π + jπ/6,
+/// the deepest at φ = π: minor radius r0·(1 − a·cos 12(φ − π) − b·cos(φ − π)).
+core::SurfaceMesh wavyTorus(double r0, double a, double b) {
+  auto s = core::shapes::torus(1.0, r0, 192, 48);
+  for (auto& p : s.points) {
+    const double phi = std::atan2(p.y(), p.x());
+    const Vec3 c(std::cos(phi), std::sin(phi), 0.0);
+    const double f = 1 - a * std::cos(12 * (phi - M_PI)) - b * std::cos(phi - M_PI);
+    p = c + (p - c) * f;
+  }
+  return build(s);
+}
+}  // namespace
+
+TEST(Stability, TheDisplacementSearchReachesTheDeepestNeckOfAWavyTube) {
+  // Each neck's meridian is a strict local minimum (the stability test keeps
+  // it); the neighbouring neck, half a ring length away, is 0.29 % shorter.
+  // Displaced 2, 4, 8, 16 rows to each side, the ring at φ = π + π/6 comes
+  // back as the meridian at φ = π: 2π·r0·(1 − a − b), to discretisation.
+  const double r0 = 0.3, a = 0.05, b = 0.02;
+  const auto m = wavyTorus(r0, a, b);
+  const auto basis = topology::computeHomology(m, 0);
+  ASSERT_EQ(basis.genus, 1);
+  const double diag = m.bbox().diagonal();
+  const double phi0 = M_PI + M_PI / 6;
+  std::vector<double> g(m.numVertices());
+  for (int v = 0; v < m.numVertices(); ++v) {
+    const double d = std::atan2(m.position(v).y(), m.position(v).x()) - phi0;
+    g[v] = std::atan2(std::sin(d), std::cos(d));
+  }
+  rings::Sleeve start;
+  for (const auto& l : rings::extractIsoLoops(m, g, 1e-3)) {
+    const Vec3 p = l.points[0].position;
+    const double d = std::atan2(p.y(), p.x()) - phi0;
+    if (std::abs(std::atan2(std::sin(d), std::cos(d))) < 0.1) start = l.sleeve;  // not the seam at φ0 + π
+  }
+  ASSERT_FALSE(start.portals.empty());
+  rings::PlannerOptions o;
+  const auto settled = rings::settleRing(m, rings::stretchRing(m, start, diag, o.stretch), diag, o.stretch, o.stability);
+  ASSERT_TRUE(settled.stable);
+  const double deepest = 2 * M_PI * r0 * (1 - a - b);
+  const double local = 2 * M_PI * r0 * (1 - a - b * std::cos(M_PI / 6));
+  EXPECT_NEAR(settled.ring.length, local, 2e-3 * local) << "the stability test stays at its own neck";
+
+  auto run = [&](int rows, int threads) {
+    rings::detail::Candidate c;
+    c.ring = settled.ring;
+    std::vector<rings::detail::Candidate> rs{c};
+    std::vector<int> descents{0};
+    std::vector<char> stable{1};
+    rings::detail::StepStats st;
+    rings::PlannerOptions po = o;
+    po.homology.explore_rows = rows;
+    rings::detail::exploreLinkedClasses(m, basis, rs, descents, stable, po, diag, threads, st);
+    EXPECT_EQ(rs.size(), descents.size());
+    EXPECT_EQ(rs.size(), stable.size());
+    EXPECT_EQ(st.explored, static_cast<int>(rs.size()) - 1);
+    return rs;
+  };
+  const auto found = run(64, 2);
+  ASSERT_EQ(found.size(), 2u);
+  EXPECT_NEAR(found[1].ring.length, deepest, 1e-3 * deepest);
+  EXPECT_LT(found[1].ring.length, settled.ring.length * (1 - 1e-3));
+  EXPECT_LT(rings::certify(m, found[1].ring.points).residual(), 1e-6);
+  EXPECT_TRUE(rings::classifyRing(m, basis, found[1].ring.sleeve).linked());
+  const auto one = run(64, 1);  // the same on one thread
+  ASSERT_EQ(one.size(), 2u);
+  EXPECT_EQ(one[1].ring.length, found[1].ring.length);
+  EXPECT_EQ(run(0, 2).size(), 1u) << "explore_rows 0: off";
+  EXPECT_EQ(run(4, 2).size(), 1u) << "4 rows do not reach the next neck";
 }

@@ -78,6 +78,15 @@ struct HomologyRingOptions {
   double root_spacing = 0.05;
   /// The solid's cycles are pushed inside by this fraction of the local edge length.
   double push_fraction = 1e-3;
+  /// After the stability test, the shortest ring of every linked class is
+  /// displaced by 2, 4, 8, … rows of vertices to each side (at most this
+  /// many, and at most half its length away) and stretched again; a shorter
+  /// stable ring found that way replaces it (the old one becomes an
+  /// alternate), and is displaced in turn. On a tube whose width wavers (a
+  /// scanned or remeshed bar) the class has many local minima a fraction of
+  /// a percent apart, and the stability test reaches only the neighbouring
+  /// one. 0 = off.
+  int explore_rows = 64;
 };
 
 /// Large meshes are planned on a simplification first (simplify.hpp).
@@ -194,6 +203,7 @@ struct PlanResult {
   int stopped_early = 0;              ///< of collapsed + merged: stopped before converging (early_sweep, early_merge)
   int unstable = 0;                   ///< removed by the stability test (a displaced copy collapsed)
   int descended = 0;                  ///< rings the stability test replaced by a shorter one
+  int explored = 0;                   ///< linked classes whose ring the wider displacement search shortened
   int low_margin = 0;                 ///< separating rings dropped: escape margin below the minimum
   int alternates = 0;                 ///< rings kept as alternates of a shorter ring of the same cage
   int unconverged = 0;                ///< kept, but hit the round cap
