@@ -26,6 +26,11 @@
 //                 displaced copy that collapses drops the ring, one that comes
 //                 back shorter replaces it;
 //  7. merging   — rings within merge_tolerance of each other are one ring;
+//     exploring — the shortest ring of each class of the greedy basis of
+//                 linked classes displaced by 2, 4, 8, … rows to each side
+//                 and stretched again; a shorter stable ring it comes back to
+//                 is added, the old one becomes its alternate
+//                 (HomologyRingOptions::explore_rows);
 //  8. caging    — certificate, inward normals, homology class and linking
 //                 numbers (linking.hpp), and for separating rings the sides
 //                 and escape margins (caging.hpp);
