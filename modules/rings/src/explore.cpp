@@ -18,21 +18,6 @@ constexpr int kMaxSteps = 4;  // replacements per class
 // surface (a longer ring round the same handle).
 constexpr double kLonger = 1.1;
 
-/// The closed vertex walk `rows` rows of vertices beyond the ring's `side`
-/// (0: left, 1: right), as a sleeve; empty when the walk degenerates first.
-/// The first push of the right side reverses the walk (pushedSleeve), so
-/// every later push is to the left of the walk.
-Sleeve displaced(const core::SurfaceMesh& m, const Sleeve& ring, int side, int rows) {
-  std::vector<int> chain = side == 0 ? leftChain(m, ring) : rightChain(m, ring);
-  Sleeve s;
-  for (int k = 0; k < rows; ++k) {
-    s = pushedSleeve(m, chain, side == 0 || k > 0);
-    if (s.portals.size() < 3) return Sleeve{};
-    if (k + 1 < rows) chain = leftChain(m, s);
-  }
-  return s;
-}
-
 /// Rows that keep a displacement within half the ring's length: its length
 /// over twice the mean length of the edges it crosses.
 int rowCap(const core::SurfaceMesh& m, const StretchResult& ring, int max_rows) {
@@ -80,7 +65,7 @@ Found explore(const core::SurfaceMesh& m, const StretchResult& start, const Plan
     bool have = false;
     for (int side = 0; side < 2; ++side) {
       for (int rows = 2; rows <= cap; rows *= 2) {
-        const Sleeve s = displaced(m, cur.sleeve, side, rows);
+        const Sleeve s = displacedSleeve(m, cur.sleeve, side == 0, rows);
         if (s.portals.size() < 3) break;
         StretchResult r = stretchRing(m, s, diag, o.stretch);
         if (r.collapsed || !r.converged || r.length > kLonger * cur.length) break;

@@ -151,4 +151,17 @@ Sleeve pushedSleeve(const SurfaceMesh& m, std::vector<int> loop, bool left) {
   return out;
 }
 
+Sleeve displacedSleeve(const SurfaceMesh& m, const Sleeve& sleeve, bool left, int rows) {
+  std::vector<int> chain = left ? leftChain(m, sleeve) : rightChain(m, sleeve);
+  Sleeve s;
+  for (int k = 0; k < rows; ++k) {
+    // The first push to the right reverses the walk (pushedSleeve): the
+    // strip's far chain is then its left one, pushed on to its left.
+    s = pushedSleeve(m, chain, left || k > 0);
+    if (s.portals.size() < 3) return Sleeve{};
+    if (k + 1 < rows) chain = leftChain(m, s);
+  }
+  return s;
+}
+
 }  // namespace ropecage::rings

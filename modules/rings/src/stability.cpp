@@ -25,8 +25,7 @@ StabilityResult settleRing(const core::SurfaceMesh& mesh, const StretchResult& r
     for (int side = 0; side < 2; ++side) {
       if (only_side >= 0 && side != only_side) continue;
       r.displaced_length[side] = std::numeric_limits<double>::quiet_NaN();
-      const std::vector<int> chain = side == 0 ? leftChain(mesh, r.ring.sleeve) : rightChain(mesh, r.ring.sleeve);
-      const Sleeve displaced = pushedSleeve(mesh, chain, side == 0);
+      const Sleeve displaced = displacedSleeve(mesh, r.ring.sleeve, side == 0, 1);
       if (displaced.portals.size() < 3) continue;
       if (cancel && cancel->load(std::memory_order_relaxed)) {
         r.cancelled = true;

@@ -25,6 +25,44 @@ std::vector<double> heights(const core::SurfaceMesh& m) {
 }
 }  // namespace
 
+TEST(Ring, DisplacedSleevesStepOneRowAtATimeToEachSide) {
+  const auto m = build(core::shapes::spool(1.0, 0.4, 2.0, 32, 48));
+  std::vector<int> ring;
+  for (int v = 0; v < m.numVertices(); ++v)
+    if (std::abs(m.position(v).z() - 1.0) < 1e-12) ring.push_back(v);
+  std::sort(ring.begin(), ring.end(), [&](int a, int b) {
+    return std::atan2(m.position(a).y(), m.position(a).x()) < std::atan2(m.position(b).y(), m.position(b).x());
+  });
+  const auto strip = rings::pushedSleeve(m, ring, true);
+  auto meanZ = [&](const rings::Sleeve& s) {
+    double z = 0;
+    for (int h : s.portals) {
+      const auto& f = m.face(core::SurfaceMesh::faceOf(h));
+      z += (m.position(f[0]).z() + m.position(f[1]).z() + m.position(f[2]).z()) / 3;
+    }
+    return z / s.portals.size();
+  };
+  const double z0 = meanZ(strip);
+  double dir[2] = {0, 0};
+  for (int side = 0; side < 2; ++side) {
+    double last = z0;
+    for (int rows = 1; rows <= 4; ++rows) {
+      const auto s = rings::displacedSleeve(m, strip, side == 0, rows);
+      ASSERT_TRUE(rings::isValidSleeve(m, s)) << side << " " << rows;
+      EXPECT_EQ(s.portals.size(), 48u * 2) << "a band of the 48-segment revolution";
+      const double z = meanZ(s);
+      const double step = z - last;
+      EXPECT_GT(std::abs(step), 1e-3) << "each row moves on";
+      if (rows == 1) dir[side] = step;
+      EXPECT_GT(step * dir[side], 0) << "the same way every row";
+      last = z;
+    }
+  }
+  EXPECT_LT(dir[0] * dir[1], 0) << "left and right go opposite ways";
+  EXPECT_EQ(rings::displacedSleeve(m, strip, true, 1).portals,
+            rings::pushedSleeve(m, rings::leftChain(m, strip), true).portals);
+}
+
 TEST(Ring, PushedSleeveOfALatitudeIsTheStripBesideIt) {
   const auto m = build(core::shapes::spool(1.0, 0.4, 2.0, 32, 48));
   // The latitude ring of vertices at the neck (z = 1): vertices in ring order.

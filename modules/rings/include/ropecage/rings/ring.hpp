@@ -57,4 +57,11 @@ std::vector<int> rightChain(const core::SurfaceMesh& mesh, const Sleeve& sleeve)
 /// sleeve when the walk is not closed through edges or cancels to nothing.
 Sleeve pushedSleeve(const core::SurfaceMesh& mesh, std::vector<int> loop, bool left);
 
+/// The sleeve `rows` (≥ 1) rows of vertices beyond the left (`left`) or
+/// right side of `sleeve`: its left or right chain pushed off to that side,
+/// then the new strip's far chain pushed on, `rows` times (1: the strip just
+/// beyond the vertices on that side, the stability test's displacement).
+/// Empty when the walk degenerates on the way.
+Sleeve displacedSleeve(const core::SurfaceMesh& mesh, const Sleeve& sleeve, bool left, int rows);
+
 }  // namespace ropecage::rings
