@@ -7,6 +7,7 @@
 // shortest ring (ring or alternate) against the reference, and the gap.
 // For BENCHMARKS.md; the planner's tests hold the 0.1 % bound on small meshes.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <map>
 
@@ -97,7 +98,33 @@ int main(int argc, char** argv) {
                   p ? std::to_string(planned[k]).c_str() : "-", r ? std::to_string(shortest[k]).c_str() : "-",
                   p && r ? (std::to_string(100 * gap) + " %").c_str() : "-");
     }
-    std::printf("worst gap %.4f %%\n", 100 * worst);
+    // The greedy basis of the reference's classes (shortest first, each
+    // independent of the shorter ones): the rings the planner promises shortest.
+    std::vector<std::vector<long double>> rows;
+    std::vector<size_t> pivots;
+    auto independent = [&](const std::vector<int>& v) {
+      std::vector<long double> r(v.begin(), v.end());
+      for (size_t k = 0; k < rows.size(); ++k) {
+        const long double f = r[pivots[k]] / rows[k][pivots[k]];
+        for (size_t j = 0; j < r.size(); ++j) r[j] -= f * rows[k][j];
+      }
+      size_t p = 0;
+      while (p < r.size() && std::abs(r[p]) < 1e-9) ++p;
+      if (p == r.size()) return false;
+      rows.push_back(r);
+      pivots.push_back(p);
+      return true;
+    };
+    double basis_worst = 0;
+    int basis_missing = 0, basis_size = 0;
+    for (const auto& [len, k] : order) {
+      if (!shortest.count(k) || !independent(k)) continue;
+      ++basis_size;
+      if (!planned.count(k)) ++basis_missing;
+      else basis_worst = std::max(basis_worst, (planned[k] - shortest[k]) / shortest[k]);
+    }
+    std::printf("greedy basis (%d classes, %d missing): worst gap %.4f %%; all classes: worst gap %.4f %%\n",
+                basis_size, basis_missing, 100 * basis_worst, 100 * worst);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return 2;
