@@ -389,7 +389,12 @@ struct LinkedLoopSearch::Impl {
   bool stopped = false;  // max_roots reached: every later root is ignored
   std::vector<int> key;
   std::vector<double> dist;
-  std::vector<int> parent, parent_vertex, depth, P, touched, cls;
+  std::vector<int> parent, parent_vertex, depth, touched, cls;
+  // The tree class of each vertex (the basis coefficients of its tree path
+  // from the root) is row pid[v] of `rows` (ng ints each): a vertex shares
+  // its parent's row unless the edge between them has coefficients, so a
+  // tree copies one int per vertex, and equal row ids mean equal classes.
+  std::vector<int> pid, rows;
   std::vector<char> settled, covered;
   // The one-rings as flat arrays in rotation order (from vertexHalfedge, as
   // the mesh walks them), read by every tree: no halfedge arithmetic and
@@ -416,7 +421,7 @@ struct LinkedLoopSearch::Impl {
     parent.assign(nv, -1);
     parent_vertex.assign(nv, -1);
     depth.assign(nv, 0);
-    P.assign(static_cast<size_t>(nv) * ng, 0);
+    pid.assign(nv, 0);
     settled.assign(nv, 0);
     covered.assign(nv, 0);
     cls.assign(ng, 0);
@@ -480,9 +485,10 @@ struct LinkedLoopSearch::Impl {
       parent[v] = -1;
       parent_vertex[v] = -1;
       settled[v] = 0;
-      std::fill(P.begin() + static_cast<size_t>(v) * ng, P.begin() + static_cast<size_t>(v + 1) * ng, 0);
+      pid[v] = 0;
     }
     touched.clear();
+    rows.assign(ng, 0);  // row 0: the root's class, zero
     IndexedHeap heap(nv, dist);
     dist[root] = 0;
     depth[root] = 0;
@@ -499,9 +505,16 @@ struct LinkedLoopSearch::Impl {
       if (parent[u] >= 0) {
         const int p = parent_vertex[u];
         depth[u] = depth[p] + 1;
-        std::copy(P.begin() + static_cast<size_t>(p) * ng, P.begin() + static_cast<size_t>(p + 1) * ng,
-                  P.begin() + static_cast<size_t>(u) * ng);
-        addCoef(parent[u], &P[static_cast<size_t>(u) * ng], 1);
+        const int e = m.edge(parent[u]);
+        if (b.coef_begin[e] == b.coef_begin[e + 1]) {
+          pid[u] = pid[p];
+        } else {
+          const size_t from = static_cast<size_t>(pid[p]) * ng, to = rows.size();
+          rows.resize(to + ng);
+          std::copy(rows.begin() + from, rows.begin() + from + ng, rows.begin() + to);
+          addCoef(parent[u], &rows[to], 1);
+          pid[u] = static_cast<int>(to / ng);
+        }
       }
       for (int k = ring_begin[u]; k < ring_begin[u + 1]; ++k) {
         const Nbr& a = nbr[k];
@@ -521,14 +534,14 @@ struct LinkedLoopSearch::Impl {
     bool flipped = false;
     std::vector<LoopCand> cands;
     for (int u : order) {
-      const int* pu = &P[static_cast<size_t>(u) * ng];
+      const int* pu = &rows[static_cast<size_t>(pid[u]) * ng];
       for (int k = ring_begin[u]; k < ring_begin[u + 1]; ++k) {
         const Nbr& a = nbr[k];
         const int w = a.w;
         if (!(u < w && settled[w] && parent[w] != a.h && parent[u] != a.twin)) continue;
-        const int* pw = &P[static_cast<size_t>(w) * ng];
+        const int* pw = &rows[static_cast<size_t>(pid[w]) * ng];
         // Most loops bound (same tree class on both ends, no coefficient on the edge).
-        if (a.bounded && std::equal(pu, pu + ng, pw)) continue;
+        if (a.bounded && (pid[u] == pid[w] || std::equal(pu, pu + ng, pw))) continue;
         for (int i = 0; i < ng; ++i) cls[i] = pu[i] - pw[i];
         addCoef(a.h, cls.data(), 1);
         if (linkedKey(b, cls, o.max_linking, key, flipped))
