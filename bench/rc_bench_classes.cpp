@@ -7,7 +7,6 @@
 // shortest ring (ring or alternate) against the reference, and the gap.
 // For BENCHMARKS.md; the planner's tests hold the 0.1 % bound on small meshes.
 #include <algorithm>
-#include <cmath>
 #include <cstdio>
 #include <map>
 
@@ -100,25 +99,13 @@ int main(int argc, char** argv) {
     }
     // The greedy basis of the reference's classes (shortest first, each
     // independent of the shorter ones): the rings the planner promises shortest.
-    std::vector<std::vector<long double>> rows;
-    std::vector<size_t> pivots;
-    auto independent = [&](const std::vector<int>& v) {
-      std::vector<long double> r(v.begin(), v.end());
-      for (size_t k = 0; k < rows.size(); ++k) {
-        const long double f = r[pivots[k]] / rows[k][pivots[k]];
-        for (size_t j = 0; j < r.size(); ++j) r[j] -= f * rows[k][j];
-      }
-      size_t p = 0;
-      while (p < r.size() && std::abs(r[p]) < 1e-9) ++p;
-      if (p == r.size()) return false;
-      rows.push_back(r);
-      pivots.push_back(p);
-      return true;
-    };
+    std::vector<std::vector<int>> ref;
+    for (const auto& [len, k] : order)
+      if (shortest.count(k)) ref.push_back(k);
     double basis_worst = 0;
     int basis_missing = 0, basis_size = 0;
-    for (const auto& [len, k] : order) {
-      if (!shortest.count(k) || !independent(k)) continue;
+    for (int i : topology::independentVectors(ref)) {
+      const auto& k = ref[i];
       ++basis_size;
       if (!planned.count(k)) ++basis_missing;
       else basis_worst = std::max(basis_worst, (planned[k] - shortest[k]) / shortest[k]);

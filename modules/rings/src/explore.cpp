@@ -1,12 +1,12 @@
 // Step 7b of planRings: the shortest ring of every linked class, looked for
 // beyond the stability test's reach (planner_steps.hpp).
 #include <algorithm>
-#include <cmath>
 #include <map>
 
 #include "parallel.hpp"
 #include "planner_steps.hpp"
 #include "ropecage/rings/linking.hpp"
+#include "ropecage/topology/homology.hpp"
 
 namespace ropecage::rings::detail {
 
@@ -27,29 +27,6 @@ int rowCap(const core::SurfaceMesh& m, const StretchResult& ring, int max_rows) 
   if (!(mean > 0)) return 0;
   return static_cast<int>(std::min<double>(max_rows, 0.5 * ring.length / mean));
 }
-
-/// Integer vectors kept while they are linearly independent (over the rationals).
-class IndependentSet {
- public:
-  bool add(const std::vector<int>& v) {
-    std::vector<long double> r(v.begin(), v.end());
-    for (size_t k = 0; k < rows_.size(); ++k) {  // reduce by every pivot row
-      const long double f = r[pivot_[k]] / rows_[k][pivot_[k]];
-      if (f != 0)
-        for (size_t j = 0; j < r.size(); ++j) r[j] -= f * rows_[k][j];
-    }
-    size_t p = 0;
-    while (p < r.size() && std::abs(r[p]) < 1e-9) ++p;
-    if (p == r.size()) return false;
-    rows_.push_back(std::move(r));
-    pivot_.push_back(p);
-    return true;
-  }
-
- private:
-  std::vector<std::vector<long double>> rows_;
-  std::vector<size_t> pivot_;
-};
 
 struct Found {
   StabilityResult best;  // the shortest stable ring found (best.ring), when `improved`
@@ -110,10 +87,10 @@ void exploreLinkedClasses(const core::SurfaceMesh& mesh, const topology::Homolog
   for (const auto& kv : head) byLength.push_back(kv.second);
   std::stable_sort(byLength.begin(), byLength.end(),
                    [&](int a, int b) { return rings[a].ring.length < rings[b].ring.length; });
+  std::vector<std::vector<int>> linking;
+  for (int i : byLength) linking.push_back(cls[i].linking);
   std::vector<int> heads;
-  IndependentSet basis;
-  for (int i : byLength)
-    if (basis.add(cls[i].linking)) heads.push_back(i);
+  for (int k : topology::independentVectors(linking)) heads.push_back(byLength[k]);
   std::sort(heads.begin(), heads.end());
   std::vector<Found> found(heads.size());
   parallelFor(static_cast<int>(heads.size()), threads,

@@ -585,6 +585,18 @@ std::vector<LinkedLoop> shortLinkedLoops(const SurfaceMesh& m, const HomologyBas
   return search.result();
 }
 
+std::vector<int> independentVectors(const std::vector<std::vector<int>>& vectors, int want) {
+  if (vectors.empty()) return {};
+  const int rows = static_cast<int>(vectors[0].size()), cols = static_cast<int>(vectors.size());
+  std::vector<std::vector<int>> M(rows, std::vector<int>(cols));
+  for (int c = 0; c < cols; ++c) {
+    if (static_cast<int>(vectors[c].size()) != rows)
+      throw std::invalid_argument("independentVectors: the vectors differ in length");
+    for (int i = 0; i < rows; ++i) M[i][c] = vectors[c][i];
+  }
+  return independentColumns(M, rows, cols, want);
+}
+
 // ------------------------------------------------------------- linking ----
 
 namespace {

@@ -208,3 +208,15 @@ TEST(Homology, ALoopSearchFedRootByRootSkipsCoveredRootsAndStopsAtItsBudget) {
   for (const auto& l : basis_only) shortest_basis = std::min(shortest_basis, l.loop.length);
   EXPECT_LE(shortest_fed, shortest_basis);
 }
+
+TEST(Homology, IndependentVectorsIsTheGreedyChoice) {
+  // In order: (1,0) kept, (2,0) its multiple, (0,1) kept, (1,1) their sum.
+  EXPECT_EQ(topology::independentVectors({{1, 0}, {2, 0}, {0, 1}, {1, 1}}), (std::vector<int>{0, 2}));
+  // (1,1,0), (1,-1,0): independent; (2,0,0) their sum; (0,0,3) new; `want` caps the count.
+  const std::vector<std::vector<int>> v{{1, 1, 0}, {1, -1, 0}, {2, 0, 0}, {0, 0, 3}};
+  EXPECT_EQ(topology::independentVectors(v), (std::vector<int>{0, 1, 3}));
+  EXPECT_EQ(topology::independentVectors(v, 2), (std::vector<int>{0, 1}));
+  EXPECT_TRUE(topology::independentVectors({{0, 0}}).empty()) << "the zero vector is never independent";
+  EXPECT_TRUE(topology::independentVectors({}).empty());
+  EXPECT_THROW(topology::independentVectors({{1, 0}, {1}}), std::invalid_argument);
+}

@@ -102,6 +102,13 @@ struct HomologyBasis {
 /// and solid basis. Genus 0 gives an empty basis.
 HomologyBasis computeHomology(const core::SurfaceMesh& mesh, int root, const HomologyOptions& options = {});
 
+/// Greedy choice of linearly independent integer vectors (exact, fraction-
+/// free): the indices, in order, of the vectors independent of the chosen
+/// ones before them, at most `want`. Given classes shortest first, that is
+/// Erickson–Whittlesey's greedy basis. All vectors must have one length.
+std::vector<int> independentVectors(const std::vector<std::vector<int>>& vectors,
+                                    int want = std::numeric_limits<int>::max());
+
 /// Candidate loops for linked rings: loops "tree path + edge + tree path"
 /// linked with the solid, from the basis' own tree and from shortest-path
 /// trees grown from `roots` (Erickson–Whittlesey's greedy basis takes such
