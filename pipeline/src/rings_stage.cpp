@@ -9,6 +9,7 @@ namespace ropecage::pipeline {
 RingsStage::RingsStage(transport::Transport& t, Channels channels, plan::PlanConfig config)
     : StageBase(t, std::move(channels), "rc-rings"), config_(std::move(config)) {
   rings::validateOptions(config_.planner);
+  rings::startPlannerThreads(config_.planner.threads);  // now, not inside the first plan (planner.hpp)
   transport::subscribe<ropecage::mesh_t>(
       t_, ch_.mesh, [this](const ropecage::mesh_t& m, const transport::RawMessage&) { onMesh(m); },
       [this](const std::string& e, const transport::RawMessage&) { undecodable(e); }, /*check_values=*/false);

@@ -115,6 +115,7 @@ void planReport(PlanReport& r, const core::Vec3& up, double ground_height, const
 }
 
 PlanReport planMeshFile(const std::string& path, const core::Vec3& up, bool repair, const PlanConfig& config) {
+  rings::startPlannerThreads(config.planner.threads);  // while the mesh loads (planner.hpp says why)
   PlanReport r;
   r.input_path = path;
   core::Stopwatch sw;

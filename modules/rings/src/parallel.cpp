@@ -24,6 +24,26 @@ class Pool {
     for (auto& t : threads_) t.join();
   }
 
+  /// Starts threads up to workers − 1 (the caller holds busy_).
+  void grow(int workers) {
+    try {
+      while (static_cast<int>(threads_.size()) < workers - 1) {
+        const int id = static_cast<int>(threads_.size()) + 1;
+        const unsigned long now = generation_.load();  // a new thread waits for the next generation
+        threads_.emplace_back([this, id, now] { loop(id, now); });
+      }
+    } catch (const std::system_error&) {  // no more threads: run with those there are
+    }
+  }
+
+  /// The threads for `workers`, started now (they sleep until a job comes).
+  void start(int workers) {
+    bool expected = false;
+    if (!busy_.compare_exchange_strong(expected, true)) return;
+    grow(workers);
+    busy_ = false;
+  }
+
   bool run(int workers, const std::function<void(int)>& job) {
     bool expected = false;
     if (!busy_.compare_exchange_strong(expected, true)) return false;
@@ -32,14 +52,7 @@ class Pool {
       ~Release() { b = false; }
     } release{busy_};
     const int extra = workers - 1;
-    try {
-      while (static_cast<int>(threads_.size()) < extra) {
-        const int id = static_cast<int>(threads_.size()) + 1;
-        const unsigned long now = generation_.load();  // a new thread waits for the next generation
-        threads_.emplace_back([this, id, now] { loop(id, now); });
-      }
-    } catch (const std::system_error&) {  // no more threads: run with those there are
-    }
+    grow(workers);
     const int helpers = std::min(extra, static_cast<int>(threads_.size()));
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -100,11 +113,87 @@ class Pool {
   std::vector<std::thread> threads_;
 };
 
+/// One thread kept for Background tasks, one task at a time; it sleeps
+/// between them.
+class BackgroundThread {
+ public:
+  ~BackgroundThread() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    wake_.notify_all();
+    if (thread_.joinable()) thread_.join();
+  }
+
+  bool run(const std::function<void()>& task) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (busy_ || stop_ || !startLocked()) return false;
+    task_ = task;
+    busy_ = true;
+    wake_.notify_all();
+    return true;
+  }
+
+  void start() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!stop_) startLocked();
+  }
+
+ private:
+  bool startLocked() {
+    if (thread_.joinable()) return true;
+    try {
+      thread_ = std::thread([this] { loop(); });
+    } catch (const std::system_error&) {
+      return false;
+    }
+    return true;
+  }
+
+  void loop() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    for (;;) {
+      wake_.wait(lock, [&] { return stop_ || static_cast<bool>(task_); });
+      if (!task_) return;  // stopping, nothing left
+      std::function<void()> task = std::move(task_);
+      task_ = nullptr;
+      lock.unlock();
+      task();  // catches its own exceptions (Background)
+      task = nullptr;
+      lock.lock();
+      busy_ = false;
+    }
+  }
+
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::function<void()> task_;
+  bool busy_ = false;
+  bool stop_ = false;
+  std::thread thread_;
+};
+
+Pool& pool() {
+  static Pool p;
+  return p;
+}
+
+BackgroundThread& backgroundThread() {
+  static BackgroundThread t;
+  return t;
+}
+
 }  // namespace
 
-bool runOnPool(int workers, const std::function<void(int)>& job) {
-  static Pool pool;
-  return pool.run(workers, job);
+bool runOnPool(int workers, const std::function<void(int)>& job) { return pool().run(workers, job); }
+
+bool runInBackground(const std::function<void()>& task) { return backgroundThread().run(task); }
+
+void startThreads(int threads) {
+  if (threads <= 1) return;
+  pool().start(threads);
+  backgroundThread().start();
 }
 
 }  // namespace ropecage::rings::detail

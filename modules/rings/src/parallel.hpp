@@ -13,6 +13,8 @@
 
 #include <algorithm>
 #include <atomic>
+#include <condition_variable>
+#include <memory>
 #include <exception>
 #include <functional>
 #include <mutex>
@@ -79,36 +81,63 @@ void concurrently(int threads, A&& a, B&& b) {
   if (eb) std::rethrow_exception(eb);
 }
 
-/// fn() on its own std::thread (not the pool, which stays free for the
-/// caller's parallelFor); an empty fn starts nothing and is done at once.
-/// join() waits and rethrows fn's exception; the destructor joins too.
+/// Runs task() on a process-wide background thread kept between calls (not
+/// the pool, which stays free for the caller's parallelFor); false, having
+/// run nothing, when that thread is busy.
+bool runInBackground(const std::function<void()>& task);
+
+/// Starts the pool's threads for `threads` workers and the background thread
+/// now, if they are not running yet (they then sleep until used).
+void startThreads(int threads);
+
+/// fn() on another thread: the background thread kept between calls
+/// (runInBackground), or a std::thread of its own when that one is busy.
+/// An empty fn starts nothing and is done at once. join() waits and
+/// rethrows fn's exception; the destructor waits too.
 class Background {
  public:
   explicit Background(std::function<void()> fn) {
     if (!fn) return;
-    thread_ = std::thread([this, fn = std::move(fn)] {
+    state_ = std::make_shared<State>();
+    std::function<void()> task = [s = state_, fn = std::move(fn)] {
       try {
         fn();
       } catch (...) {
-        error_ = std::current_exception();
+        s->error = std::current_exception();
       }
-      done_.store(true, std::memory_order_release);
-    });
+      {
+        std::lock_guard<std::mutex> lock(s->mutex);
+        s->finished = true;
+      }
+      s->done.store(true, std::memory_order_release);
+      s->cv.notify_all();
+    };
+    if (!runInBackground(task)) thread_ = std::thread(std::move(task));
   }
   Background(const Background&) = delete;
   Background& operator=(const Background&) = delete;
-  ~Background() {
-    if (thread_.joinable()) thread_.join();
-  }
-  bool done() const { return !thread_.joinable() || done_.load(std::memory_order_acquire); }
+  ~Background() { wait(); }
+  bool done() const { return !state_ || state_->done.load(std::memory_order_acquire); }
   void join() {
-    if (thread_.joinable()) thread_.join();
-    if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
+    wait();
+    if (state_ && state_->error) std::rethrow_exception(std::exchange(state_->error, nullptr));
   }
 
  private:
-  std::atomic<bool> done_{false};
-  std::exception_ptr error_;
+  struct State {
+    std::atomic<bool> done{false};
+    std::mutex mutex;
+    std::condition_variable cv;
+    bool finished = false;
+    std::exception_ptr error;
+  };
+  void wait() {
+    if (thread_.joinable()) thread_.join();
+    if (!state_) return;
+    std::unique_lock<std::mutex> lock(state_->mutex);
+    state_->cv.wait(lock, [&] { return state_->finished; });
+  }
+  std::shared_ptr<State> state_;
   std::thread thread_;
 };
 

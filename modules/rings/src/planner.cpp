@@ -426,6 +426,11 @@ void floodBesideTheField(const SurfaceMesh& mesh, const Vec3& up_unit, int root,
   }
 }
 
+void startPlannerThreads(int threads) {
+  if (threads < 0 || threads > 256) return;  // planRings rejects it
+  detail::startThreads(detail::resolveThreads(threads));
+}
+
 PlanResult planRings(const SurfaceMesh& mesh, const Vec3& up, const PlannerOptions& o) {
   validateOptions(o);
   const core::Stopwatch wall;

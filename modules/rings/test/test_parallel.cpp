@@ -2,7 +2,9 @@
 // once, whatever the number of threads, callers or nesting; errors come back.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <chrono>
+#include <functional>
 #include <numeric>
 #include <stdexcept>
 #include <thread>
@@ -78,6 +80,50 @@ TEST(Parallel, TheFirstErrorComesBackAndTheOtherTaskStillRuns) {
   } catch (const std::runtime_error& e) {
     EXPECT_STREQ(e.what(), "b");
   }
+}
+
+TEST(Parallel, BackgroundTasksRunOnceAndTheirErrorsComeBack) {
+  using ropecage::rings::detail::Background;
+  ropecage::rings::detail::startThreads(2);
+  ropecage::rings::detail::startThreads(2);  // started once: a second call does nothing
+  for (int k = 0; k < 200; ++k) {  // the kept thread, task after task
+    std::atomic<int> ran{0};
+    {
+      Background b([&] { ++ran; });
+      b.join();
+      EXPECT_TRUE(b.done());
+    }
+    ASSERT_EQ(ran.load(), 1) << "task " << k;
+  }
+  // Two at once: the second gets a thread of its own; both finish.
+  std::atomic<bool> release{false};
+  std::atomic<int> ran{0};
+  {
+    Background a([&] {
+      while (!release) std::this_thread::yield();
+      ++ran;
+    });
+    Background b([&] { ++ran; });
+    b.join();
+    EXPECT_EQ(ran.load(), 1);
+    EXPECT_FALSE(a.done());
+    release = true;
+    a.join();
+    EXPECT_EQ(ran.load(), 2);
+  }
+  Background failing([] { throw std::runtime_error("background"); });
+  try {
+    failing.join();
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "background");
+  }
+  {
+    Background never_joined([] { throw std::runtime_error("dropped"); });
+  }  // the destructor waits, without rethrowing
+  Background empty{std::function<void()>()};
+  EXPECT_TRUE(empty.done());
+  empty.join();
 }
 
 // The planner's early stability tests (src/planner_steps.hpp): a ring's
