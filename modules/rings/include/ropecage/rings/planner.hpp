@@ -232,10 +232,10 @@ PlanResult planRings(const core::SurfaceMesh& mesh, const Vec3& up, const Planne
 /// Starts the planner's worker threads for `threads` (0 = all hardware
 /// threads; PlannerOptions::threads) now, if they are not running yet; they
 /// sleep until a plan uses them, and are kept for the process. planRings
-/// starts them itself, but a thread started while a plan runs can share the
-/// planner's core until the scheduler moves it: call this before the work
-/// that precedes the first plan (loading the mesh). Measured on the femur's
-/// first plan in a process: 36 → 30 ms (BENCHMARKS.md).
+/// starts them itself, but a thread started or first woken while a plan runs
+/// can share the planner's core until the scheduler moves it: call this
+/// before the work that precedes the first plan (loading the mesh). The
+/// femur's plan in a fresh rc-plan process: median 38 → 32 ms (BENCHMARKS.md).
 void startPlannerThreads(int threads = 0);
 
 }  // namespace ropecage::rings
