@@ -13,6 +13,12 @@ namespace {
 /// stretching's waves come every few tens of microseconds, far less than a
 /// futex wake-up round trip), then sleep on the condition variable.
 class Pool {
+  /// Clears the busy flag when it goes.
+  struct Release {
+    std::atomic<bool>& b;
+    ~Release() { b = false; }
+  };
+
  public:
   ~Pool() {
     {
@@ -40,17 +46,14 @@ class Pool {
   void start(int workers) {
     bool expected = false;
     if (!busy_.compare_exchange_strong(expected, true)) return;
+    const Release release{busy_};
     grow(workers);
-    busy_ = false;
   }
 
   bool run(int workers, const std::function<void(int)>& job) {
     bool expected = false;
     if (!busy_.compare_exchange_strong(expected, true)) return false;
-    struct Release {
-      std::atomic<bool>& b;
-      ~Release() { b = false; }
-    } release{busy_};
+    const Release release{busy_};
     const int extra = workers - 1;
     grow(workers);
     const int helpers = std::min(extra, static_cast<int>(threads_.size()));

@@ -14,9 +14,9 @@
 #include <algorithm>
 #include <atomic>
 #include <condition_variable>
-#include <memory>
 #include <exception>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <thread>
 #include <utility>
@@ -99,12 +99,13 @@ class Background {
   explicit Background(std::function<void()> fn) {
     if (!fn) return;
     state_ = std::make_shared<State>();
-    std::function<void()> task = [s = state_, fn = std::move(fn)] {
+    std::function<void()> task = [s = state_, fn = std::move(fn)]() mutable {
       try {
         fn();
       } catch (...) {
         s->error = std::current_exception();
       }
+      fn = nullptr;  // what it holds goes before join() returns
       {
         std::lock_guard<std::mutex> lock(s->mutex);
         s->finished = true;
