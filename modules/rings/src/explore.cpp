@@ -1,5 +1,6 @@
-// Step 7b of planRings: the shortest ring of every linked class, looked for
-// beyond the stability test's reach (planner_steps.hpp).
+// Step 7b of planRings: the shortest ring of each class of the greedy basis
+// of linked classes, looked for beyond the stability test's reach
+// (planner_steps.hpp).
 #include <algorithm>
 #include <map>
 
@@ -93,8 +94,14 @@ void exploreLinkedClasses(const core::SurfaceMesh& mesh, const topology::Homolog
   for (int k : topology::independentVectors(linking)) heads.push_back(byLength[k]);
   std::sort(heads.begin(), heads.end());
   std::vector<Found> found(heads.size());
-  parallelFor(static_cast<int>(heads.size()), threads,
-              [&](int k, int) { found[k] = explore(mesh, rings[heads[k]].ring, o, diag); });
+  parallelFor(static_cast<int>(heads.size()), threads, [&](int k, int) {
+    found[k] = explore(mesh, rings[heads[k]].ring, o, diag);
+    // A displacement is a homotopy: the class cannot change. Checked, as a
+    // strip that folds over itself on the way could break that.
+    if (found[k].improved && canonicalSign(classifyRing(mesh, homology, found[k].best.ring.sleeve).linking) !=
+                                 canonicalSign(cls[heads[k]].linking))
+      found[k].improved = false;
+  });
   for (size_t k = 0; k < heads.size(); ++k) {
     if (!found[k].improved) continue;
     Candidate c;  // where it came from: the class's ring it was displaced from
