@@ -55,14 +55,19 @@ replay milk_scene "$ROOT/configs/pipeline_scene.yaml" cloud 1
 # 2. Meshes through rc-rings -> rc-grasp.
 "$BIN/rc-launch" "$CFG" > "$OUT/pipeline.log" 2>&1 & launch=$!
 wait_for "$OUT/pipeline.log" "listening on" 3
-lcm-logger -c 'ROPECAGE_.*' "$OUT/pipeline.lcmlog" >/dev/null 2>&1 & logger=$!
+# -f: a second run replaces the first run's log (without it lcm-logger refuses and exits).
+lcm-logger -f -c 'ROPECAGE_.*' "$OUT/pipeline.lcmlog" > "$OUT/pipeline_logger.log" 2>&1 & logger=$!
 "$BIN/rc-collect" --config "$CFG" --input mesh --final grasps --expect ${#meshes[@]} --timeout 120 \
   --out "$OUT/pipeline_results.json" > "$OUT/pipeline_collect.log" & collect=$!
 wait_for "$OUT/pipeline_collect.log" "rc-collect: listening" 1
 "$BIN/rc-source" --config "$CFG" --mesh "${meshes[@]}" --rate 2 >/dev/null
 wait $collect || true
 cat "$OUT/pipeline_collect.log"
-kill -INT $logger; wait $logger || true
+if kill -INT $logger 2>/dev/null; then
+  wait $logger || true
+else
+  echo "warning: lcm-logger had exited early, $OUT/pipeline.lcmlog may be incomplete ($OUT/pipeline_logger.log says why)"
+fi
 echo "pipeline results: $OUT/sim_mug_results.json, $OUT/sim_spool_results.json (recorded 16-view depth logs:"
 echo "                  reconstruct, rings, grasps; soft gripper on the mug, rope on the spool; pages: *_results.html)"
 echo "                  $OUT/milk_scene_results.json (recorded real Kinect scene: one entry per (seq, object_id))"
