@@ -40,7 +40,7 @@ homology:                    # the solid's cycles, linking numbers, and rings st
   roots: 8                   # shortest-path trees from up to this many split/merge critical points (besides the lowest vertex); 0..10000
   root_budget: 2.0e6         # cap on those trees' work in vertices visited: roots = min(roots, max(2, root_budget / #vertices)); 0..1e10
   root_spacing: 0.05         # roots closer than this fraction of the bbox diagonal to an earlier root are skipped; 0..10
-  explore_rows: 64           # the shortest ring of each linked class is displaced 2, 4, 8, ... rows of vertices to each side (at most this many, and half its length) and stretched again; a shorter stable ring replaces it; 0 = off; 0..10000
+  explore_rows: 64           # the shortest ring of each greedy-basis linked class is displaced 2, 4, 8, ... rows of vertices to each side (at most this many, and half its length) and stretched again; a shorter stable ring replaces it; 0 = off; 0..10000
   push_fraction: 0.001       # the solid's cycles are pushed inside by this fraction of the local edge length; in (0, 0.5)
 
 stretch:                     # stretching rings into closed geodesics (paper §III-C)
