@@ -318,11 +318,9 @@ class LoopStore {
                      [](const auto& a, const auto& b) { return a.second->front().length < b.second->front().length; });
     std::vector<char> pick(cls.size(), 0);
     if (!cls.empty()) {
-      const int rows = static_cast<int>(cls.front().first.size());
-      std::vector<std::vector<int>> M(rows, std::vector<int>(cls.size()));
-      for (size_t c = 0; c < cls.size(); ++c)
-        for (int i = 0; i < rows; ++i) M[i][c] = cls[c].first[i];
-      for (int c : independentColumns(M, rows, static_cast<int>(cls.size()), rows)) pick[c] = 1;
+      std::vector<std::vector<int>> keys;
+      for (const auto& c : cls) keys.push_back(c.first);
+      for (int c : independentVectors(keys, static_cast<int>(keys.front().size()))) pick[c] = 1;
     }
     int n = 0;
     for (size_t c = 0; c < cls.size(); ++c) n += pick[c];
