@@ -31,7 +31,11 @@ StabilityResult settleRing(const core::SurfaceMesh& mesh, const StretchResult& r
         r.cancelled = true;
         return r;
       }
-      StretchResult s = stretchRing(mesh, displaced, diagonal, stretch);
+      StretchResult s = stretchRing(mesh, displaced, diagonal, stretch, {}, cancel);
+      if (s.stopped) {  // cancelled during the stretch
+        r.cancelled = true;
+        return r;
+      }
       if (s.collapsed) {
         r.collapsed = true;
         r.stable = false;

@@ -652,7 +652,7 @@ __attribute__((noinline)) Scratch& threadScratch() {
 }  // namespace
 
 StretchResult stretchRing(const SurfaceMesh& m, const Sleeve& initial, double diagonal, const StretchOptions& o,
-                          const std::function<bool(const StretchResult&)>& stop) {
+                          const std::function<bool(const StretchResult&)>& stop, const std::atomic<bool>* cancel) {
   if (!isValidSleeve(m, initial)) throw std::invalid_argument("stretchRing: the initial curve is not a closed strip");
   StretchResult r;
   std::vector<int> p = initial.portals;
@@ -691,6 +691,10 @@ StretchResult stretchRing(const SurfaceMesh& m, const Sleeve& initial, double di
   };
   cancelUturns(m, p, S.uturns);  // after that, each round's push step leaves none
   for (r.rounds = 0;; ++r.rounds) {
+    if (cancel && cancel->load(std::memory_order_relaxed)) {
+      r.stopped = true;
+      break;
+    }
     if (p.size() < 3) {
       r.collapsed = true;
       r.collapse_reason = "collapsed into one face";

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 
 #include "ropecage/core/shapes.hpp"
@@ -38,6 +39,42 @@ TEST(Stretch, LoopOnASpoolFlankSlidesToTheNeck) {
     EXPECT_TRUE(cert.faces_ok);
     EXPECT_LT(cert.residual(), 1e-6);
   }
+}
+
+TEST(Stretch, CancelEndsTheStretchBeforeTheNextRound) {
+  const auto s = core::shapes::spool(1.0, 0.4, 2.0, 48, 96);
+  const core::SurfaceMesh m(s.points, s.triangles);
+  const auto loops = rings::extractIsoLoops(m, heights(m), 0.55);
+  ASSERT_EQ(loops.size(), 1u);
+  const double diag = m.bbox().diagonal();
+  const auto whole = rings::stretchRing(m, loops[0].sleeve, diag);
+  ASSERT_TRUE(whole.converged);
+  ASSERT_GT(whole.rounds, 3) << "a stretch long enough to cut short";
+  EXPECT_FALSE(whole.stopped);
+
+  std::atomic<bool> cancel{true};
+  const auto none = rings::stretchRing(m, loops[0].sleeve, diag, {}, {}, &cancel);
+  EXPECT_TRUE(none.stopped);
+  EXPECT_FALSE(none.converged);
+  EXPECT_EQ(none.rounds, 0);
+  EXPECT_TRUE(none.points.empty()) << "cut short before any strip was measured";
+
+  // Set after the second round's measurement (by the stop callback, which
+  // itself never stops): the third round does not start.
+  cancel = false;
+  int asked = 0;
+  const auto cut = rings::stretchRing(
+      m, loops[0].sleeve, diag, {},
+      [&](const rings::StretchResult&) {
+        if (++asked == 2) cancel = true;
+        return false;
+      },
+      &cancel);
+  EXPECT_TRUE(cut.stopped);
+  EXPECT_FALSE(cut.converged);
+  EXPECT_EQ(cut.rounds, 2);
+  EXPECT_EQ(asked, 2);
+  EXPECT_GT(cut.length, whole.length) << "not yet at the neck";
 }
 
 TEST(Stretch, EveryLoopOnASphereCollapses) {

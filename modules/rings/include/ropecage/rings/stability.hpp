@@ -45,8 +45,9 @@ struct StabilityResult {
 };
 
 /// Tests `ring` (a converged stretchRing result). `diagonal` as for stretchRing.
-/// `cancel`, when given and set, ends the test between two displaced
-/// stretches with `cancelled` set (the result is then not a test).
+/// `cancel`, when given and set, ends the test within one push round of the
+/// displaced stretch under way (stretchRing's `cancel`) with `cancelled` set
+/// (the result is then not a test).
 StabilityResult settleRing(const core::SurfaceMesh& mesh, const StretchResult& ring, double diagonal,
                            const StretchOptions& stretch, const StabilityOptions& options = {},
                            const std::atomic<bool>* cancel = nullptr);

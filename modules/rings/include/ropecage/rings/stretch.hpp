@@ -18,6 +18,7 @@
 // (or to nothing) has collapsed to a point and is reported as such.
 #pragma once
 
+#include <atomic>
 #include <functional>
 #include <string>
 #include <vector>
@@ -49,7 +50,7 @@ struct StretchResult {
   double length = 0;
   int rounds = 0;              ///< push rounds
   int pushes = 0;              ///< vertices pushed across, in all
-  bool stopped = false;        ///< ended early because `stop` said so
+  bool stopped = false;        ///< ended early because `stop` said so, or `cancel` was set
 };
 
 /// Stretches the closed curve whose sleeve is `initial`. `diagonal` is the
@@ -57,9 +58,13 @@ struct StretchResult {
 /// std::invalid_argument if `initial` is not a valid sleeve. `stop`, when
 /// given, is asked after every push round (with the ring as it stands) and
 /// ends the stretching when it returns true — the planner uses it to stop a
-/// ring that has reached one it already converged.
+/// ring that has reached one it already converged. `cancel`, when given, is
+/// read before every push round: once set, the stretching ends there with
+/// `stopped` set and the ring as it stands (not a result: the planner sets
+/// it to end a stability test it no longer needs without waiting for it).
 StretchResult stretchRing(const core::SurfaceMesh& mesh, const Sleeve& initial, double diagonal,
                           const StretchOptions& options = {},
-                          const std::function<bool(const StretchResult&)>& stop = {});
+                          const std::function<bool(const StretchResult&)>& stop = {},
+                          const std::atomic<bool>* cancel = nullptr);
 
 }  // namespace ropecage::rings
