@@ -5,10 +5,10 @@
 # regression corpus, run under the sanitizers. Any sanitizer report fails the run
 # (-fno-sanitize-recover, halt_on_error).
 #   default ("ci")  test_core test_topology test_rings test_grasp test_sensing test_transport
-#                   test_wire and the replays of every LCM type, the log framing, the mesh,
-#                   PCD and depth PNG readers (10–16 min cold on 2 cores; FUZZING.md). Left out:
-#                   test_reconstruct, test_pipeline, test_report, replay_yaml and the tools
-#                   (PCL/Open3D/CGAL back-ends, the stages: FUZZING.md says why).
+#                   test_wire test_reconstruct test_pipeline test_report and the replays of
+#                   every LCM type, the log framing, the mesh, PCD, depth PNG and YAML readers
+#                   (15–20 min cold on 2 cores; FUZZING.md). Left out: the tools and their
+#                   shell tests (FUZZING.md says why).
 #   SAN_TARGETS=full  builds and runs everything (~25 min cold on 2 cores)
 #   JOBS            build and test jobs (default 2)
 set -euo pipefail
@@ -19,7 +19,7 @@ if command -v ccache >/dev/null 2>&1; then LAUNCHER=(-DCMAKE_CXX_COMPILER_LAUNCH
 full=0
 [ "${SAN_TARGETS:-ci}" = full ] && full=1
 # The CI set names the plugins its tests load (ROPECAGE_PLUGIN_DEPS=OFF), so it
-# does not build the PCL/Open3D reconstruction back-ends it never opens.
+# builds no executable or plugin its tests do not run.
 plugin_deps=ON
 [ $full = 1 ] || plugin_deps=OFF
 cmake -S "$ROOT" -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Debug -DROPECAGE_SANITIZE=ON -DROPECAGE_BUILD_TESTS=ON \
@@ -36,11 +36,13 @@ else
   # Every test is labelled with its binary (ctest -L), so the list below is both
   # what is built and what is run.
   binaries="test_core test_topology test_rings test_grasp test_sensing test_transport test_wire"
-  binaries="$binaries replay_log replay_mesh replay_pcd replay_depth_png"
+  binaries="$binaries test_reconstruct test_pipeline test_report"
+  binaries="$binaries replay_log replay_mesh replay_pcd replay_depth_png replay_yaml"
   for t in header_t pose_t depth_frame_t point_cloud_t mesh_t ring_t ring_set_t grasp_t grasp_set_t stage_status_t; do
     binaries="$binaries replay_lcm_$t"
   done
   plugins="ropecage_field_solvers ropecage_grippers ropecage_fcl_checker"
+  plugins="$plugins ropecage_pcl_poisson ropecage_open3d_poisson ropecage_views_frontend"
   cmake --build "$BUILD" -j"${JOBS:-2}" --target $binaries $plugins
   select=(-L "^($(echo $binaries | tr ' ' '|'))\$")
 fi
