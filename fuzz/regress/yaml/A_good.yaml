@@ -38,7 +38,8 @@ homology:                    # the solid's cycles, linking numbers, and rings st
   loops_per_class: 2         # initial rings per linked class; 0..100
   max_linking: 1             # only classes whose linking numbers are all within ±this; 1..1000
   roots: 8                   # shortest-path trees from up to this many split/merge critical points (besides the lowest vertex); 0..10000
-  root_budget: 2.0e6         # cap on those trees' work in vertices visited: roots = min(roots, max(2, root_budget / #vertices)); 0..1e10
+  roots_per_genus: 2         # ... or up to this many per handle when that is more (roots = max(roots, roots_per_genus * genus)); 0..100
+  root_budget: 2.0e6         # cap on those trees' work in vertices visited: roots at most max(2, root_budget / #vertices); 0..1e10
   root_spacing: 0.05         # roots closer than this fraction of the bbox diagonal to an earlier root are skipped; 0..10
   explore_rows: 64           # the shortest ring of each greedy-basis linked class is displaced 2, 4, 8, ... rows of vertices to each side (at most this many, and half its length) and stretched again; a shorter stable ring replaces it; 0 = off; 0..10000
   push_fraction: 0.001       # the solid's cycles are pushed inside by this fraction of the local edge length; in (0, 0.5)

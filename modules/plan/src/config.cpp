@@ -56,6 +56,7 @@ PlanConfig readPlanConfig(const std::string& path) {
   homology.get("loops_per_class", p.homology.loops_per_class);
   homology.get("max_linking", p.homology.max_linking);
   homology.get("roots", p.homology.roots);
+  homology.get("roots_per_genus", p.homology.roots_per_genus);
   homology.get("root_budget", p.homology.root_budget);
   homology.get("root_spacing", p.homology.root_spacing);
   homology.get("explore_rows", p.homology.explore_rows);

@@ -239,6 +239,7 @@ json resultJson(const PlanReport& r, const PlanConfig& config) {
                                 {"loops_per_class", p.homology.loops_per_class},
                                 {"max_linking", p.homology.max_linking},
                                 {"roots", p.homology.roots},
+                                {"roots_per_genus", p.homology.roots_per_genus},
                                 {"root_budget", p.homology.root_budget},
                                 {"root_spacing", p.homology.root_spacing},
                                 {"explore_rows", p.homology.explore_rows},

@@ -55,6 +55,8 @@ void validateOptions(const PlannerOptions& o) {
   if (!(h.push_fraction > 0 && h.push_fraction < 0.5)) throw InputError("homology.push_fraction must be in (0, 0.5)");
   if (h.max_linking < 1 || h.max_linking > 1000) throw InputError("homology.max_linking must be between 1 and 1000");
   if (h.roots < 0 || h.roots > 10000) throw InputError("homology.roots must be between 0 and 10000");
+  if (h.roots_per_genus < 0 || h.roots_per_genus > 100)
+    throw InputError("homology.roots_per_genus must be between 0 and 100");
   if (!(h.root_budget >= 0 && h.root_budget <= 1e10)) throw InputError("homology.root_budget must be in [0, 1e10]");
   if (!(h.root_spacing >= 0 && h.root_spacing <= 10)) throw InputError("homology.root_spacing must be in [0, 10]");
   if (h.explore_rows < 0 || h.explore_rows > 10000) throw InputError("homology.explore_rows must be between 0 and 10000");
@@ -97,7 +99,7 @@ topology::LoopSearchOptions loopOptions(const SurfaceMesh& m, const topology::Ho
   lo.per_class = o.homology.loops_per_class;
   lo.max_linking = o.homology.max_linking;
   lo.cover_radius = o.homology.root_spacing * m.bbox().diagonal();
-  lo.max_roots = std::min(o.homology.roots,
+  lo.max_roots = std::min(std::max(o.homology.roots, o.homology.roots_per_genus * basis.genus),
                           std::max(2, static_cast<int>(o.homology.root_budget / std::max(1, m.numVertices()))));
   return lo;
 }

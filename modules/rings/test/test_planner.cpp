@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -325,6 +326,59 @@ TEST(Planner, LinkedRingsAreTheShortestOfTheirClass) {
   }
 }
 
+namespace {
+/// The greedy basis of the planner's linked rings (and alternates): the
+/// shortest ring of each class, classes by length, each kept when it is
+/// independent of those kept; their lengths, shortest first.
+std::vector<double> greedyBasisLengths(const rings::PlanResult& res) {
+  std::map<std::vector<int>, double> shortest;
+  for (const auto* ring : allRings(res))
+    if (ring->cage == rings::CageKind::Linked) {
+      const auto k = rings::canonicalSign(ring->linking);
+      if (!shortest.count(k) || ring->length < shortest[k]) shortest[k] = ring->length;
+    }
+  std::vector<std::pair<double, std::vector<int>>> byLength;
+  for (const auto& [k, len] : shortest) byLength.push_back({len, k});
+  std::sort(byLength.begin(), byLength.end());
+  std::vector<std::vector<int>> basis;
+  std::vector<double> lengths;
+  for (const auto& [len, k] : byLength) {
+    auto trial = basis;
+    trial.push_back(k);
+    if (rankOf(trial) == static_cast<int>(trial.size())) {
+      basis.push_back(k);
+      lengths.push_back(len);
+    }
+  }
+  return lengths;
+}
+}  // namespace
+
+TEST(Planner, TreesFromNearEveryHandleFindTheShortBasisOfAGenus9Casting) {
+  // The casting subdivided ×16 (59k faces) is the same surface, so its
+  // shortest basis is the bundled mesh's: the one the test above checks
+  // against loops from every vertex. With 8 loop trees (roots_per_genus 0)
+  // the planner found no ring of one basis class (0.7596 m, a near-tie of
+  // two it has) and spanned with a 1.118 m ring instead; with two trees per
+  // handle (18) it finds them all.
+  auto soup = core::loadMesh(std::string(ROPECAGE_DATA_DIR) + "/meshes/couplingdown.off").soup;
+  const auto coarse = greedyBasisLengths(rings::planRings(build(soup), Vec3::UnitZ()));
+  ASSERT_EQ(coarse.size(), 9u);
+  for (int i = 0; i < 2; ++i) soup = core::shapes::subdivideMidpoint(soup);
+  const auto m = build(soup);
+  ASSERT_EQ(m.genus(), 9);
+  const auto fine = greedyBasisLengths(rings::planRings(m, Vec3::UnitZ()));
+  ASSERT_EQ(fine.size(), 9u);
+  for (int i = 0; i < 9; ++i) EXPECT_NEAR(fine[i], coarse[i], 1e-3 * coarse[i]) << "basis ring " << i;
+  rings::PlannerOptions few;
+  few.homology.roots_per_genus = 0;
+  const auto eight = greedyBasisLengths(rings::planRings(m, Vec3::UnitZ(), few));
+  ASSERT_EQ(eight.size(), 9u);
+  double longest_gap = 0;
+  for (int i = 0; i < 9; ++i) longest_gap = std::max(longest_gap, eight[i] / coarse[i] - 1);
+  EXPECT_GT(longest_gap, 0.1) << "8 trees miss a basis class (the option is what finds it)";
+}
+
 TEST(Planner, OneAndTwoThreadsGiveTheSameRings) {
   for (const std::string name : {"elephant", "couplingdown", "femur"}) {
     const auto m = dataset(name);
@@ -426,6 +480,9 @@ TEST(Planner, RejectsBadOptions) {
   o = {};
   o.homology.explore_rows = -1;
   expectError(o, "homology.explore_rows must be between 0 and 10000");
+  o = {};
+  o.homology.roots_per_genus = 101;
+  expectError(o, "homology.roots_per_genus must be between 0 and 100");
 }
 
 namespace {

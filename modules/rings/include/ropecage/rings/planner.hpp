@@ -76,8 +76,13 @@ struct HomologyRingOptions {
   /// earlier root; their loops find the shortest ring of classes the first
   /// tree only crosses with long loops.
   int roots = 8;
+  /// ... or this many per handle, when that is more: a genus-g mesh has at
+  /// least 2g split and merge points, and a handle none of the trees starts
+  /// near may have its shortest class missed (a casting with nine bolt
+  /// holes). The number of roots is max(roots, roots_per_genus · genus).
+  int roots_per_genus = 2;
   /// Cap on the work of those trees, in vertices visited: the number of
-  /// roots is min(roots, max(2, root_budget / #vertices)).
+  /// roots is then at most max(2, root_budget / #vertices).
   double root_budget = 2e6;
   /// Minimum distance between roots, as a fraction of the bounding-box diagonal.
   double root_spacing = 0.05;
