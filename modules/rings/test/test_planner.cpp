@@ -281,6 +281,25 @@ TEST(Planner, RanksPutLinkedCagesFirstThenWaistsByRelativeMargin) {
   }
 }
 
+namespace {
+/// Greedy basis of classes given the shortest length of each: classes by
+/// length, each kept when it is independent of those kept (length, class).
+std::vector<std::pair<double, std::vector<int>>> greedyBasis(const std::map<std::vector<int>, double>& shortest) {
+  std::vector<std::pair<double, std::vector<int>>> byLength, basis;
+  for (const auto& [k, len] : shortest) byLength.push_back({len, k});
+  std::sort(byLength.begin(), byLength.end());
+  std::vector<std::vector<int>> rows;
+  for (const auto& entry : byLength) {
+    rows.push_back(entry.second);
+    if (rankOf(rows) == static_cast<int>(rows.size()))
+      basis.push_back(entry);
+    else
+      rows.pop_back();
+  }
+  return basis;
+}
+}  // namespace
+
 TEST(Planner, LinkedRingsAreTheShortestOfTheirClass) {
   // Independent of the planner's choice of starts: loops from the
   // shortest-path tree of every vertex (Erickson–Whittlesey), the shortest
@@ -308,18 +327,9 @@ TEST(Planner, LinkedRingsAreTheShortestOfTheirClass) {
       ASSERT_EQ(k, l.linking) << "stretching keeps the class";
       if (!shortest.count(k) || s.length < shortest[k]) shortest[k] = s.length;
     }
-    // Greedy basis: classes by length, each independent of the shorter ones.
-    std::vector<std::pair<double, std::vector<int>>> byLength;
-    for (const auto& [k, len] : shortest) byLength.push_back({len, k});
-    std::sort(byLength.begin(), byLength.end());
-    std::vector<std::vector<int>> basis;
-    for (const auto& [len, k] : byLength) {
-      auto trial = basis;
-      trial.push_back(k);
-      if (rankOf(trial) == static_cast<int>(trial.size())) basis.push_back(k);
-    }
+    const auto basis = greedyBasis(shortest);
     ASSERT_EQ(static_cast<int>(basis.size()), m.genus()) << name;
-    for (const auto& k : basis) {
+    for (const auto& [len, k] : basis) {
       ASSERT_TRUE(planned.count(k)) << name << ": a class of the greedy basis is missing";
       EXPECT_LE(planned[k], shortest[k] * (1 + 1e-3)) << name;
     }
@@ -327,9 +337,8 @@ TEST(Planner, LinkedRingsAreTheShortestOfTheirClass) {
 }
 
 namespace {
-/// The greedy basis of the planner's linked rings (and alternates): the
-/// shortest ring of each class, classes by length, each kept when it is
-/// independent of those kept; their lengths, shortest first.
+/// The greedy basis of the planner's linked rings (and alternates), as
+/// lengths, shortest first.
 std::vector<double> greedyBasisLengths(const rings::PlanResult& res) {
   std::map<std::vector<int>, double> shortest;
   for (const auto* ring : allRings(res))
@@ -337,19 +346,8 @@ std::vector<double> greedyBasisLengths(const rings::PlanResult& res) {
       const auto k = rings::canonicalSign(ring->linking);
       if (!shortest.count(k) || ring->length < shortest[k]) shortest[k] = ring->length;
     }
-  std::vector<std::pair<double, std::vector<int>>> byLength;
-  for (const auto& [k, len] : shortest) byLength.push_back({len, k});
-  std::sort(byLength.begin(), byLength.end());
-  std::vector<std::vector<int>> basis;
   std::vector<double> lengths;
-  for (const auto& [len, k] : byLength) {
-    auto trial = basis;
-    trial.push_back(k);
-    if (rankOf(trial) == static_cast<int>(trial.size())) {
-      basis.push_back(k);
-      lengths.push_back(len);
-    }
-  }
+  for (const auto& [len, k] : greedyBasis(shortest)) lengths.push_back(len);
   return lengths;
 }
 }  // namespace
