@@ -282,6 +282,18 @@ TEST(Planner, RanksPutLinkedCagesFirstThenWaistsByRelativeMargin) {
 }
 
 namespace {
+/// The planner's shortest linked ring (ring or alternate) of each class, by
+/// its linking numbers (sign made canonical).
+std::map<std::vector<int>, double> shortestLinked(const rings::PlanResult& res) {
+  std::map<std::vector<int>, double> shortest;
+  for (const auto* ring : allRings(res))
+    if (ring->cage == rings::CageKind::Linked) {
+      const auto k = rings::canonicalSign(ring->linking);
+      if (!shortest.count(k) || ring->length < shortest[k]) shortest[k] = ring->length;
+    }
+  return shortest;
+}
+
 /// Greedy basis of classes given the shortest length of each: classes by
 /// length, each kept when it is independent of those kept (length, class).
 std::vector<std::pair<double, std::vector<int>>> greedyBasis(const std::map<std::vector<int>, double>& shortest) {
@@ -308,12 +320,7 @@ TEST(Planner, LinkedRingsAreTheShortestOfTheirClass) {
   for (const std::string name : {"eight", "helmet", "couplingdown"}) {
     const auto m = dataset(name);
     const auto res = rings::planRings(m, Vec3::UnitZ());
-    std::map<std::vector<int>, double> planned;
-    for (const auto* ring : allRings(res))
-      if (ring->cage == rings::CageKind::Linked) {
-        const auto k = rings::canonicalSign(ring->linking);
-        if (!planned.count(k) || ring->length < planned[k]) planned[k] = ring->length;
-      }
+    auto planned = shortestLinked(res);
     topology::LoopSearchOptions o;
     o.max_classes = 1000;
     o.per_class = 3;
@@ -340,14 +347,8 @@ namespace {
 /// The greedy basis of the planner's linked rings (and alternates), as
 /// lengths, shortest first.
 std::vector<double> greedyBasisLengths(const rings::PlanResult& res) {
-  std::map<std::vector<int>, double> shortest;
-  for (const auto* ring : allRings(res))
-    if (ring->cage == rings::CageKind::Linked) {
-      const auto k = rings::canonicalSign(ring->linking);
-      if (!shortest.count(k) || ring->length < shortest[k]) shortest[k] = ring->length;
-    }
   std::vector<double> lengths;
-  for (const auto& [len, k] : greedyBasis(shortest)) lengths.push_back(len);
+  for (const auto& [len, k] : greedyBasis(shortestLinked(res))) lengths.push_back(len);
   return lengths;
 }
 }  // namespace
