@@ -37,6 +37,12 @@ if(ROPECAGE_SANITIZE OR ROPECAGE_FUZZ)
   if(ROPECAGE_FUZZ)
     list(APPEND _rc_san -fsanitize=fuzzer-no-link)
   endif()
+  # GCC leaves float-cast-overflow out of "undefined" (clang has it in): a
+  # double no integer holds, cast, is how a PLY length of 1e30 got past the
+  # GCC sanitizer run and was found by clang's fuzzing in CI (FUZZING.md, 8).
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    list(APPEND _rc_san -fsanitize=float-cast-overflow -fno-sanitize-recover=float-cast-overflow)
+  endif()
   # Under ASan, Eigen's Memory.h turns EIGEN_MALLOC_ALREADY_ALIGNED off and
   # uses its "handmade" aligned malloc, while the prebuilt PCL (not
   # instrumented) uses plain malloc: a pcl::PointCloud allocated on one side

@@ -24,7 +24,14 @@ namespace ropecage::fuzz {
 /// readers under test take paths), in /dev/shm when there is one.
 inline std::string writeInput(const std::uint8_t* data, std::size_t size, const std::string& ext) {
   static const std::string dir = access("/dev/shm", W_OK) == 0 ? "/dev/shm" : "/tmp";
-  const std::string path = dir + "/ropecage-fuzz-" + std::to_string(getpid()) + ext;
+  // The pid zero-padded: the path's length (it is in every error message)
+  // must not change with the process, or neither must the coverage.
+  static const std::string stem = [] {
+    char pid[16];
+    std::snprintf(pid, sizeof pid, "%010ld", static_cast<long>(getpid()));
+    return dir + "/ropecage-fuzz-" + pid;
+  }();
+  const std::string path = stem + ext;
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
   return path;

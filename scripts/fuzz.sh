@@ -11,9 +11,8 @@
 #                  mesh/depth_png/pcd need core and sensing built with clang, yaml every library the
 #                  tools' YAML readers live in; a pcd finding is a crash a user's file can cause through
 #                  PCL's parser, so it fails CI like any other)
-#   FUZZ_SEED      libFuzzer's -seed (default 1: CI runs are reproducible — the same commit on a machine
-#                  like CI's explores the same inputs, so a run checked by hand before a submission is the
-#                  run CI does, and a CI finding replays here with the same seed; 0 = a random seed, for
+#   FUZZ_SEED      libFuzzer's -seed (default 1: a fixed seed, though it does not make two runs explore the
+#                  same inputs — coverage depends on addresses, see FUZZING.md; 0 = a random seed, for
 #                  exploration by hand, whose findings join fuzz/regress/ and FUZZING.md)
 #   JOBS           build jobs (default 2)
 set -euo pipefail

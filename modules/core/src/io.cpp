@@ -25,6 +25,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -133,9 +134,20 @@ class LineReader {
 std::string nonFinite(long long vertex) {
   return "vertex " + std::to_string(vertex) + " has a non-finite coordinate";
 }
+std::string outOfRange(long long face, const std::string& vertex, long long nv) {
+  return "face " + std::to_string(face) + " refers to vertex " + vertex + " but the file has " + std::to_string(nv) +
+         " vertices";
+}
 std::string outOfRange(long long face, long long vertex, long long nv) {
-  return "face " + std::to_string(face) + " refers to vertex " + std::to_string(vertex) + " but the file has " +
-         std::to_string(nv) + " vertices";
+  return outOfRange(face, std::to_string(vertex), nv);
+}
+/// A whole-number index read as a double (PLY): as an integer when it is
+/// one a long long holds, else as %g (casting it would be undefined).
+std::string indexText(double v) {
+  if (std::abs(v) < 9.2e18) return std::to_string(static_cast<long long>(v));
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
 }
 std::string tooFewCorners(long long face, long long corners) {
   return "face " + std::to_string(face) + " has " + std::to_string(corners) +
@@ -593,14 +605,16 @@ void parsePLY(const std::string& path, const std::string& data, std::vector<Vec3
           continue;
         }
         if (!readValue(p.count_code, v, parsed)) truncated();
-        if (!parsed || v < 0 || v != std::floor(v))
+        if (!parsed || !(v >= 0) || v != std::floor(v))
           fail(path, "invalid list length in element '" + e.name + "' " + std::to_string(i));
         const bool indices = is_face && p.role == 3;
-        const long long n = static_cast<long long>(v);
         // Values left: at most one per two bytes in ASCII (a digit and a separator).
         const std::size_t avail =
             ascii ? static_cast<std::size_t>(end - cur) / 2 + 1 : bin.remaining() / kPlySize[p.type_code];
-        if (static_cast<unsigned long long>(n) > avail) truncated();
+        // Compared as doubles first: an ASCII or float length can be 1e30,
+        // which no integer type holds.
+        if (v > static_cast<double>(avail)) truncated();
+        const long long n = static_cast<long long>(v);
         if (indices && n < 3) fail(path, tooFewCorners(i, n));
         for (long long c = 0; c < n; ++c) {
           if (!indices && !ascii) {
@@ -611,7 +625,7 @@ void parsePLY(const std::string& path, const std::string& data, std::vector<Vec3
           if (!indices) continue;
           if (!parsed || v != std::floor(v))
             fail(path, "cannot parse vertex index of face " + std::to_string(i));
-          if (v < 0 || v >= static_cast<double>(nv)) fail(path, outOfRange(i, static_cast<long long>(v), nv));
+          if (v < 0 || v >= static_cast<double>(nv)) fail(path, outOfRange(i, indexText(v), nv));
           polys.index.push_back(static_cast<std::size_t>(v));
         }
         if (indices) polys.start.push_back(polys.index.size());

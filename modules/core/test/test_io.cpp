@@ -317,6 +317,40 @@ TEST(LoadMeshErrors, TruncatedFilesAndHugeCountsDoNotAllocate) {
   expectLoadError(writeFile("binary.off", "OFF BINARY\n"), "binary OFF is not supported");
 }
 
+// PLY values are read as doubles: a list length or an index no integer type
+// holds must be an error, not a cast (fuzz finding 8, CI at stop 24).
+TEST(LoadMeshErrors, PlyNumbersNoIntegerHolds) {
+  const std::string head =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n";
+  for (const std::string n : {"1e30", "inf", "1e400"}) {
+    SCOPED_TRACE(n);
+    expectLoadError(writeFile("long_list.ply", head + n + " 0 1 2\n"), "file ends inside element 'face' 0 of 1");
+  }
+  for (const std::string n : {"nan", "-inf", "-1e30", "2.5"}) {
+    SCOPED_TRACE(n);
+    expectLoadError(writeFile("bad_list.ply", head + n + " 0 1 2\n"), "invalid list length in element 'face' 0");
+  }
+  expectLoadError(writeFile("big_index.ply", head + "3 0 1 1e30\n"),
+                  "face 0 refers to vertex 1e+30 but the file has 3 vertices");
+  expectLoadError(writeFile("inf_index.ply", head + "3 0 1 inf\n"),
+                  "face 0 refers to vertex inf but the file has 3 vertices");
+  expectLoadError(writeFile("neg_index.ply", head + "3 0 -1e30 1\n"),
+                  "face 0 refers to vertex -1e+30 but the file has 3 vertices");
+  expectLoadError(writeFile("nan_index.ply", head + "3 0 nan 1\n"), "cannot parse vertex index of face 0");
+  {  // binary, with a float list length
+    std::string data = "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                       "property float z\nelement face 1\nproperty list float int vertex_indices\nend_header\n";
+    const float v[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    data.append(reinterpret_cast<const char*>(v), sizeof(v));
+    const float n = 1e30f;
+    const std::int32_t idx[3] = {0, 1, 2};
+    data.append(reinterpret_cast<const char*>(&n), sizeof(n));
+    data.append(reinterpret_cast<const char*>(idx), sizeof(idx));
+    expectLoadError(writeFile("long_list_binary.ply", data), "file ends inside element 'face' 0 of 1");
+  }
+}
+
 TEST(LoadMeshErrors, NonFiniteCoordinates) {
   const std::string faces = "3 0 1 2\n3 0 1 3\n3 1 2 3\n3 0 2 3\n";
   for (const std::string bad : {"nan", "inf", "-inf", "1e400"}) {
