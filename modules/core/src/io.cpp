@@ -72,7 +72,7 @@ bool parseDouble(const std::string& tok, double& x) {
   const char* b = tok.c_str();
   char* e = nullptr;
   x = std::strtod(b, &e);  // overflow gives ±inf, caught as non-finite by the caller
-  return e != b && *e == '\0';
+  return e == b + tok.size();  // the whole token: a NUL inside ends strtod, not the token
 }
 
 bool parseInt(const std::string& tok, long long& v) {
@@ -81,7 +81,7 @@ bool parseInt(const std::string& tok, long long& v) {
   char* e = nullptr;
   errno = 0;
   v = std::strtoll(b, &e, 10);
-  return e != b && *e == '\0' && errno != ERANGE;
+  return e == b + tok.size() && errno != ERANGE;
 }
 
 std::vector<std::string> splitTokens(const std::string& line) {
@@ -897,11 +897,15 @@ LoadedMesh loadMesh(const std::string& path, const LoadOptions& options) {
     if (!pts[i].allFinite()) fail(path, nonFinite(static_cast<long long>(i)));
   soup.points = std::move(pts);
   if (nv > std::numeric_limits<int>::max() / 4) fail(path, "too many vertices");
+  // Every polygon has 3 corners or more before the size is taken (a reader
+  // that returned fewer made the count below wrap round: fuzz finding 9).
+  for (std::size_t f = 0; f < polys.size(); ++f)
+    if (polys.start[f + 1] - polys.start[f] < 3)
+      fail(path, tooFewCorners(static_cast<long long>(f), static_cast<long long>(polys.start[f + 1] - polys.start[f])));
   soup.triangles.reserve(polys.index.size() - 2 * polys.size());
   for (std::size_t f = 0; f < polys.size(); ++f) {
     const std::size_t* poly = polys.index.data() + polys.start[f];
     const std::size_t n = polys.start[f + 1] - polys.start[f];
-    if (n < 3) fail(path, tooFewCorners(static_cast<long long>(f), static_cast<long long>(n)));
     for (std::size_t k = 0; k < n; ++k)
       if (poly[k] >= static_cast<std::size_t>(nv))
         fail(path, outOfRange(static_cast<long long>(f), static_cast<long long>(poly[k]), nv));

@@ -317,6 +317,22 @@ TEST(LoadMeshErrors, TruncatedFilesAndHugeCountsDoNotAllocate) {
   expectLoadError(writeFile("binary.off", "OFF BINARY\n"), "binary OFF is not supported");
 }
 
+// A NUL byte inside a token ends strtod/strtoll, not the token: "1\\0 3"
+// was read as the index 1 by the OBJ check while CGAL's reader made a
+// 1-corner face of it, whose triangle count then wrapped round (an internal
+// error, exit 1; fuzz finding 9).
+TEST(LoadMeshErrors, NulInsideANumber) {
+  using namespace std::string_literals;
+  expectLoadError(writeFile("nul_index.obj", "v 0 0 0\nv 1 0 0\nv 0 0 1\nv 0 0 1\nf 1\0\0 3 4\n"s),
+                  "face 0 (line 5): cannot parse vertex index");
+  expectLoadError(writeFile("nul_coord.obj", "v 0 0 0\nv 1\0 0 0\nv 0 0 1\nf 1 2 3\n"s),
+                  "vertex 2 (line 2): cannot parse 3 coordinates");
+  expectLoadError(writeFile("nul_coord.stl",
+                            "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1\0 0 0\nvertex 0 1 0\n"
+                            "endloop\nendfacet\nendsolid t\n"s),
+                  "vertex 1: cannot parse 3 coordinates");
+}
+
 // PLY values are read as doubles: a list length or an index no integer type
 // holds must be an error, not a cast (fuzz finding 8, CI at stop 24).
 TEST(LoadMeshErrors, PlyNumbersNoIntegerHolds) {

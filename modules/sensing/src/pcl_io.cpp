@@ -64,12 +64,20 @@ bool parseUnsigned(const std::string& t, unsigned long long& v) {
 constexpr unsigned long long kMaxCount = 1ull << 24;
 constexpr unsigned long long kMaxPoints = 1ull << 32;
 
+/// A token as a message shows it: at most 20 bytes, the unprintable ones as '?'.
+std::string shown(const std::string& t) {
+  std::string out = t.substr(0, 20);
+  for (char& c : out)
+    if (static_cast<unsigned char>(c) < 32 || static_cast<unsigned char>(c) >= 127) c = '?';
+  return out + (t.size() > 20 ? "..." : "");
+}
+
 bool parseNumber(const std::string& t) {
   if (t == "nan" || t == "NaN" || t == "NAN" || t == "-nan") return true;
   const char* begin = t.c_str();
   char* end = nullptr;
   std::strtod(begin, &end);
-  return end != begin && *end == '\0';
+  return end != begin && end == begin + t.size();  // the whole token: a NUL inside ends strtod, not the token
 }
 
 /// Checks a PCD file's header and data size before PCL reads it: PCL
@@ -259,7 +267,7 @@ void checkPcd(const std::string& path) {
       if (tok.size() != values)
         bad(line_no, std::to_string(tok.size()) + " values, the header declares " + std::to_string(values));
       for (const auto& t : tok)
-        if (!parseNumber(t)) bad(line_no, "'" + (t.size() > 20 ? t.substr(0, 20) + "..." : t) + "' is not a number");
+        if (!parseNumber(t)) bad(line_no, "'" + shown(t) + "' is not a number");
       ++seen;
     }
     if (seen < points)
@@ -336,7 +344,7 @@ void checkPly(const std::string& path) {
     std::string t;
     auto next = [&](const std::string& element) {
       if (!(data >> t)) bad("data ends inside element '" + element + "'");
-      if (!parseNumber(t)) bad("'" + (t.size() > 20 ? t.substr(0, 20) + "..." : t) + "' in element '" + element + "' is not a number");
+      if (!parseNumber(t)) bad("'" + shown(t) + "' in element '" + element + "' is not a number");
       return std::strtod(t.c_str(), nullptr);
     };
     for (const auto& e : elements)

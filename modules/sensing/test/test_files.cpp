@@ -186,6 +186,9 @@ TEST(ImportCloud, CorruptPcdNamesTheFile) {
       {"truncated_data.pcd", mug.substr(0, mug.size() / 2), "values, the header declares 6"},
       {"missing_points.pcd", mug.substr(0, mug.rfind('\n', mug.size() - 2) + 1), "ASCII data holds 4381 points, the header declares 4382"},
       {"not_a_number.pcd", std::string(kPcdHeader) + "POINTS 3\nDATA ascii\n0 0 1\n1 zero 1\n0 1 1\n", "'zero' is not a number"},
+      // A NUL inside a value ends strtod, not the value (fuzz finding 9's cause, in the mesh readers).
+      {"nul_in_number.pcd", std::string(kPcdHeader) + "POINTS 3\nDATA ascii\n0 0 1\n1" + std::string(1, '\0') + "5 0 1\n0 1 1\n",
+       "line 12: '1?5' is not a number"},
       {"width_mismatch.pcd", std::string(kPcdHeader) + "POINTS 4\nDATA ascii\n0 0 1\n1 0 1\n0 1 1\n0 0 0\n", "POINTS = 4"},
       {"truncated_binary.pcd", binary_header + std::string(20, '\0'), "binary data holds 20 bytes, the header needs 36"},
       {"bad_type.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F Q F\nCOUNT 1 1 1\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n", "TYPE 'Q'"},
