@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <sstream>
 
 #include <spdlog/spdlog.h>
@@ -96,6 +97,7 @@ void checkPcd(const std::string& path) {
   unsigned long long width = 0, height = 1, points = 0;
   bool have_width = false, have_points = false, have_size = false, have_type = false, have_count = false;
   std::string data;
+  std::map<std::string, int> first_line;  // header key -> the line that gave it
   while (pos < bytes.size() && data.empty()) {
     size_t end = bytes.find('\n', pos);
     if (end == std::string::npos) end = bytes.size();
@@ -114,6 +116,16 @@ void checkPcd(const std::string& path) {
     if (tok.empty() || tok[0][0] == '#') continue;
     const std::string& key = tok[0];
     const std::vector<std::string> args(tok.begin() + 1, tok.end());
+    // PCL acts on every header line as it comes: a POINTS line resizes the
+    // cloud's data to POINTS × the point's bytes at once, so a header with
+    // "POINTS 1999999999" and then "POINTS 4" passed the checks below (they
+    // see the last) and made PCL take 24 GB (found by fuzz_pcd). A key given
+    // twice is rejected.
+    {
+      const auto first = first_line.find(key);
+      if (first != first_line.end()) bad(line_no, key + " given twice (first on line " + std::to_string(first->second) + ")");
+      first_line.emplace(key, line_no);
+    }
     auto count_list = [&](std::vector<unsigned long long>& out) {
       out.clear();
       for (const auto& a : args) {

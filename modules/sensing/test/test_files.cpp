@@ -189,6 +189,9 @@ TEST(ImportCloud, CorruptPcdNamesTheFile) {
       // A NUL inside a value ends strtod, not the value (fuzz finding 9's cause, in the mesh readers).
       {"nul_in_number.pcd", std::string(kPcdHeader) + "POINTS 3\nDATA ascii\n0 0 1\n1" + std::string(1, '\0') + "5 0 1\n0 1 1\n",
        "line 12: '1?5' is not a number"},
+      // PCL resizes the data at each POINTS line: the first asked for 24 GB (fuzz finding 10).
+      {"points_twice.pcd", std::string(kPcdHeader) + "POINTS 1999999999\nPOINTS 3\nDATA binary\n" + std::string(36, '\0'),
+       "line 10: POINTS given twice (first on line 9)"},
       {"width_mismatch.pcd", std::string(kPcdHeader) + "POINTS 4\nDATA ascii\n0 0 1\n1 0 1\n0 1 1\n0 0 0\n", "POINTS = 4"},
       {"truncated_binary.pcd", binary_header + std::string(20, '\0'), "binary data holds 20 bytes, the header needs 36"},
       {"bad_type.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F Q F\nCOUNT 1 1 1\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n", "TYPE 'Q'"},
