@@ -415,7 +415,10 @@ ReconstructionResult reconstructFromCloud(const sensing::CloudResult& c, const R
     const int fit = static_cast<int>(std::ceil(std::log2(std::max(2.0, 1.1 * diag / (o.poisson_cell_spacing * c.mean_spacing)))));
     const int d = std::max(std::min(depth, 5), std::min(depth, fit));
     if (d < depth) {
-      first.backend_options = o.backend_options ? YAML::Clone(o.backend_options) : YAML::Node(YAML::NodeType::Map);
+      // reset, not `=`: assigning to a copy of a YAML::Node writes through to
+      // the node it shares, so `=` here changed the caller's depth (for the
+      // next objects of a scene) and raced when two threads did it.
+      first.backend_options.reset(o.backend_options ? YAML::Clone(o.backend_options) : YAML::Node(YAML::NodeType::Map));
       first.backend_options["depth"] = d;
       depth = d;
     }
@@ -449,7 +452,8 @@ ReconstructionResult reconstructFromCloud(const sensing::CloudResult& c, const R
   // Still too many: coarser octrees.
   for (int k = 0; k < o.topology_retries && depth > 4 && r.quality.genus > c.see_through_holes; ++k) {
     ReconstructOptions coarser = first;
-    coarser.backend_options = first.backend_options ? YAML::Clone(first.backend_options) : YAML::Node(YAML::NodeType::Map);
+    coarser.backend_options.reset(first.backend_options ? YAML::Clone(first.backend_options)
+                                                        : YAML::Node(YAML::NodeType::Map));  // reset: see above
     coarser.backend_options["depth"] = --depth;
     ReconstructionResult t = reconstructOnce(c, coarser);
     if (t.ok && t.quality.genus < r.quality.genus) {
@@ -504,13 +508,19 @@ SceneReconstruction reconstructObjects(sensing::CloudResult cloud, const Reconst
   for (int k = 0; k < n; ++k) s.objects[k].error = "not reconstructed (not selected)";
   if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   threads = std::max(1, std::min(threads, static_cast<int>(todo.size())));
+  // Each worker reads its own copy of the back-end's YAML, made here: yaml-cpp
+  // writes even when a const node is read (a null node creates its node on
+  // the first lookup), so one node shared by two workers was a data race
+  // (a use-after-free under ASan, in the milk scene).
+  std::vector<ReconstructOptions> own(threads, o);
+  for (auto& w : own) w.backend_options.reset(YAML::Clone(o.backend_options));
   std::atomic<int> next{0};
-  auto work = [&] {
+  auto work = [&](int t) {
     for (int j = next++; j < static_cast<int>(todo.size()); j = next++) {
       const int k = todo[j];
       if (k < 0 || k >= n) continue;
       try {
-        s.objects[k] = reconstructFromCloud(objectCloudResult(s.cloud, k), o);
+        s.objects[k] = reconstructFromCloud(objectCloudResult(s.cloud, k), own[t]);
       } catch (const std::exception& e) {
         s.objects[k] = ReconstructionResult{};
         s.objects[k].error = std::string("internal error: ") + e.what();
@@ -518,8 +528,8 @@ SceneReconstruction reconstructObjects(sensing::CloudResult cloud, const Reconst
     }
   };
   std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work, t);
+  work(0);
   for (auto& t : pool) t.join();
   s.timings.add("objects", sw.elapsedMs());
   return s;

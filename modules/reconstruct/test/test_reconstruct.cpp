@@ -316,3 +316,30 @@ TEST(ReconstructDeterminism, TheSameViewsGiveTheSameMesh) {
     EXPECT_EQ(a.mesh.triangles, b.mesh.triangles) << backend;
   }
 }
+
+// A small, sparse object gets a shallower octree than configured; the options
+// it was given must not change. (Assigning a YAML::Node to a copy writes into
+// the node the copy shares: the object's depth became the configured depth of
+// the scene's next objects, and two threads doing it raced.)
+TEST(ReconstructFromCloud, AShallowerOctreeLeavesTheCallersOptionsAlone) {
+  sensing::CloudResult c;
+  const int n = 3000;
+  const double golden = M_PI * (3 - std::sqrt(5.0));
+  for (int i = 0; i < n; ++i) {  // a 5 cm sphere, outward normals
+    const double z = 1 - 2 * (i + 0.5) / n, rho = std::sqrt(1 - z * z);
+    const Vec3 u(rho * std::cos(golden * i), rho * std::sin(golden * i), z);
+    c.points.push_back(0.05 * u + Vec3(0, 0, 0.05));
+    c.normals.push_back(u);
+  }
+  c.mean_spacing = 0.01;  // claimed sparse: 1.1 × 0.17 m / (2 × 1 cm) asks for depth 4, at least 5
+  c.see_through_holes = 0;
+  c.ok = true;
+  c.status = "ok";
+  reconstruct::ReconstructOptions o;
+  o.complete.mode = "none";
+  o.backend_options = YAML::Load("{depth: 8}");
+  const auto r = reconstruct::reconstructFromCloud(c, o);
+  ASSERT_TRUE(r.ok) << r.error << " / " << r.status;
+  EXPECT_EQ(r.quality.octree_depth, 5) << r.status;
+  EXPECT_EQ(o.backend_options["depth"].as<int>(), 8);
+}
