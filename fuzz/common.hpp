@@ -24,8 +24,8 @@ namespace ropecage::fuzz {
 /// readers under test take paths), in /dev/shm when there is one.
 inline std::string writeInput(const std::uint8_t* data, std::size_t size, const std::string& ext) {
   static const std::string dir = access("/dev/shm", W_OK) == 0 ? "/dev/shm" : "/tmp";
-  // The pid zero-padded: the path's length (it is in every error message)
-  // must not change with the process, or neither must the coverage.
+  // The pid zero-padded: the path is in every error message, and its length
+  // must not change from one process to the next, or the coverage does.
   static const std::string stem = [] {
     char pid[16];
     std::snprintf(pid, sizeof pid, "%010ld", static_cast<long>(getpid()));
