@@ -317,7 +317,7 @@ TEST(LoadMeshErrors, TruncatedFilesAndHugeCountsDoNotAllocate) {
   expectLoadError(writeFile("binary.off", "OFF BINARY\n"), "binary OFF is not supported");
 }
 
-// A NUL byte inside a token ends strtod/strtoll, not the token: "1\\0 3"
+// A NUL byte inside a token ends strtod/strtoll, not the token: "1\0 3"
 // was read as the index 1 by the OBJ check while CGAL's reader made a
 // 1-corner face of it, whose triangle count then wrapped round (an internal
 // error, exit 1; fuzz finding 9).
