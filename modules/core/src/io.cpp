@@ -54,18 +54,7 @@ std::string lowerExtension(const std::string& path) {
 }
 
 /// A token safe to quote in a message (non-printable bytes replaced, length capped).
-std::string quote(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (out.size() >= 24) {
-      out += "...";
-      break;
-    }
-    const unsigned char u = static_cast<unsigned char>(c);
-    out += (u >= 32 && u < 127) ? c : '?';
-  }
-  return "'" + out + "'";
-}
+std::string quote(const std::string& s) { return "'" + printable(s, 24) + "'"; }
 
 bool parseDouble(const std::string& tok, double& x) {
   if (tok.empty()) return false;
@@ -840,6 +829,13 @@ std::string readWholeFile(const std::string& path) {
 }
 
 }  // namespace
+
+std::string printable(const std::string& token, std::size_t max_bytes) {
+  std::string out = token.substr(0, max_bytes);
+  for (char& c : out)
+    if (static_cast<unsigned char>(c) < 32 || static_cast<unsigned char>(c) >= 127) c = '?';
+  return token.size() > max_bytes ? out + "..." : out;
+}
 
 LoadedMesh loadMesh(const std::string& path, const LoadOptions& options) {
   const std::string ext = lowerExtension(path);

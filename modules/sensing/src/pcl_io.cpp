@@ -19,6 +19,7 @@
 #include <pcl/io/ply_io.h>
 #include <pcl/point_types.h>
 
+#include "ropecage/core/io.hpp"
 #include "ropecage/sensing/pcd.hpp"
 #include "ropecage/sensing/ply_cloud.hpp"
 
@@ -64,14 +65,6 @@ bool parseUnsigned(const std::string& t, unsigned long long& v) {
 // 2^32 points are not a depth cloud (and would allocate gigabytes).
 constexpr unsigned long long kMaxCount = 1ull << 24;
 constexpr unsigned long long kMaxPoints = 1ull << 32;
-
-/// A token as a message shows it: at most 20 bytes, the unprintable ones as '?'.
-std::string shown(const std::string& t) {
-  std::string out = t.substr(0, 20);
-  for (char& c : out)
-    if (static_cast<unsigned char>(c) < 32 || static_cast<unsigned char>(c) >= 127) c = '?';
-  return out + (t.size() > 20 ? "..." : "");
-}
 
 bool parseNumber(const std::string& t) {
   if (t == "nan" || t == "NaN" || t == "NAN" || t == "-nan") return true;
@@ -279,7 +272,7 @@ void checkPcd(const std::string& path) {
       if (tok.size() != values)
         bad(line_no, std::to_string(tok.size()) + " values, the header declares " + std::to_string(values));
       for (const auto& t : tok)
-        if (!parseNumber(t)) bad(line_no, "'" + shown(t) + "' is not a number");
+        if (!parseNumber(t)) bad(line_no, "'" + core::printable(t, 20) + "' is not a number");
       ++seen;
     }
     if (seen < points)
@@ -356,7 +349,7 @@ void checkPly(const std::string& path) {
     std::string t;
     auto next = [&](const std::string& element) {
       if (!(data >> t)) bad("data ends inside element '" + element + "'");
-      if (!parseNumber(t)) bad("'" + shown(t) + "' in element '" + element + "' is not a number");
+      if (!parseNumber(t)) bad("'" + core::printable(t, 20) + "' in element '" + element + "' is not a number");
       return std::strtod(t.c_str(), nullptr);
     };
     for (const auto& e : elements)

@@ -2,6 +2,7 @@
 // I/O, with checks on every value and welding of duplicate vertices.
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,11 @@ struct LoadedMesh {
   bool indices_changed = false;  ///< true when vertex_map is not the identity
   int welded_vertices = 0;       ///< file vertices merged into another one
 };
+
+/// A token of a file as an error message shows it: its first `max_bytes`
+/// bytes, each unprintable one (control or non-ASCII) as '?', and "..." when
+/// there was more. Shared by the mesh readers and the cloud pre-checks.
+std::string printable(const std::string& token, std::size_t max_bytes);
 
 /// Loads a mesh file. Throws InputError with the file name and the problem:
 /// missing/unreadable file, unknown extension, empty file, unparsable content,
