@@ -54,6 +54,7 @@ if(ROPECAGE_BUILD_LCM)
 endif()
 ropecage_fuzz_harness(mesh LIGHT SOURCES fuzz_mesh.cpp LINK ropecage::core)
 ropecage_fuzz_harness(pcd LIGHT SOURCES fuzz_pcd.cpp LINK ropecage::sensing)
+ropecage_fuzz_harness(ply_cloud LIGHT SOURCES fuzz_ply_cloud.cpp LINK ropecage::sensing)
 ropecage_fuzz_harness(depth_png LIGHT SOURCES fuzz_depth_png.cpp LINK ropecage::sensing)
 
 # Writes the regression corpus's generated entries (make_regress.cpp says

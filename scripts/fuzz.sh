@@ -7,9 +7,9 @@
 # 1 when any harness found a crash, a leak, a sanitizer report or an
 # uncaught exception (the input is kept in $FUZZ_BUILD_DIR/artifacts/<name>/).
 #   FUZZ_SECONDS   seconds per harness (default 25)
-#   FUZZ_TARGETS   harness names (default and "all": every LCM type, the log, mesh, depth_png, pcd, yaml —
-#                  mesh/depth_png/pcd need core and sensing built with clang, yaml every library the
-#                  tools' YAML readers live in; a pcd finding is a crash a user's file can cause through
+#   FUZZ_TARGETS   harness names (default and "all": every LCM type, the log, mesh, depth_png, pcd, ply_cloud, yaml —
+#                  mesh/depth_png/pcd/ply_cloud need core and sensing built with clang, yaml every library the
+#                  tools' YAML readers live in; a pcd or ply_cloud finding is a crash a user's file can cause through
 #                  PCL's parser, so it fails CI like any other)
 #   FUZZ_SEED      libFuzzer's -seed (default 1: a fixed seed, though it does not make two runs explore the
 #                  same inputs — coverage depends on addresses, see FUZZING.md; 0 = a random seed, for
@@ -22,7 +22,7 @@ SECONDS_EACH="${FUZZ_SECONDS:-25}"
 LCM_TYPES="header_t pose_t depth_frame_t point_cloud_t mesh_t ring_t ring_set_t grasp_t grasp_set_t stage_status_t"
 LIGHT=""
 for t in $LCM_TYPES; do LIGHT="$LIGHT lcm_$t"; done
-LIGHT="$LIGHT log mesh depth_png pcd yaml"
+LIGHT="$LIGHT log mesh depth_png pcd ply_cloud yaml"
 TARGETS="${FUZZ_TARGETS:-$LIGHT}"
 [ "$TARGETS" = "all" ] && TARGETS="$LIGHT"
 command -v clang++ >/dev/null || { echo "fuzz.sh: clang++ not found (scripts/install-deps.sh installs clang)" >&2; exit 2; }

@@ -6,7 +6,7 @@
 # (-fno-sanitize-recover, halt_on_error).
 #   default ("ci")  test_core test_topology test_rings test_grasp test_sensing test_transport
 #                   test_wire test_reconstruct test_pipeline test_report and the replays of
-#                   every LCM type, the log framing, the mesh, PCD, depth PNG and YAML readers
+#                   every LCM type, the log framing, the mesh, PCD, PLY cloud, depth PNG and YAML readers
 #                   (15–20 min cold on 2 cores; FUZZING.md). Left out: the tools and their
 #                   shell tests (FUZZING.md says why).
 #   SAN_TARGETS=full  builds and runs everything (~25 min cold on 2 cores)
@@ -37,7 +37,7 @@ else
   # what is built and what is run.
   binaries="test_core test_topology test_rings test_grasp test_sensing test_transport test_wire"
   binaries="$binaries test_reconstruct test_pipeline test_report"
-  binaries="$binaries replay_log replay_mesh replay_pcd replay_depth_png replay_yaml"
+  binaries="$binaries replay_log replay_mesh replay_pcd replay_ply_cloud replay_depth_png replay_yaml"
   for t in header_t pose_t depth_frame_t point_cloud_t mesh_t ring_t ring_set_t grasp_t grasp_set_t stage_status_t; do
     binaries="$binaries replay_lcm_$t"
   done

@@ -288,13 +288,28 @@ void checkPly(const std::string& path) {
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   auto bad = [&](const std::string& why) { throw InputError(path + ": corrupt PLY file (" + why + ")"); };
   if (bytes.compare(0, 4, "ply\n") != 0 && bytes.compare(0, 5, "ply\r\n") != 0) bad("does not start with 'ply'");
-  const size_t header_end = bytes.find("end_header");
+  // The header ends where PCL's parser ends it: at the first line whose first
+  // word is end_header (not at the first "end_header" anywhere: a property
+  // named "xend_header" once made this check read PCL's header lines as data).
+  size_t header_end = std::string::npos, body = 0;
+  for (size_t at = 0; at < bytes.size();) {
+    size_t eol = bytes.find('\n', at);
+    if (eol == std::string::npos) eol = bytes.size();
+    const auto tok = tokens(bytes.substr(at, eol - at));
+    if (!tok.empty() && tok[0] == "end_header") {
+      header_end = at;
+      body = std::min(eol + 1, bytes.size());
+      break;
+    }
+    at = eol + 1;
+  }
   if (header_end == std::string::npos) bad("no end_header: not a PLY file, or the header is truncated");
-  size_t body = bytes.find('\n', header_end);
-  body = body == std::string::npos ? bytes.size() : body + 1;
   struct Property {
     bool list = false;
-    int size = 0;  // bytes of a scalar (or of the list's items)
+    int size = 0;         // bytes of a scalar (or of the list's items)
+    int count_size = 0;   // bytes of a list's length
+    bool count_signed = false;
+    std::string name, type;  // type: the scalar's (or the list items')
   };
   struct Element {
     std::string name;
@@ -311,39 +326,96 @@ void checkPly(const std::string& path) {
   };
   std::vector<Element> elements;
   std::string format;
+  unsigned long long cols = 0, rows = 0;  // obj_info num_cols / num_rows, 0 not given
   std::istringstream header(bytes.substr(0, header_end));
   std::string line;
   while (std::getline(header, line)) {
     for (unsigned char c : line)
       if (c < 32 && c != '\t' && c != '\r') bad("binary bytes in the header");
     const auto tok = tokens(line);
-    if (tok.empty() || tok[0] == "ply" || tok[0] == "comment" || tok[0] == "obj_info") continue;
+    if (tok.empty() || tok[0] == "ply" || tok[0] == "comment") continue;
+    if (tok[0] == "obj_info") {  // PCL takes the cloud's width and height from these two
+      if (tok.size() >= 3 && (tok[1] == "num_cols" || tok[1] == "num_rows")) {
+        unsigned long long v = 0;
+        if (!parseUnsigned(tok[2], v) || v == 0 || v > 0x7FFFFFFFull)  // PCL reads them with atoi
+          bad("obj_info " + tok[1] + " '" + core::printable(tok[2], 20) + "' is not a positive integer below 2^31");
+        (tok[1] == "num_cols" ? cols : rows) = v;
+      }
+      continue;
+    }
     if (tok[0] == "format") {
       if (tok.size() < 2) bad("format line without a format");
       format = tok[1];
     } else if (tok[0] == "element") {
       unsigned long long n = 0;
       if (tok.size() != 3 || !parseUnsigned(tok[2], n)) bad("bad element line '" + line + "'");
+      for (const auto& e : elements)
+        if (e.name == tok[1]) bad("element '" + tok[1] + "' given twice");
+      if (tok[1] == "range_grid") bad("range_grid elements are not supported");
       elements.push_back({tok[1], n, {}});
     } else if (tok[0] == "property") {
       if (elements.empty()) bad("property before any element");
       Property p;
       if (tok.size() == 5 && tok[1] == "list") {
-        type_size(tok[2]);
+        p.count_size = type_size(tok[2]);
+        if (tok[2] == "float" || tok[2] == "float32" || tok[2] == "double" || tok[2] == "float64")
+          bad("list length of type '" + tok[2] + "' (an integer type expected)");
+        p.count_signed = tok[2] == "char" || tok[2] == "int8" || tok[2] == "short" || tok[2] == "int16" ||
+                         tok[2] == "int" || tok[2] == "int32";
         p.list = true;
         p.size = type_size(tok[3]);
+        p.type = tok[3];
       } else if (tok.size() == 3) {
         p.size = type_size(tok[1]);
+        p.type = tok[1];
       } else {
         bad("bad property line '" + line + "'");
       }
-      elements.back().props.push_back(p);
+      p.name = tok.back();
+      Element& e = elements.back();
+      for (const auto& q : e.props)
+        if (q.name == p.name) bad("property '" + p.name + "' given twice in element '" + e.name + "'");
+      if (p.list && e.name == "vertex")
+        bad("list property '" + p.name + "' in element 'vertex' (a cloud's vertices have scalar properties only)");
+      e.props.push_back(p);
     } else {
       bad("unknown header line '" + (line.size() > 40 ? line.substr(0, 40) + "..." : line) + "'");
     }
   }
   if (format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian")
     bad("format must be ascii, binary_little_endian or binary_big_endian");
+  // What PCL's PLY reader asserts on (Debian builds it with assertions on,
+  // so a user's file aborts the process) or sizes the cloud from.
+  for (const auto& e : elements) {
+    if (e.name != "vertex") continue;
+    // uchar colour: PCL packs red, green and blue into one field made at
+    // red and filled at blue; any other layout writes outside the point.
+    auto channel = [](const Property& p) {
+      if (p.type != "uchar" && p.type != "uint8") return -1;
+      if (p.name == "red" || p.name == "diffuse_red") return 0;
+      if (p.name == "green" || p.name == "diffuse_green") return 1;
+      if (p.name == "blue" || p.name == "diffuse_blue") return 2;
+      if (p.name == "alpha") return 3;
+      return -1;
+    };
+    int after_blue = -1;  // index of the property after the last complete colour
+    for (int i = 0; i < static_cast<int>(e.props.size()); ++i) {
+      const int c = channel(e.props[i]);
+      if (c < 0) continue;
+      if (c == 3) {
+        if (i != after_blue) bad("uchar property 'alpha' in element 'vertex' must come right after uchar blue");
+        continue;
+      }
+      if (c != 0 || i + 2 >= static_cast<int>(e.props.size()) || channel(e.props[i + 1]) != 1 ||
+          channel(e.props[i + 2]) != 2)
+        bad("uchar colour in element 'vertex' must be red, green and blue, side by side in that order");
+      i += 2;
+      after_blue = i + 1;
+    }
+    if (cols > 0 && rows > 0 && cols * rows != e.count)
+      bad("obj_info num_cols × num_rows = " + std::to_string(cols) + " × " + std::to_string(rows) + " but element 'vertex' has " +
+          std::to_string(e.count));
+  }
   if (format == "ascii") {
     std::istringstream data(bytes.substr(body));
     std::string t;
@@ -365,15 +437,58 @@ void checkPly(const std::string& path) {
         }
     return;
   }
-  unsigned long long need = 0;
+  // Binary: walk the elements in order. PCL sizes the cloud from the vertex
+  // count before it reads a byte, so a count the data cannot hold must be
+  // caught here even when a later element (faces) has lists: a 200-byte file
+  // claiming 2·10⁹ vertices took PCL 23 GB. A fixed-size element is one
+  // multiplication; an element with lists is walked record by record (each
+  // at least one byte, so the walk is bounded by the file).
+  const bool big = format == "binary_big_endian";
+  const unsigned long long size = bytes.size();
+  unsigned long long pos = body;
+  auto ends = [&](const Element& e, unsigned long long i) {
+    bad("binary data ends inside element '" + e.name + "', record " + std::to_string(i) + " of " +
+        std::to_string(e.count));
+  };
+  auto length_at = [&](unsigned long long at, const Property& p) -> long long {
+    unsigned long long v = 0;
+    for (int k = 0; k < p.count_size; ++k) {
+      const unsigned long long b = static_cast<unsigned char>(bytes[at + (big ? k : p.count_size - 1 - k)]);
+      v = (v << 8) | b;
+    }
+    if (p.count_signed && p.count_size < 8 && (v >> (8 * p.count_size - 1)) != 0) return -1;  // negative
+    return static_cast<long long>(v);
+  };
   for (const auto& e : elements) {
-    if (std::any_of(e.props.begin(), e.props.end(), [](const Property& p) { return p.list; })) return;  // variable size
-    unsigned long long step = 0;
-    for (const auto& p : e.props) step += p.size;
-    need += step * e.count;
+    if (e.props.empty()) {
+      if (e.count > 0) bad("element '" + e.name + "' has " + std::to_string(e.count) + " records but no property");
+      continue;
+    }
+    const bool lists = std::any_of(e.props.begin(), e.props.end(), [](const Property& p) { return p.list; });
+    if (!lists) {
+      unsigned long long step = 0;
+      for (const auto& p : e.props) step += p.size;
+      if (e.count > (size - pos) / step)  // no overflow: step ≥ 1
+        bad("binary data ends inside element '" + e.name + "' (" + std::to_string(e.count) + " records of " +
+            std::to_string(step) + " bytes; " + std::to_string(size - pos) + " bytes of data left)");
+      pos += step * e.count;
+      continue;
+    }
+    for (unsigned long long i = 0; i < e.count; ++i)
+      for (const auto& p : e.props) {
+        if (!p.list) {
+          if (size - pos < static_cast<unsigned long long>(p.size)) ends(e, i);
+          pos += p.size;
+          continue;
+        }
+        if (size - pos < static_cast<unsigned long long>(p.count_size)) ends(e, i);
+        const long long n = length_at(pos, p);
+        if (n < 0) bad("negative list length in element '" + e.name + "' " + std::to_string(i));
+        pos += p.count_size;
+        if (static_cast<unsigned long long>(n) > (size - pos) / p.size) ends(e, i);
+        pos += static_cast<unsigned long long>(n) * p.size;
+      }
   }
-  if (bytes.size() - body < need)
-    bad("binary data holds " + std::to_string(bytes.size() - body) + " bytes, the header needs " + std::to_string(need));
 }
 
 }  // namespace

@@ -5,7 +5,10 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -248,6 +251,156 @@ TEST(ImportCloud, CorruptPlyNamesTheFile) {
     const std::string path = writeFile(name, content);
     expectInputError([&] { readPlyCloud(path); }, {path, "corrupt PLY file"});
   }
+}
+
+namespace {
+
+/// A binary PLY: `vertices` records of x y z (float) and red green blue
+/// (uchar), then `faces` triangles as a list (uchar length, int indices).
+std::string binaryPly(bool big_endian, int vertex_count, const std::vector<std::array<float, 3>>& xyz,
+                      int face_count, const std::string& face_data) {
+  std::string h = std::string("ply\nformat ") + (big_endian ? "binary_big_endian" : "binary_little_endian") +
+                  " 1.0\nelement vertex " + std::to_string(vertex_count) +
+                  "\nproperty float x\nproperty float y\nproperty float z\nproperty uchar red\nproperty uchar green\n"
+                  "property uchar blue\nelement face " + std::to_string(face_count) +
+                  "\nproperty list uchar int vertex_indices\nend_header\n";
+  auto put = [&](const void* p, size_t n) {
+    std::string b(static_cast<const char*>(p), n);
+    if (big_endian) std::reverse(b.begin(), b.end());
+    h += b;
+  };
+  std::uint8_t rgb = 10;
+  for (const auto& p : xyz) {
+    for (float v : p) put(&v, 4);
+    for (int k = 0; k < 3; ++k) h += static_cast<char>(rgb++);
+  }
+  return h + face_data;
+}
+
+std::string binaryTriangle(bool big_endian, int a, int b, int c) {
+  std::string s(1, '\3');
+  for (int v : {a, b, c}) {
+    std::string w(reinterpret_cast<const char*>(&v), 4);
+    if (big_endian) std::reverse(w.begin(), w.end());
+    s += w;
+  }
+  return s;
+}
+
+}  // namespace
+
+// A binary PLY with faces (a list property) is read in either byte order.
+TEST(ImportCloud, BinaryPlyWithFacesIsRead) {
+  const std::vector<std::array<float, 3>> xyz = {{0, 0, 1}, {1, 0, 1}, {0, 1, 1}, {1, 1, 1.5f}};
+  for (bool big : {false, true}) {
+    SCOPED_TRACE(big ? "big endian" : "little endian");
+    const std::string faces = binaryTriangle(big, 0, 1, 2) + binaryTriangle(big, 1, 3, 2);
+    const View v = readPlyCloud(writeFile(big ? "faces_be.ply" : "faces_le.ply", binaryPly(big, 4, xyz, 2, faces)));
+    ASSERT_EQ(v.size(), 4);
+    EXPECT_EQ(v.points[3], Vec3(1, 1, 1.5));
+    ASSERT_EQ(v.rgb.size(), 4u);
+    EXPECT_EQ(v.rgb[0], 0x0A0B0Cu);
+  }
+}
+
+// PCL sizes the cloud from the vertex count before it reads any data; the
+// size check used to give up on files with a list property (faces), and a
+// 190-byte file claiming 1 999 999 999 vertices took PCL 23 GB and 67 s
+// (fuzz/regress/ply_cloud/found_vertex_count_with_faces_23gb.ply).
+TEST(ImportCloud, BinaryPlyCountsMustFitTheData) {
+  const std::vector<std::array<float, 3>> xyz = {{0, 0, 1}, {1, 0, 1}, {0, 1, 1}};
+  const std::string tri = binaryTriangle(false, 0, 1, 2);
+  struct Case {
+    std::string name, content, why;
+  };
+  const std::vector<Case> cases = {
+      {"vertices_beyond_data.ply", binaryPly(false, 1999999999, xyz, 1, tri),
+       "binary data ends inside element 'vertex' (1999999999 records of 15 bytes; 58 bytes of data left)"},
+      {"faces_beyond_data.ply", binaryPly(false, 3, xyz, 2, tri), "binary data ends inside element 'face', record 1 of 2"},
+      {"list_beyond_data.ply", binaryPly(false, 3, xyz, 1, std::string(1, '\xC8') + tri.substr(1)),
+       "binary data ends inside element 'face', record 0 of 1"},
+      {"float_list_length.ply",
+       "ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\n"
+       "element face 1\nproperty list float int vertex_indices\nend_header\n" + std::string(12, '\0') + tri,
+       "list length of type 'float' (an integer type expected)"},
+      {"negative_list_length.ply",
+       "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+       "element face 1\nproperty list char int vertex_indices\nend_header\n" + std::string(36, '\0') + "\xFF",
+       "negative list length in element 'face' 0"},
+      {"records_without_properties.ply",
+       "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+       "element junk 1999999999\nend_header\n" + std::string(36, '\0'),
+       "element 'junk' has 1999999999 records but no property"},
+  };
+  for (const auto& k : cases) {
+    SCOPED_TRACE(k.name);
+    const std::string path = writeFile(k.name, k.content);
+    expectInputError([&] { readPlyCloud(path); }, {path, "corrupt PLY file", k.why});
+  }
+}
+
+// Layouts PCL's PLY reader asserts on (Debian builds it with assertions:
+// the process aborts) or sizes the cloud from: rejected before PCL reads
+// them (fuzz/regress/ply_cloud/found_blue_without_red_assert.ply).
+TEST(ImportCloud, PlyLayoutsPclCannotReadAreRejected) {
+  const std::string xyz = "property float x\nproperty float y\nproperty float z\n";
+  auto ply = [](const std::string& header, const std::string& data) {
+    return "ply\nformat ascii 1.0\n" + header + "end_header\n" + data;
+  };
+  const std::string three = "0 0 1\n1 0 1\n0 1 1\n";
+  struct Case {
+    std::string name, content, why;
+  };
+  const std::string colour_order = "uchar colour in element 'vertex' must be red, green and blue, side by side in that order";
+  const std::vector<Case> cases = {
+      {"blue_alone.ply", ply("element vertex 1\n" + xyz + "property uchar blue\n", "0 0 1 5\n"), colour_order},
+      {"no_blue.ply", ply("element vertex 1\n" + xyz + "property uchar red\nproperty uchar green\n", "0 0 1 5 6\n"),
+       colour_order},
+      {"colour_apart.ply",
+       ply("element vertex 1\nproperty uchar red\n" + xyz + "property uchar green\nproperty uchar blue\n", "1 0 0 1 5 6\n"),
+       colour_order},
+      {"alpha_alone.ply", ply("element vertex 1\n" + xyz + "property uchar alpha\n", "0 0 1 5\n"),
+       "uchar property 'alpha' in element 'vertex' must come right after uchar blue"},
+      {"vertex_twice.ply", ply("element vertex 3\n" + xyz + "element vertex 1\n" + xyz, three + "0 0 2\n"),
+       "element 'vertex' given twice"},
+      {"x_twice.ply", ply("element vertex 3\n" + xyz + "property float x\n", "0 0 1 0\n1 0 1 1\n0 1 1 0\n"),
+       "property 'x' given twice in element 'vertex'"},
+      {"vertex_list.ply", ply("element vertex 3\n" + xyz + "property list uint float w\n", "0 0 1 1 7\n1 0 1 1 7\n0 1 1 5 7 7 7 7 7\n"),
+       "list property 'w' in element 'vertex' (a cloud's vertices have scalar properties only)"},
+      {"range_grid.ply", ply("element vertex 3\n" + xyz + "element range_grid 1\nproperty list uchar int vertex_indices\n",
+                             three + "1 0\n"),
+       "range_grid elements are not supported"},
+      {"grid_mismatch.ply", ply("obj_info num_cols 1\nobj_info num_rows 1\nelement vertex 3\n" + xyz, three),
+       "obj_info num_cols × num_rows = 1 × 1 but element 'vertex' has 3"},
+      {"grid_120gb.ply", ply("obj_info num_cols 100000\nobj_info num_rows 100000\nelement vertex 3\n" + xyz, three),
+       "obj_info num_cols × num_rows = 100000 × 100000 but element 'vertex' has 3"},
+      {"grid_huge.ply", ply("obj_info num_cols 99999999999\nelement vertex 3\n" + xyz, three),
+       "obj_info num_cols '99999999999' is not a positive integer below 2^31"},
+  };
+  for (const auto& k : cases) {
+    SCOPED_TRACE(k.name);
+    const std::string path = writeFile(k.name, k.content);
+    expectInputError([&] { readPlyCloud(path); }, {path, "corrupt PLY file", k.why});
+  }
+  // The header ends at a line whose first word is end_header, as in PCL's
+  // parser: a name ending in "end_header" used to end the check's header
+  // there, and PCL's 120 GB grid below was taken for binary data
+  // (fuzz/regress/ply_cloud/found_end_header_inside_a_name_oom.ply).
+  const std::string inside = writeFile(
+      "end_header_inside.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+                               "property float zend_header\nobj_info num_cols 100000\nobj_info num_rows 100000\nend_header\n" +
+                                   std::string(12, '\0'));
+  expectInputError([&] { readPlyCloud(inside); },
+                   {inside, "obj_info num_cols × num_rows = 100000 × 100000 but element 'vertex' has 1"});
+  // What PCL does read: a colour with alpha, and a grid that matches the count.
+  const View rgba = readPlyCloud(writeFile(
+      "rgba.ply", ply("element vertex 1\n" + xyz + "property uchar red\nproperty uchar green\nproperty uchar blue\n"
+                      "property uchar alpha\n", "0 0 1 1 2 3 4\n")));
+  ASSERT_EQ(rgba.rgb.size(), 1u);
+  EXPECT_EQ(rgba.rgb[0], 0x010203u);
+  const View grid = readPlyCloud(writeFile("grid.ply", ply("obj_info num_cols 3\nobj_info num_rows 1\nelement vertex 3\n" + xyz, three)));
+  EXPECT_EQ(grid.width, 3);
+  EXPECT_EQ(grid.height, 1);
 }
 
 TEST(FrameMeta, YamlKeysAreChecked) {
