@@ -326,7 +326,10 @@ void checkPly(const std::string& path) {
   };
   std::vector<Element> elements;
   std::string format;
-  unsigned long long cols = 0, rows = 0;  // obj_info num_cols / num_rows, 0 not given
+  // The cloud's width and height as PCL's reader sets them from the header:
+  // obj_info num_cols / num_rows when read, the vertex count at the vertex
+  // element unless both are set by then. PCL sizes the cloud from them.
+  unsigned long long cols = 0, rows = 0;
   std::istringstream header(bytes.substr(0, header_end));
   std::string line;
   while (std::getline(header, line)) {
@@ -339,7 +342,7 @@ void checkPly(const std::string& path) {
         unsigned long long v = 0;
         if (!parseUnsigned(tok[2], v) || v == 0 || v > 0x7FFFFFFFull)  // PCL reads them with atoi
           bad("obj_info " + tok[1] + " '" + core::printable(tok[2], 20) + "' is not a positive integer below 2^31");
-        (tok[1] == "num_cols" ? cols : rows) = v;
+        (tok[1] == "num_cols" ? cols : rows) = v;  // PCL sets the width or height at once
       }
       continue;
     }
@@ -352,6 +355,10 @@ void checkPly(const std::string& path) {
       for (const auto& e : elements)
         if (e.name == tok[1]) bad("element '" + tok[1] + "' given twice");
       if (tok[1] == "range_grid") bad("range_grid elements are not supported");
+      if (tok[1] == "vertex" && (cols == 0 || rows == 0)) {  // PCL: the grid unless one side is missing
+        cols = n;
+        rows = 1;
+      }
       elements.push_back({tok[1], n, {}});
     } else if (tok[0] == "property") {
       if (elements.empty()) bad("property before any element");
@@ -389,30 +396,26 @@ void checkPly(const std::string& path) {
   for (const auto& e : elements) {
     if (e.name != "vertex") continue;
     // uchar colour: PCL packs red, green and blue into one field made at
-    // red and filled at blue; any other layout writes outside the point.
+    // red and filled at blue; in any other layout it writes the coordinates
+    // where its own field table does not have them (uchar blue after x y z
+    // alone: x comes back as the colour's bits; red before x y z: (7, 8, 9)
+    // as (8, 9, 0)), or, with no coordinates to overwrite, asserts.
     auto channel = [](const Property& p) {
       if (p.type != "uchar" && p.type != "uint8") return -1;
       if (p.name == "red" || p.name == "diffuse_red") return 0;
       if (p.name == "green" || p.name == "diffuse_green") return 1;
       if (p.name == "blue" || p.name == "diffuse_blue") return 2;
-      if (p.name == "alpha") return 3;
       return -1;
     };
-    int after_blue = -1;  // index of the property after the last complete colour
     for (int i = 0; i < static_cast<int>(e.props.size()); ++i) {
       const int c = channel(e.props[i]);
       if (c < 0) continue;
-      if (c == 3) {
-        if (i != after_blue) bad("uchar property 'alpha' in element 'vertex' must come right after uchar blue");
-        continue;
-      }
       if (c != 0 || i + 2 >= static_cast<int>(e.props.size()) || channel(e.props[i + 1]) != 1 ||
           channel(e.props[i + 2]) != 2)
         bad("uchar colour in element 'vertex' must be red, green and blue, side by side in that order");
       i += 2;
-      after_blue = i + 1;
     }
-    if (cols > 0 && rows > 0 && cols * rows != e.count)
+    if (rows == 0 || e.count % rows != 0 || e.count / rows != cols)  // cols × rows ≠ count, without overflow
       bad("obj_info num_cols × num_rows = " + std::to_string(cols) + " × " + std::to_string(rows) + " but element 'vertex' has " +
           std::to_string(e.count));
   }

@@ -340,8 +340,10 @@ TEST(ImportCloud, BinaryPlyCountsMustFitTheData) {
 }
 
 // Layouts PCL's PLY reader asserts on (Debian builds it with assertions:
-// the process aborts) or sizes the cloud from: rejected before PCL reads
-// them (fuzz/regress/ply_cloud/found_blue_without_red_assert.ply).
+// the process aborts), misreads (a colour split up: coordinates written
+// where its field table does not have them) or sizes the cloud from (the
+// obj_info grid): rejected before PCL reads them
+// (fuzz/regress/ply_cloud/found_blue_without_red_assert.ply, found_num_cols_after_vertex_assert.ply).
 TEST(ImportCloud, PlyLayoutsPclCannotReadAreRejected) {
   const std::string xyz = "property float x\nproperty float y\nproperty float z\n";
   auto ply = [](const std::string& header, const std::string& data) {
@@ -353,14 +355,13 @@ TEST(ImportCloud, PlyLayoutsPclCannotReadAreRejected) {
   };
   const std::string colour_order = "uchar colour in element 'vertex' must be red, green and blue, side by side in that order";
   const std::vector<Case> cases = {
-      {"blue_alone.ply", ply("element vertex 1\n" + xyz + "property uchar blue\n", "0 0 1 5\n"), colour_order},
+      {"blue_alone.ply", ply("element vertex 1\n" + xyz + "property uchar blue\n", "7 8 9 5\n"), colour_order},
+      {"blue_without_xyz.ply", ply("element vertex 1\nproperty uchar blue\n", "5\n"), colour_order},
       {"no_blue.ply", ply("element vertex 1\n" + xyz + "property uchar red\nproperty uchar green\n", "0 0 1 5 6\n"),
        colour_order},
       {"colour_apart.ply",
-       ply("element vertex 1\nproperty uchar red\n" + xyz + "property uchar green\nproperty uchar blue\n", "1 0 0 1 5 6\n"),
+       ply("element vertex 1\nproperty uchar red\n" + xyz + "property uchar green\nproperty uchar blue\n", "1 7 8 9 5 6\n"),
        colour_order},
-      {"alpha_alone.ply", ply("element vertex 1\n" + xyz + "property uchar alpha\n", "0 0 1 5\n"),
-       "uchar property 'alpha' in element 'vertex' must come right after uchar blue"},
       {"vertex_twice.ply", ply("element vertex 3\n" + xyz + "element vertex 1\n" + xyz, three + "0 0 2\n"),
        "element 'vertex' given twice"},
       {"x_twice.ply", ply("element vertex 3\n" + xyz + "property float x\n", "0 0 1 0\n1 0 1 1\n0 1 1 0\n"),
@@ -374,6 +375,8 @@ TEST(ImportCloud, PlyLayoutsPclCannotReadAreRejected) {
        "obj_info num_cols × num_rows = 1 × 1 but element 'vertex' has 3"},
       {"grid_120gb.ply", ply("obj_info num_cols 100000\nobj_info num_rows 100000\nelement vertex 3\n" + xyz, three),
        "obj_info num_cols × num_rows = 100000 × 100000 but element 'vertex' has 3"},
+      {"cols_after_vertex.ply", ply("element vertex 3\n" + xyz + "obj_info num_cols 2\n", three),
+       "obj_info num_cols × num_rows = 2 × 1 but element 'vertex' has 3"},
       {"grid_huge.ply", ply("obj_info num_cols 99999999999\nelement vertex 3\n" + xyz, three),
        "obj_info num_cols '99999999999' is not a positive integer below 2^31"},
   };
@@ -392,15 +395,27 @@ TEST(ImportCloud, PlyLayoutsPclCannotReadAreRejected) {
                                    std::string(12, '\0'));
   expectInputError([&] { readPlyCloud(inside); },
                    {inside, "obj_info num_cols × num_rows = 100000 × 100000 but element 'vertex' has 1"});
-  // What PCL does read: a colour with alpha, and a grid that matches the count.
+  // What PCL does read: a colour with alpha (anywhere after it; before it PCL
+  // ignores alpha), and a grid that matches the count.
   const View rgba = readPlyCloud(writeFile(
-      "rgba.ply", ply("element vertex 1\n" + xyz + "property uchar red\nproperty uchar green\nproperty uchar blue\n"
-                      "property uchar alpha\n", "0 0 1 1 2 3 4\n")));
+      "rgba.ply", ply("element vertex 1\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n" + xyz +
+                      "property uchar alpha\n", "1 2 3 7 8 9 4\n")));
+  ASSERT_EQ(rgba.size(), 1);
+  EXPECT_EQ(rgba.points[0], Vec3(7, 8, 9));
   ASSERT_EQ(rgba.rgb.size(), 1u);
   EXPECT_EQ(rgba.rgb[0], 0x010203u);
-  const View grid = readPlyCloud(writeFile("grid.ply", ply("obj_info num_cols 3\nobj_info num_rows 1\nelement vertex 3\n" + xyz, three)));
+  const View alpha = readPlyCloud(writeFile("alpha.ply", ply("element vertex 1\n" + xyz + "property uchar alpha\n", "7 8 9 4\n")));
+  ASSERT_EQ(alpha.size(), 1);
+  EXPECT_EQ(alpha.points[0], Vec3(7, 8, 9));
+  EXPECT_TRUE(alpha.rgb.empty());
+  const std::string six = three + "0 0 2\n1 0 2\n0 1 2\n";
+  const View grid = readPlyCloud(writeFile("grid.ply", ply("obj_info num_cols 3\nobj_info num_rows 2\nelement vertex 6\n" + xyz, six)));
   EXPECT_EQ(grid.width, 3);
-  EXPECT_EQ(grid.height, 1);
+  EXPECT_EQ(grid.height, 2);
+  // One side alone before the vertex element: PCL takes the vertex count.
+  const View cols = readPlyCloud(writeFile("cols.ply", ply("obj_info num_cols 2\nelement vertex 3\n" + xyz, three)));
+  EXPECT_EQ(cols.width, 3);
+  EXPECT_EQ(cols.height, 1);
 }
 
 TEST(FrameMeta, YamlKeysAreChecked) {
