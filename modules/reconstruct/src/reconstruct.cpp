@@ -402,7 +402,14 @@ ReconstructionResult reconstructOnce(const sensing::CloudResult& c, const Recons
 
 }  // namespace
 
-ReconstructionResult reconstructFromCloud(const sensing::CloudResult& c, const ReconstructOptions& o) {
+ReconstructionResult reconstructFromCloud(const sensing::CloudResult& c, const ReconstructOptions& options) {
+  // Everything below reads a private deep copy of the back-end's options:
+  // yaml-cpp writes even on a const lookup into a null node, so two threads
+  // reading one caller's options raced (a heap-use-after-free under ASan).
+  // YAML::Clone only reads its source.
+  ReconstructOptions own = options;
+  own.backend_options.reset(YAML::Clone(options.backend_options));
+  const ReconstructOptions& o = own;
   validateOptions(o);
   const bool has_depth = o.backend == "pcl_poisson" || o.backend == "open3d_poisson";
   int depth = 7;

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <thread>
 #include <tuple>
 
 #include "ropecage/core/mesh.hpp"
@@ -321,20 +322,31 @@ TEST(ReconstructDeterminism, TheSameViewsGiveTheSameMesh) {
 // it was given must not change. (Assigning a YAML::Node to a copy writes into
 // the node the copy shares: the object's depth became the configured depth of
 // the scene's next objects, and two threads doing it raced.)
-TEST(ReconstructFromCloud, AShallowerOctreeLeavesTheCallersOptionsAlone) {
+namespace {
+
+/// A 5 cm sphere's cloud (outward normals) that claims to be sparse:
+/// 1.1 × 0.17 m / (2 × 1 cm) asks for octree depth 4, at least 5.
+sensing::CloudResult sparseSphereCloud() {
   sensing::CloudResult c;
   const int n = 3000;
   const double golden = M_PI * (3 - std::sqrt(5.0));
-  for (int i = 0; i < n; ++i) {  // a 5 cm sphere, outward normals
+  for (int i = 0; i < n; ++i) {
     const double z = 1 - 2 * (i + 0.5) / n, rho = std::sqrt(1 - z * z);
     const Vec3 u(rho * std::cos(golden * i), rho * std::sin(golden * i), z);
     c.points.push_back(0.05 * u + Vec3(0, 0, 0.05));
     c.normals.push_back(u);
   }
-  c.mean_spacing = 0.01;  // claimed sparse: 1.1 × 0.17 m / (2 × 1 cm) asks for depth 4, at least 5
+  c.mean_spacing = 0.01;
   c.see_through_holes = 0;
   c.ok = true;
   c.status = "ok";
+  return c;
+}
+
+}  // namespace
+
+TEST(ReconstructFromCloud, AShallowerOctreeLeavesTheCallersOptionsAlone) {
+  const sensing::CloudResult c = sparseSphereCloud();
   reconstruct::ReconstructOptions o;
   o.complete.mode = "none";
   o.backend_options = YAML::Load("{depth: 8}");
@@ -342,4 +354,44 @@ TEST(ReconstructFromCloud, AShallowerOctreeLeavesTheCallersOptionsAlone) {
   ASSERT_TRUE(r.ok) << r.error << " / " << r.status;
   EXPECT_EQ(r.quality.octree_depth, 5) << r.status;
   EXPECT_EQ(o.backend_options["depth"].as<int>(), 8);
+}
+
+// Two threads, one options struct: each call reads a private deep copy of
+// the back-end's options. Before, both read the caller's node, and yaml-cpp
+// writes even on a const lookup into a null node (the default options):
+// a heap-use-after-free under ASan (the sanitizer set runs this).
+TEST(ReconstructFromCloud, TwoThreadsMayShareOneOptionsStruct) {
+  const sensing::CloudResult c = sparseSphereCloud();
+  for (const char* yaml : {"", "{depth: 8}"}) {
+    SCOPED_TRACE(yaml);
+    reconstruct::ReconstructOptions o;
+    o.complete.mode = "none";
+    if (*yaml) o.backend_options = YAML::Load(yaml);
+    const auto alone = reconstruct::reconstructFromCloud(c, o);
+    ASSERT_TRUE(alone.ok) << alone.error;
+    std::vector<reconstruct::ReconstructionResult> r(2);
+    {
+      std::vector<std::thread> t;
+      for (int k = 0; k < 2; ++k) t.emplace_back([&, k] { r[k] = reconstruct::reconstructFromCloud(c, o); });
+      for (auto& th : t) th.join();
+    }
+    for (const auto& x : r) {
+      ASSERT_TRUE(x.ok) << x.error;
+      EXPECT_EQ(x.quality.faces, alone.quality.faces);
+      EXPECT_EQ(x.quality.octree_depth, alone.quality.octree_depth);
+    }
+    if (*yaml) EXPECT_EQ(o.backend_options["depth"].as<int>(), 8);
+  }
+  // What made it a race, checked directly: the call writes nothing into the
+  // caller's node. yaml-cpp's const lookup into a default (null) node makes
+  // the node first (Node::EnsureNodeExists), after which the node "is"
+  // itself; two threads doing that at once freed each other's node.
+  reconstruct::ReconstructOptions untouched;
+  untouched.complete.mode = "none";
+  ASSERT_FALSE(untouched.backend_options.is(untouched.backend_options));  // no node made yet
+  sensing::CloudResult failed;
+  failed.status = "no cloud";
+  EXPECT_FALSE(reconstruct::reconstructFromCloud(failed, untouched).ok);
+  EXPECT_TRUE(reconstruct::reconstructFromCloud(c, untouched).ok);
+  EXPECT_FALSE(untouched.backend_options.is(untouched.backend_options)) << "the caller's options were written to";
 }

@@ -199,6 +199,8 @@ struct ReconstructionResult {
 ReconstructionResult reconstructFromViews(const std::vector<sensing::View>& views, const ReconstructOptions& options = {});
 
 /// The stage after the cloud step (for callers that ran processViews themselves).
+/// Several threads may call it with the same options: it reads a private
+/// copy of them (the PCL Poisson back-end serialises its own calls).
 ReconstructionResult reconstructFromCloud(const sensing::CloudResult& cloud, const ReconstructOptions& options = {});
 
 /// Every object of a scene, each reconstructed on its own.
