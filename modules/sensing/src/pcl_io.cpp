@@ -336,7 +336,12 @@ void checkPly(const std::string& path) {
     for (unsigned char c : line)
       if (c < 32 && c != '\t' && c != '\r') bad("binary bytes in the header");
     const auto tok = tokens(line);
-    if (tok.empty() || tok[0] == "ply" || tok[0] == "comment") continue;
+    if (tok.empty()) continue;
+    // PCL finds the keyword after any blank, but hands obj_info lines on
+    // whole to a split whose first word must be obj_info (an assertion).
+    if (std::isspace(static_cast<unsigned char>(line[0])))
+      bad("header line '" + core::printable(line, 40) + "' starts with a space, tab or CR");
+    if (tok[0] == "ply" || tok[0] == "comment") continue;
     if (tok[0] == "obj_info") {  // PCL takes the cloud's width and height from these two
       if (tok.size() >= 3 && (tok[1] == "num_cols" || tok[1] == "num_rows")) {
         unsigned long long v = 0;
@@ -394,6 +399,9 @@ void checkPly(const std::string& path) {
   // What PCL's PLY reader asserts on (Debian builds it with assertions on,
   // so a user's file aborts the process) or sizes the cloud from.
   for (const auto& e : elements) {
+    // Records of nothing: PCL (and the walks below) would loop over them.
+    if (e.props.empty() && e.count > 0)
+      bad("element '" + e.name + "' has " + std::to_string(e.count) + " records but no property");
     if (e.name != "vertex") continue;
     // uchar colour: PCL packs red, green and blue into one field made at
     // red and filled at blue; in any other layout it writes the coordinates
@@ -463,10 +471,7 @@ void checkPly(const std::string& path) {
     return static_cast<long long>(v);
   };
   for (const auto& e : elements) {
-    if (e.props.empty()) {
-      if (e.count > 0) bad("element '" + e.name + "' has " + std::to_string(e.count) + " records but no property");
-      continue;
-    }
+    if (e.props.empty()) continue;  // no records (checked above)
     const bool lists = std::any_of(e.props.begin(), e.props.end(), [](const Property& p) { return p.list; });
     if (!lists) {
       unsigned long long step = 0;

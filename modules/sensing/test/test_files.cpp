@@ -377,6 +377,10 @@ TEST(ImportCloud, PlyLayoutsPclCannotReadAreRejected) {
        "obj_info num_cols × num_rows = 100000 × 100000 but element 'vertex' has 3"},
       {"cols_after_vertex.ply", ply("element vertex 3\n" + xyz + "obj_info num_cols 2\n", three),
        "obj_info num_cols × num_rows = 2 × 1 but element 'vertex' has 3"},
+      {"ascii_records_without_properties.ply", ply("element vertex 3\n" + xyz + "element junk 1999999999\n", three),
+       "element 'junk' has 1999999999 records but no property"},
+      {"indented_obj_info.ply", ply("\tobj_info num_cols 3\nelement vertex 3\n" + xyz, three),
+       "header line '?obj_info num_cols 3' starts with a space, tab or CR"},
       {"grid_huge.ply", ply("obj_info num_cols 99999999999\nelement vertex 3\n" + xyz, three),
        "obj_info num_cols '99999999999' is not a positive integer below 2^31"},
   };
@@ -412,6 +416,12 @@ TEST(ImportCloud, PlyLayoutsPclCannotReadAreRejected) {
   const View grid = readPlyCloud(writeFile("grid.ply", ply("obj_info num_cols 3\nobj_info num_rows 2\nelement vertex 6\n" + xyz, six)));
   EXPECT_EQ(grid.width, 3);
   EXPECT_EQ(grid.height, 2);
+  // CRLF line ends (and a blank CRLF line in the header) are read.
+  const View crlf = readPlyCloud(writeFile(
+      "crlf.ply", "ply\r\nformat ascii 1.0\r\n\r\nelement vertex 3\r\nproperty float x\r\nproperty float y\r\n"
+                  "property float z\r\nend_header\r\n0 0 1\r\n1 0 1\r\n0 1 1\r\n"));
+  ASSERT_EQ(crlf.size(), 3);
+  EXPECT_EQ(crlf.points[2], Vec3(0, 1, 1));
   // One side alone before the vertex element: PCL takes the vertex count.
   const View cols = readPlyCloud(writeFile("cols.ply", ply("obj_info num_cols 2\nelement vertex 3\n" + xyz, three)));
   EXPECT_EQ(cols.width, 3);
