@@ -318,10 +318,6 @@ TEST(ReconstructDeterminism, TheSameViewsGiveTheSameMesh) {
   }
 }
 
-// A small, sparse object gets a shallower octree than configured; the options
-// it was given must not change. (Assigning a YAML::Node to a copy writes into
-// the node the copy shares: the object's depth became the configured depth of
-// the scene's next objects, and two threads doing it raced.)
 namespace {
 
 /// A 5 cm sphere's cloud (outward normals) that claims to be sparse:
@@ -345,6 +341,10 @@ sensing::CloudResult sparseSphereCloud() {
 
 }  // namespace
 
+// A small, sparse object gets a shallower octree than configured; the options
+// it was given must not change. (Assigning a YAML::Node to a copy writes into
+// the node the copy shares: the object's depth became the configured depth of
+// the scene's next objects, and two threads doing it raced.)
 TEST(ReconstructFromCloud, AShallowerOctreeLeavesTheCallersOptionsAlone) {
   const sensing::CloudResult c = sparseSphereCloud();
   reconstruct::ReconstructOptions o;
@@ -358,8 +358,10 @@ TEST(ReconstructFromCloud, AShallowerOctreeLeavesTheCallersOptionsAlone) {
 
 // Two threads, one options struct: each call reads a private deep copy of
 // the back-end's options. Before, both read the caller's node, and yaml-cpp
-// writes even on a const lookup into a null node (the default options):
-// a heap-use-after-free under ASan (the sanitizer set runs this).
+// writes even on a const lookup into a null node (the default options): the
+// heap-use-after-free ASan once saw in the scene test. Two threads rarely
+// meet in that window (3000 paired calls did not), so the check at the end
+// tests the cause itself.
 TEST(ReconstructFromCloud, TwoThreadsMayShareOneOptionsStruct) {
   const sensing::CloudResult c = sparseSphereCloud();
   for (const char* yaml : {"", "{depth: 8}"}) {

@@ -255,8 +255,10 @@ TEST(ImportCloud, CorruptPlyNamesTheFile) {
 
 namespace {
 
-/// A binary PLY: `vertices` records of x y z (float) and red green blue
-/// (uchar), then `faces` triangles as a list (uchar length, int indices).
+/// A binary PLY whose header claims `vertex_count` vertices of x y z (float)
+/// and red green blue (uchar) and `face_count` faces (a list: uchar length,
+/// int indices); its data is the vertices `xyz` (colours 10, 11, 12, ...)
+/// and then `face_data` as given.
 std::string binaryPly(bool big_endian, int vertex_count, const std::vector<std::array<float, 3>>& xyz,
                       int face_count, const std::string& face_data) {
   std::string h = std::string("ply\nformat ") + (big_endian ? "binary_big_endian" : "binary_little_endian") +
