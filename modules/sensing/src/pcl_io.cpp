@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -280,9 +281,20 @@ void checkPcd(const std::string& path) {
   }
 }
 
-/// Checks an ASCII PLY's values (PCL's PLY reader takes non-numbers as 0) and a
-/// binary PLY's size when every element has fixed-size properties.
-void checkPly(const std::string& path) {
+/// What checkPly learnt that the reading needs.
+struct PlyLayout {
+  /// Points PCL fills with zeros: an obj_info grid larger than the vertex
+  /// count with no range_grid to place the vertices (PCL's own writer does
+  /// this for a flat cloud whose NaN points it dropped). Points from
+  /// `vertices` on are not measurements.
+  unsigned long long vertices = 0;
+  bool padded = false;
+};
+
+/// Checks an ASCII PLY's values (PCL's PLY reader takes non-numbers as 0), a
+/// binary PLY's size, and the layouts PCL's reader misreads or asserts on.
+PlyLayout checkPly(const std::string& path) {
+  PlyLayout layout;
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open the file");
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -330,6 +342,7 @@ void checkPly(const std::string& path) {
   // obj_info num_cols / num_rows when read, the vertex count at the vertex
   // element unless both are set by then. PCL sizes the cloud from them.
   unsigned long long cols = 0, rows = 0;
+  bool obj_grid = false;  // an obj_info num_cols or num_rows was given
   std::istringstream header(bytes.substr(0, header_end));
   std::string line;
   while (std::getline(header, line)) {
@@ -348,6 +361,7 @@ void checkPly(const std::string& path) {
         if (!parseUnsigned(tok[2], v) || v == 0 || v > 0x7FFFFFFFull)  // PCL reads them with atoi
           bad("obj_info " + tok[1] + " '" + core::printable(tok[2], 20) + "' is not a positive integer below 2^31");
         (tok[1] == "num_cols" ? cols : rows) = v;  // PCL sets the width or height at once
+        obj_grid = true;
       }
       continue;
     }
@@ -359,7 +373,6 @@ void checkPly(const std::string& path) {
       if (tok.size() != 3 || !parseUnsigned(tok[2], n)) bad("bad element line '" + line + "'");
       for (const auto& e : elements)
         if (e.name == tok[1]) bad("element '" + tok[1] + "' given twice");
-      if (tok[1] == "range_grid") bad("range_grid elements are not supported");
       if (tok[1] == "vertex" && (cols == 0 || rows == 0)) {  // PCL: the grid unless one side is missing
         cols = n;
         rows = 1;
@@ -423,9 +436,29 @@ void checkPly(const std::string& path) {
         bad("uchar colour in element 'vertex' must be red, green and blue, side by side in that order");
       i += 2;
     }
-    if (rows == 0 || e.count % rows != 0 || e.count / rows != cols)  // cols × rows ≠ count, without overflow
-      bad("obj_info num_cols × num_rows = " + std::to_string(cols) + " × " + std::to_string(rows) + " but element 'vertex' has " +
-          std::to_string(e.count));
+    // PCL allocates cols × rows points and writes the vertices into the
+    // first ones: more vertices than that is an assertion; fewer is PCL's
+    // own writer with NaN points dropped, placed by a range_grid of cols ×
+    // rows records (bounded by the file) or, for a flat cloud, not placed
+    // (the rest are zeros: `padded`, capped at 10^8 points).
+    const unsigned long long grid =
+        cols > std::numeric_limits<unsigned long long>::max() / rows ? std::numeric_limits<unsigned long long>::max()
+                                                                     : cols * rows;  // rows ≥ 1 here
+    const auto where = [&] {
+      return std::string(obj_grid ? "obj_info num_cols × num_rows = " : "the vertex count makes the cloud ") +
+             std::to_string(cols) + " × " + std::to_string(rows);
+    };
+    if (e.count > grid) bad(where() + " but element 'vertex' has " + std::to_string(e.count));
+    const auto range = std::find_if(elements.begin(), elements.end(), [](const Element& x) { return x.name == "range_grid"; });
+    if (range != elements.end()) {
+      if (range->count != grid)
+        bad(where() + " but element 'range_grid' has " + std::to_string(range->count) + " records");
+    } else if (e.count < grid) {
+      if (rows > 1 || grid > 100000000ull)
+        bad(where() + " but element 'vertex' has " + std::to_string(e.count) + " and no range_grid places them");
+      layout.vertices = e.count;
+      layout.padded = true;
+    }
   }
   if (format == "ascii") {
     std::istringstream data(bytes.substr(body));
@@ -446,7 +479,7 @@ void checkPly(const std::string& path) {
           if (!(n >= 0 && n < 1e6 && n == std::floor(n))) bad("bad list length in element '" + e.name + "'");
           for (int k = 0; k < static_cast<int>(n); ++k) next(e.name);
         }
-    return;
+    return layout;
   }
   // Binary: walk the elements in order. PCL sizes the cloud from the vertex
   // count before it reads a byte, so a count the data cannot hold must be
@@ -497,6 +530,7 @@ void checkPly(const std::string& path) {
         pos += static_cast<unsigned long long>(n) * p.size;
       }
   }
+  return layout;
 }
 
 }  // namespace
@@ -514,8 +548,9 @@ View readCloudFile(const std::string& path, const std::string& expected) {
 
   const std::string kind = ext == ".pcd" ? "PCD" : "PLY";
 
+  PlyLayout ply;
   if (ext == ".pcd") checkPcd(path);
-  else checkPly(path);
+  else ply = checkPly(path);
   pcl::PCLPointCloud2 blob;
   Eigen::Vector4f origin = Eigen::Vector4f::Zero();
   Eigen::Quaternionf orientation = Eigen::Quaternionf::Identity();
@@ -596,6 +631,9 @@ View readCloudFile(const std::string& path, const std::string& expected) {
       c.rgb.push_back(rgb & 0x00FFFFFFu);
     }
   }
+  // PCL's zeros where its writer dropped NaN points (checkPly): not measurements.
+  if (ply.padded)
+    for (size_t i = ply.vertices; i < n; ++i) c.points[i] = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
   size_t finite = 0;
   for (size_t i = 0; i < n; ++i) {
     if (c.points[i].array().isInf().any())

@@ -370,13 +370,15 @@ TEST(ImportCloud, PlyLayoutsPclCannotReadAreRejected) {
        "property 'x' given twice in element 'vertex'"},
       {"vertex_list.ply", ply("element vertex 3\n" + xyz + "property list uint float w\n", "0 0 1 1 7\n1 0 1 1 7\n0 1 1 5 7 7 7 7 7\n"),
        "list property 'w' in element 'vertex' (a cloud's vertices have scalar properties only)"},
-      {"range_grid.ply", ply("element vertex 3\n" + xyz + "element range_grid 1\nproperty list uchar int vertex_indices\n",
-                             three + "1 0\n"),
-       "range_grid elements are not supported"},
+      {"range_grid_short.ply", ply("element vertex 3\n" + xyz + "element range_grid 1\nproperty list uchar int vertex_indices\n",
+                                   three + "1 0\n"),
+       "the vertex count makes the cloud 3 × 1 but element 'range_grid' has 1 records"},
+      {"grid_without_range_grid.ply", ply("obj_info num_cols 3\nobj_info num_rows 2\nelement vertex 3\n" + xyz, three),
+       "obj_info num_cols × num_rows = 3 × 2 but element 'vertex' has 3 and no range_grid places them"},
       {"grid_mismatch.ply", ply("obj_info num_cols 1\nobj_info num_rows 1\nelement vertex 3\n" + xyz, three),
        "obj_info num_cols × num_rows = 1 × 1 but element 'vertex' has 3"},
       {"grid_120gb.ply", ply("obj_info num_cols 100000\nobj_info num_rows 100000\nelement vertex 3\n" + xyz, three),
-       "obj_info num_cols × num_rows = 100000 × 100000 but element 'vertex' has 3"},
+       "obj_info num_cols × num_rows = 100000 × 100000 but element 'vertex' has 3 and no range_grid places them"},
       {"cols_after_vertex.ply", ply("element vertex 3\n" + xyz + "obj_info num_cols 2\n", three),
        "obj_info num_cols × num_rows = 2 × 1 but element 'vertex' has 3"},
       {"ascii_records_without_properties.ply", ply("element vertex 3\n" + xyz + "element junk 1999999999\n", three),
@@ -400,7 +402,7 @@ TEST(ImportCloud, PlyLayoutsPclCannotReadAreRejected) {
                                "property float zend_header\nobj_info num_cols 100000\nobj_info num_rows 100000\nend_header\n" +
                                    std::string(12, '\0'));
   expectInputError([&] { readPlyCloud(inside); },
-                   {inside, "obj_info num_cols × num_rows = 100000 × 100000 but element 'vertex' has 1"});
+                   {inside, "obj_info num_cols × num_rows = 100000 × 100000 but element 'vertex' has 1 and no range_grid places them"});
   // What PCL does read: a colour with alpha (anywhere after it; before it PCL
   // ignores alpha), and a grid that matches the count.
   const View rgba = readPlyCloud(writeFile(
@@ -424,6 +426,25 @@ TEST(ImportCloud, PlyLayoutsPclCannotReadAreRejected) {
                   "property float z\r\nend_header\r\n0 0 1\r\n1 0 1\r\n0 1 1\r\n"));
   ASSERT_EQ(crlf.size(), 3);
   EXPECT_EQ(crlf.points[2], Vec3(0, 1, 1));
+  // What PCL's own writer writes without a camera element (PLYWriter::write
+  // with use_camera = false), NaN points dropped: an organised 3 × 2 cloud
+  // placed by a range_grid, and a flat one of 6 whose last point is PCL's
+  // zeros. The dropped points come back as NaN.
+  const std::string pcl_points = "0 1 2\n1 1 2\n2 1 2\n3 1 2\n5 1 2\n";
+  const View organised = readPlyCloud(writeFile(
+      "pcl_organised.ply", ply("obj_info num_cols 3\nobj_info num_rows 2\nelement vertex 5\n" + xyz +
+                                   "element face 0\nelement range_grid 6\nproperty list uchar int vertex_indices\n",
+                               pcl_points + "1 0\n1 1\n1 2\n1 3\n0\n1 4\n")));
+  ASSERT_EQ(organised.size(), 6);
+  EXPECT_EQ(organised.width, 3);
+  EXPECT_EQ(organised.height, 2);
+  EXPECT_FALSE(organised.points[4].allFinite());
+  EXPECT_EQ(organised.points[5], Vec3(5, 1, 2));
+  const View flat = readPlyCloud(writeFile(
+      "pcl_flat.ply", ply("obj_info num_cols 6\nobj_info num_rows 1\nelement vertex 5\n" + xyz + "element face 0\n", pcl_points)));
+  ASSERT_EQ(flat.size(), 6);
+  EXPECT_EQ(flat.points[4], Vec3(5, 1, 2));
+  EXPECT_FALSE(flat.points[5].allFinite()) << "PCL's zeros taken for a point at the sensor";
   // One side alone before the vertex element: PCL takes the vertex count.
   const View cols = readPlyCloud(writeFile("cols.ply", ply("obj_info num_cols 2\nelement vertex 3\n" + xyz, three)));
   EXPECT_EQ(cols.width, 3);
