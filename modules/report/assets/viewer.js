@@ -175,6 +175,15 @@
     ringMaterials[kind] = new THREE.MeshLambertMaterial({ color: COLORS[kind], emissive: COLORS[kind], emissiveIntensity: 0.25 });
   });
   ringMaterials.dim = new THREE.MeshLambertMaterial({ color: 0xbbbbbb, transparent: true, opacity: 0.35 });
+  // The parts of a ring behind the mesh (a waist under a flange, the far side
+  // of a handle), drawn faded over it: only where the ring is farther than
+  // what is drawn there (GreaterDepth), after everything opaque.
+  var hiddenMaterials = {};
+  ['linked', 'waist', 'none', 'selected'].forEach(function (kind) {
+    hiddenMaterials[kind] = new THREE.MeshLambertMaterial({ color: COLORS[kind], emissive: COLORS[kind], emissiveIntensity: 0.25,
+                                                           transparent: true, opacity: 0.55, depthWrite: false,
+                                                           depthFunc: THREE.GreaterDepth });
+  });
   var rings = [], ringsByComponent = [];
   var tubeRadius = radius * (still ? 0.013 : 0.009);
   data.components.forEach(function (comp, ci) {
@@ -186,8 +195,11 @@
       var mesh = new THREE.Mesh(tubeGeometry(pts, r, 8), ringMaterials[ring.cage]);
       var box = new THREE.Box3().setFromPoints(pts);
       mesh.userData = { kind: 'ring', component: ci, index: ri, ring: ring, box: box };
+      var hidden = new THREE.Mesh(mesh.geometry, hiddenMaterials[ring.cage]);
+      hidden.renderOrder = 1;  // after the opaque mesh, whose depth it tests against
+      mesh.add(hidden);        // shown with the ring; picking tests the ring itself only
       scene.add(mesh);
-      var entry = { mesh: mesh, component: ci, index: ri, ring: ring, box: box, row: null };
+      var entry = { mesh: mesh, hidden: hidden, component: ci, index: ri, ring: ring, box: box, row: null };
       rings.push(entry);
       ringsByComponent[ci].push(entry);
     });
@@ -391,6 +403,8 @@
       var dim = selection && selection.kind === 'ring' && !sel;
       if (selection && selection.kind === 'grasp') dim = !(selection.entry.component === r.component && selection.entry.grasp.ring === r.index);
       r.mesh.material = sel ? ringMaterials.selected : dim ? ringMaterials.dim : ringMaterials[r.ring.cage];
+      r.hidden.material = sel ? hiddenMaterials.selected : hiddenMaterials[r.ring.cage];
+      r.hidden.visible = !dim;  // a dimmed ring is not drawn through the mesh
       r.row.style.display = inComponent(r.component) ? '' : 'none';
     });
     grasps.forEach(function (g) {
