@@ -71,6 +71,38 @@ PY
     grep -q '"components": 2' r.json || fail "two.off did not give two components"
     "${CHECK[@]}" p.html r.json
     ;;
+  hidden_ring)  # a waist no camera can see: the spool inside a hollow ball (two components); drawn faded through the ball
+    python3 - "$DATA/meshes/spool.off" > shut.off <<'PY'
+import math, sys
+t = [l for l in open(sys.argv[1]).read().split("\n") if l.strip() and not l.startswith("#")]
+nv, nf = map(int, t[1].split()[:2])
+v1 = [list(map(float, l.split()[:3])) for l in t[2:2 + nv]]
+f1 = [list(map(int, l.split()[1:4])) for l in t[2 + nv:2 + nv + nf]]
+# A UV sphere of radius 1.2 round the spool (bbox within 0.75 of the origin), outward oriented.
+R, rings, seg = 1.2, 24, 48
+v2 = [[0.0, 0.0, -R]]
+for i in range(1, rings):
+    th = math.pi * i / rings
+    v2 += [[R * math.sin(th) * math.cos(2 * math.pi * j / seg), R * math.sin(th) * math.sin(2 * math.pi * j / seg),
+            -R * math.cos(th)] for j in range(seg)]
+v2.append([0.0, 0.0, R])
+ring = lambda i, j: 1 + (i - 1) * seg + j % seg
+f2 = [[0, ring(1, j + 1), ring(1, j)] for j in range(seg)]
+for i in range(1, rings - 1):
+    for j in range(seg):
+        f2 += [[ring(i, j), ring(i, j + 1), ring(i + 1, j + 1)], [ring(i, j), ring(i + 1, j + 1), ring(i + 1, j)]]
+top = len(v2) - 1
+f2 += [[top, ring(rings - 1, j), ring(rings - 1, j + 1)] for j in range(seg)]
+print("OFF"); print(len(v1) + len(v2), len(f1) + len(f2), 0)
+for v in v1 + v2: print(*v)
+for f in f1: print(3, *f)
+for f in f2: print(3, *[i + len(v1) for i in f])
+PY
+    plan shut.off --up x --png f.png
+    python3 -c 'import json,sys; j=json.load(open("r.json")); w=sum(r["cage"]=="waist" for c in j["components"] for r in c["rings"]); sys.exit(0 if w else 1)' ||
+      fail "the spool inside the ball has no waist: pick another hidden case"
+    "${CHECK[@]}" p.html r.json --png f.png
+    ;;
   no_browser)  # --png without a browser: exit 2 with the reason, before any work
     set +e
     ROPECAGE_CHROMIUM=/nonexistent/chromium "$BIN/rc-plan" "$DATA/meshes/spool.off" --up x --out r.json --png f.png \
