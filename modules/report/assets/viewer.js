@@ -390,7 +390,7 @@
   // ---- visibility and selection -------------------------------------------
   var figurePanel = null;  // 'rings' | 'grasps' while drawing the still figure
   function applyVisibility() {
-    var showMesh = $('rc-show-mesh').checked, showRings = $('rc-show-rings').checked;
+    var showMesh = $('rc-show-mesh').checked, showRings = $('rc-show-rings').checked, showHidden = $('rc-show-hidden').checked;
     var mode = $('rc-grasp-mode').value, showRejected = $('rc-show-rejected').checked;
     meshObjects.forEach(function (m) { m.visible = showMesh && (m.userData.component < 0 || inComponent(m.userData.component)); });
     // The figure leaves the input points out: they hide the rings.
@@ -404,7 +404,7 @@
       if (selection && selection.kind === 'grasp') dim = !(selection.entry.component === r.component && selection.entry.grasp.ring === r.index);
       r.mesh.material = sel ? ringMaterials.selected : dim ? ringMaterials.dim : ringMaterials[r.ring.cage];
       r.hidden.material = sel ? hiddenMaterials.selected : hiddenMaterials[r.ring.cage];
-      r.hidden.visible = !dim;  // a dimmed ring is not drawn through the mesh
+      r.hidden.visible = showHidden && !dim;  // a dimmed ring is not drawn through the mesh
       r.row.style.display = inComponent(r.component) ? '' : 'none';
     });
     grasps.forEach(function (g) {
@@ -579,7 +579,7 @@
     });
     controls.addEventListener('change', render);
   }
-  ['rc-show-mesh', 'rc-show-rings', 'rc-grasp-mode', 'rc-show-rejected', 'rc-show-plane', 'rc-show-points', 'rc-component']
+  ['rc-show-mesh', 'rc-show-rings', 'rc-show-hidden', 'rc-grasp-mode', 'rc-show-rejected', 'rc-show-plane', 'rc-show-points', 'rc-component']
     .forEach(function (id) { $(id).addEventListener('change', function () { if (id === 'rc-component') selection = null; applyVisibility(); render(); }); });
   $('rc-reset').addEventListener('click', function () { selection = null; applyVisibility(); frame(homeBox, homeDirection); render(); });
   window.addEventListener('resize', function () { resize(); render(); });
