@@ -356,7 +356,7 @@ double combinatorialT(const Unfolding& u, double t0, Path& work, double& work_t)
 /// `work` ends as funnel(u, work_t): the caller reuses it when work_t is
 /// the t returned (most rounds: the combinatorial search's last funnel).
 double optimiseT(const Unfolding& u, int iterations, bool* at_end, double hint, double tolerance, Path& work,
-                 double& work_t) {
+                 double& work_t, bool end_restart = false) {
   auto D = [&](double t) {
     funnel(u, t, work);
     work_t = t;
@@ -376,9 +376,14 @@ double optimiseT(const Unfolding& u, int iterations, bool* at_end, double hint, 
       *at_end = false;
       return tc;
     }
-    // The corners' fixed point clamped to an end of the portal: the length
-    // being convex in t, the warm bracket around the hint cannot hold the
-    // minimum, so go straight to the ends' test below (two funnels fewer).
+    // The corners' fixed point clamped to an end of the portal: the ring
+    // runs through (or next to) that endpoint's vertex. With `end_restart`
+    // the caller starts the strip at a portal crossed inside instead (where
+    // that vertex is an ordinary corner) and searches there, `work` being
+    // the funnel at this end; otherwise, the length being convex in t, the
+    // warm bracket around the hint cannot hold the minimum, so go straight
+    // to the ends' test below (two funnels fewer).
+    if ((tc == 0.0 || tc == 1.0) && end_restart && work_t == tc) return tc;
     if (tc == 0.0 || tc == 1.0) hint = -1;
   }
   double a = 0, fa = 0, b = 1, fb = 0;
@@ -711,7 +716,8 @@ StretchResult stretchRing(const SurfaceMesh& m, const Sleeve& initial, double di
     bool at_end = false;
     Path& path = S.path;
     double path_t = -1;
-    double t = optimiseT(u, o.bisection_iterations, &at_end, p[0] == last_portal0 ? last_t : -1, 1e-15, path, path_t);
+    const double hint = p[0] == last_portal0 ? last_t : -1;
+    double t = optimiseT(u, o.bisection_iterations, &at_end, hint, 1e-15, path, path_t, true);
     if (path_t != t) funnel(u, t, path);
     std::vector<double>& s = S.s;
     crossings(u, path, t, s, S.polyline);
@@ -720,6 +726,7 @@ StretchResult stretchRing(const SurfaceMesh& m, const Sleeve& initial, double di
       // a portal it crosses in the interior instead, so that vertex becomes
       // an ordinary corner of the funnel.
       const int nn = static_cast<int>(p.size());
+      bool rotated = false;
       for (int j = 1; j < nn; ++j) {
         if (s[j] > 1e-9 && s[j] < 1 - 1e-9) {
           const double guess = s[j];  // the ring found crosses the new portal 0 there
@@ -728,8 +735,14 @@ StretchResult stretchRing(const SurfaceMesh& m, const Sleeve& initial, double di
           t = optimiseT(u, o.bisection_iterations, &at_end, guess, 1e-15, path, path_t);
           if (path_t != t) funnel(u, t, path);
           crossings(u, path, t, s, S.polyline);
+          rotated = true;
           break;
         }
+      }
+      if (!rotated) {  // no portal crossed inside: the search on portal 0 decides, as without the restart
+        t = optimiseT(u, o.bisection_iterations, &at_end, hint, 1e-15, path, path_t);
+        if (path_t != t) funnel(u, t, path);
+        crossings(u, path, t, s, S.polyline);
       }
     }
     last_portal0 = p[0];
