@@ -116,7 +116,7 @@ endif()
 # from result.json fail (tests/report_check.py). Skipped (77) without Chromium.
 find_program(ROPECAGE_PYTHON3 python3)
 if(ROPECAGE_PYTHON3)
-  set(REPORT_CASES rings_and_grasps waists_no_accepted hidden_ring empty no_grasps views two_components no_browser
+  set(REPORT_CASES rings_and_grasps waists_no_accepted hidden_ring small_rings empty no_grasps views two_components no_browser
                    checker_counts checker_console checker_blank checker_network)
   if(ROPECAGE_BUILD_LCM)
     list(APPEND REPORT_CASES collect)

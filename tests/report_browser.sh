@@ -103,6 +103,10 @@ PY
       fail "the spool inside the ball has no waist: pick another hidden case"
     "${CHECK[@]}" p.html r.json --png f.png
     ;;
+  small_rings)  # the femur's two linked cages are 5 and 19 mm long on a 0.5 m bone: drawn with a halo, or not seen at all
+    plan "$DATA/meshes/femur.off" --up z --png f.png
+    "${CHECK[@]}" p.html r.json --png f.png
+    ;;
   no_browser)  # --png without a browser: exit 2 with the reason, before any work
     set +e
     ROPECAGE_CHROMIUM=/nonexistent/chromium "$BIN/rc-plan" "$DATA/meshes/spool.off" --up x --out r.json --png f.png \

@@ -135,6 +135,48 @@
 
   // ---- rings: tubes along the closed polylines --------------------------
   // Frames by projection transport, with the closing twist spread evenly.
+  // `loops`: [{pts, r}, …], closed polylines drawn as one geometry.
+  function tubesGeometry(loops, sides) {
+    var parts = loops.map(function (l) { return tubeGeometry(l.pts, l.r, sides); });
+    if (parts.length === 1) return parts[0];
+    var count = 0, indices = 0;
+    parts.forEach(function (g) { count += g.attributes.position.count; indices += g.index.count; });
+    var pos = new Float32Array(3 * count), nor = new Float32Array(3 * count), index = new Uint32Array(indices);
+    var v = 0, w = 0;
+    parts.forEach(function (g) {
+      pos.set(g.attributes.position.array, 3 * v);
+      nor.set(g.attributes.normal.array, 3 * v);
+      for (var k = 0; k < g.index.count; ++k) index[w + k] = v + g.index.array[k];
+      v += g.attributes.position.count;
+      w += g.index.count;
+    });
+    var m = new THREE.BufferGeometry();
+    m.setAttribute('position', new THREE.BufferAttribute(pos, 3));
+    m.setAttribute('normal', new THREE.BufferAttribute(nor, 3));
+    m.setIndex(new THREE.BufferAttribute(index, 1));
+    return m;
+  }
+  // A ring too small to see at the scene's scale (the femur's 5 mm loops)
+  // gets a halo: a circle of fixed size round it, in its plane (Newell's
+  // normal) and colour, drawn, picked and hidden with it.
+  function haloLoop(pts, size) {
+    var c = new THREE.Vector3(), nrm = new THREE.Vector3(), i;
+    pts.forEach(function (p) { c.add(p); });
+    c.multiplyScalar(1 / pts.length);
+    for (i = 0; i < pts.length; ++i) {
+      var a = pts[i], b = pts[(i + 1) % pts.length];
+      nrm.x += (a.y - b.y) * (a.z + b.z); nrm.y += (a.z - b.z) * (a.x + b.x); nrm.z += (a.x - b.x) * (a.y + b.y);
+    }
+    if (nrm.lengthSq() < 1e-30) nrm.set(0, 0, 1);
+    nrm.normalize();
+    var u = new THREE.Vector3().crossVectors(nrm, Math.abs(nrm.x) < 0.9 ? new THREE.Vector3(1, 0, 0) : new THREE.Vector3(0, 1, 0)).normalize();
+    var w = new THREE.Vector3().crossVectors(nrm, u), out = [];
+    for (i = 0; i < 48; ++i) {
+      var t = 2 * Math.PI * i / 48;
+      out.push(c.clone().add(u.clone().multiplyScalar(size * Math.cos(t))).add(w.clone().multiplyScalar(size * Math.sin(t))));
+    }
+    return out;
+  }
   function tubeGeometry(pts, r, sides) {
     var n = pts.length, T = [], N = [], i, k;
     for (i = 0; i < n; ++i) T.push(pts[(i + 1) % n].clone().sub(pts[(i + n - 1) % n]).normalize());
@@ -186,14 +228,21 @@
   });
   var rings = [], ringsByComponent = [];
   var tubeRadius = radius * (still ? 0.013 : 0.009);
+  var haloBelow = radius * 0.04, haloRadius = radius * 0.05;  // a ring smaller than this (its box's diagonal) gets a halo
   data.components.forEach(function (comp, ci) {
     ringsByComponent.push([]);
     comp.rings.forEach(function (ring, ri) {
       var f = floats(ring.points), pts = [];
       for (var i = 0; i < f.length; i += 3) pts.push(v3(f, i));
       var r = Math.min(tubeRadius, Math.max(ring.length, 1e-9) / 30);
-      var mesh = new THREE.Mesh(tubeGeometry(pts, r, 8), ringMaterials[ring.cage]);
-      var box = new THREE.Box3().setFromPoints(pts);
+      var box = new THREE.Box3().setFromPoints(pts), loops = [{ pts: pts, r: r }];
+      var small = box.getSize(new THREE.Vector3()).length() < haloBelow;
+      if (small) {
+        var halo = haloLoop(pts, haloRadius);
+        loops.push({ pts: halo, r: tubeRadius * 0.6 });
+        box.union(new THREE.Box3().setFromPoints(halo));
+      }
+      var mesh = new THREE.Mesh(tubesGeometry(loops, 8), ringMaterials[ring.cage]);
       mesh.userData = { kind: 'ring', component: ci, index: ri, ring: ring, box: box };
       var hidden = new THREE.Mesh(mesh.geometry, hiddenMaterials[ring.cage]);
       hidden.renderOrder = 1;  // after the opaque mesh, whose depth it tests against
