@@ -53,51 +53,14 @@ assert data["ground"] is not None
 PY
     ;;
   two_components)  # two objects in one file: both drawn, one table
-    python3 - "$DATA/meshes/spool.off" "$DATA/meshes/eight.off" > two.off <<'PY'
-import sys
-def off(path):
-    t = [l for l in open(path).read().split("\n") if l.strip() and not l.startswith("#")]
-    nv, nf = map(int, t[1].split()[:2]) if t[0].strip() == "OFF" else map(int, t[0].split()[1:3])
-    body = t[2:] if t[0].strip() == "OFF" else t[1:]
-    return [list(map(float, l.split()[:3])) for l in body[:nv]], [list(map(int, l.split()[1:4])) for l in body[nv:nv + nf]]
-v1, f1 = off(sys.argv[1]); v2, f2 = off(sys.argv[2])
-v2 = [[x + 3.0, y, z] for x, y, z in v2]
-print("OFF"); print(len(v1) + len(v2), len(f1) + len(f2), 0)
-for v in v1 + v2: print(*v)
-for f in f1: print(3, *f)
-for f in f2: print(3, *[i + len(v1) for i in f])
-PY
+    python3 "$SRC/tests/combine_off.py" "$DATA/meshes/spool.off" --shift 3,0,0 "$DATA/meshes/eight.off" > two.off
     plan two.off --up z
     grep -q '"components": 2' r.json || fail "two.off did not give two components"
     "${CHECK[@]}" p.html r.json
     ;;
   hidden_ring)  # a waist no camera can see: the spool inside a hollow ball (two components); drawn faded through the ball
-    python3 - "$DATA/meshes/spool.off" > shut.off <<'PY'
-import math, sys
-t = [l for l in open(sys.argv[1]).read().split("\n") if l.strip() and not l.startswith("#")]
-nv, nf = map(int, t[1].split()[:2])
-v1 = [list(map(float, l.split()[:3])) for l in t[2:2 + nv]]
-f1 = [list(map(int, l.split()[1:4])) for l in t[2 + nv:2 + nv + nf]]
-# A UV sphere of radius 1.2 round the spool (bbox within 0.75 of the origin), outward oriented.
-R, rings, seg = 1.2, 24, 48
-v2 = [[0.0, 0.0, -R]]
-for i in range(1, rings):
-    th = math.pi * i / rings
-    v2 += [[R * math.sin(th) * math.cos(2 * math.pi * j / seg), R * math.sin(th) * math.sin(2 * math.pi * j / seg),
-            -R * math.cos(th)] for j in range(seg)]
-v2.append([0.0, 0.0, R])
-ring = lambda i, j: 1 + (i - 1) * seg + j % seg
-f2 = [[0, ring(1, j + 1), ring(1, j)] for j in range(seg)]
-for i in range(1, rings - 1):
-    for j in range(seg):
-        f2 += [[ring(i, j), ring(i, j + 1), ring(i + 1, j + 1)], [ring(i, j), ring(i + 1, j + 1), ring(i + 1, j)]]
-top = len(v2) - 1
-f2 += [[top, ring(rings - 1, j), ring(rings - 1, j + 1)] for j in range(seg)]
-print("OFF"); print(len(v1) + len(v2), len(f1) + len(f2), 0)
-for v in v1 + v2: print(*v)
-for f in f1: print(3, *f)
-for f in f2: print(3, *[i + len(v1) for i in f])
-PY
+    # sphere.off: radius 0.5 round the origin, so 1.2 once scaled; the spool lies within 0.75 of the origin.
+    python3 "$SRC/tests/combine_off.py" "$DATA/meshes/spool.off" --scale 2.4 "$DATA/meshes/sphere.off" > shut.off
     plan shut.off --up x --png f.png
     python3 -c 'import json,sys; j=json.load(open("r.json")); w=sum(r["cage"]=="waist" for c in j["components"] for r in c["rings"]); sys.exit(0 if w else 1)' ||
       fail "the spool inside the ball has no waist: pick another hidden case"
