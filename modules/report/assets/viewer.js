@@ -212,20 +212,18 @@
     g.setIndex(index);
     return g;
   }
-  var ringMaterials = {};
+  // hiddenMaterials: the parts of a ring behind the mesh (a waist under a
+  // flange, the far side of a handle), drawn faded over it: only where the
+  // ring is farther than what is drawn there (GreaterDepth), after
+  // everything opaque.
+  var ringMaterials = {}, hiddenMaterials = {};
   ['linked', 'waist', 'none', 'selected'].forEach(function (kind) {
-    ringMaterials[kind] = new THREE.MeshLambertMaterial({ color: COLORS[kind], emissive: COLORS[kind], emissiveIntensity: 0.25 });
+    var lit = { color: COLORS[kind], emissive: COLORS[kind], emissiveIntensity: 0.25 };
+    ringMaterials[kind] = new THREE.MeshLambertMaterial(lit);
+    hiddenMaterials[kind] = new THREE.MeshLambertMaterial(Object.assign({ transparent: true, opacity: 0.55, depthWrite: false,
+                                                                          depthFunc: THREE.GreaterDepth }, lit));
   });
   ringMaterials.dim = new THREE.MeshLambertMaterial({ color: 0xbbbbbb, transparent: true, opacity: 0.35 });
-  // The parts of a ring behind the mesh (a waist under a flange, the far side
-  // of a handle), drawn faded over it: only where the ring is farther than
-  // what is drawn there (GreaterDepth), after everything opaque.
-  var hiddenMaterials = {};
-  ['linked', 'waist', 'none', 'selected'].forEach(function (kind) {
-    hiddenMaterials[kind] = new THREE.MeshLambertMaterial({ color: COLORS[kind], emissive: COLORS[kind], emissiveIntensity: 0.25,
-                                                           transparent: true, opacity: 0.55, depthWrite: false,
-                                                           depthFunc: THREE.GreaterDepth });
-  });
   var rings = [], ringsByComponent = [];
   var tubeRadius = radius * (still ? 0.013 : 0.009);
   var haloBelow = radius * 0.04, haloRadius = radius * 0.05;  // a ring smaller than this (its box's diagonal) gets a halo
